@@ -1,0 +1,7 @@
+"""Allow ``python -m footfall``."""
+
+import sys
+
+from footfall.cli import main
+
+sys.exit(main())

@@ -1,0 +1,52 @@
+"""Exceptions raised by footfall.
+
+Every error footfall raises on purpose derives from :class:`FootfallError`, so a caller can
+catch them all in one place. The subclasses that describe bad input also derive from
+:class:`ValueError`, the exception Python users expect for a bad argument.
+"""
+
+from __future__ import annotations
+
+
+class FootfallError(Exception):
+    """Root of all footfall exceptions."""
+
+
+class InvalidInputError(FootfallError, ValueError):
+    """An argument has the wrong type, shape or value."""
+
+
+class ShapeMismatchError(InvalidInputError):
+    """An array does not have the shape a function needs."""
+
+
+class NonFiniteValueError(InvalidInputError):
+    """An array holds NaN or infinity where finite numbers are needed."""
+
+
+class InvalidDurationError(InvalidInputError):
+    """A duration is not positive, or times are not strictly increasing."""
+
+
+class InvalidGainError(InvalidInputError):
+    """A gain or eigenvalue set cannot give the requested (real, stable) closed loop."""
+
+
+class NotUnitQuaternionError(InvalidInputError):
+    """A quaternion that must have unit length (3.15) does not."""
+
+
+class NotRotationMatrixError(InvalidInputError):
+    """A matrix that must be a rotation (orthonormal, det 1) is not."""
+
+
+class SingularBoundaryConditionsError(FootfallError):
+    """Boundary conditions do not determine a unique polynomial: T_c of (3.3) is singular."""
+
+
+class RankDeficientError(FootfallError):
+    """A task matrix lacks the full row rank a pseudo-inverse or null space needs."""
+
+
+class DegenerateQuaternionError(FootfallError):
+    """A non-unit quaternion is too close to zero to be projected onto the unit sphere."""

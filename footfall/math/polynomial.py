@@ -1,0 +1,216 @@
+"""Boundary-condition polynomials (thesis Sec. 3.1) and the quintic point-to-point blend.
+
+A polynomial of order n, f(t) = t(t)ᵀ p with t(t) = [1, t, ..., tⁿ]ᵀ (3.1), has derivatives
+f⁽ᵈ⁾(t) = t⁽ᵈ⁾(t)ᵀ p (3.2) that are linear in p, so n + 1 boundary conditions on values or
+derivatives at arbitrary times stack into T_c p = f_c (3.3) and give p = T_c⁻¹ f_c (3.4).
+
+Numerics: T_c is a Vandermonde-like matrix whose condition number grows like (t_max)ⁿ. We
+solve and evaluate in the normalised time τ = (t − t₀)/s, with t₀ the earliest and s the
+span of the condition times. This is (3.1) after an exact affine change of variable
+(d/dt = s⁻¹ d/dτ), so the same conditions hold; T_c stays well conditioned for any time
+offset and scale.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from math import factorial
+from typing import NamedTuple
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array, as_positive_duration, as_scalar
+from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError, SingularBoundaryConditionsError
+
+# T_c with a larger condition number (in normalised time) does not determine p reliably.
+_MAX_CONDITION_NUMBER = 1e10
+
+
+class BoundaryCondition(NamedTuple):
+    """One row of (3.3): the ``derivative``-th derivative of f equals ``value`` at ``time``.
+
+    ``value`` is a scalar or an array; all conditions of one polynomial share its shape.
+    """
+
+    time: float
+    derivative: int
+    value: npt.ArrayLike
+
+
+class TrajectoryPoint(NamedTuple):
+    """Value and first two time derivatives of a trajectory at one instant."""
+
+    position: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+
+
+def time_vector(t: npt.ArrayLike, order: int, derivative: int = 0) -> FloatArray:
+    """Return t⁽ᵈ⁾(t), the d-th time derivative of [1, t, ..., tⁿ] (3.1)–(3.2).
+
+    Entry k is k!/(k−d)! t^(k−d) for k ≥ d and 0 otherwise.
+
+    Parameters
+    ----------
+    t
+        Evaluation time(s); any shape S.
+    order
+        Polynomial order n ≥ 0.
+    derivative
+        Derivative order d ≥ 0.
+
+    Returns
+    -------
+    FloatArray
+        Shape S + (n + 1,).
+    """
+    if order < 0 or derivative < 0:
+        raise InvalidInputError(f"order and derivative must be >= 0, got {order}, {derivative}")
+    times = np.asarray(t, dtype=np.float64)[..., np.newaxis]
+    powers = np.arange(order + 1)
+    exponents = np.maximum(powers - derivative, 0)
+    falling = np.array(
+        [factorial(k) // factorial(k - derivative) if k >= derivative else 0 for k in powers],
+        dtype=np.float64,
+    )
+    result: FloatArray = falling * times**exponents
+    return result
+
+
+@dataclass(frozen=True)
+class Polynomial:
+    """A (possibly vector-valued) polynomial in the normalised time τ = (t − t₀)/s.
+
+    Build one with :meth:`from_boundary_conditions`; evaluate with :meth:`evaluate`.
+
+    Attributes
+    ----------
+    coefficients
+        Parameters p of (3.1) in τ, ascending powers; shape (n + 1,) + value shape.
+    time_offset
+        t₀ [s].
+    time_scale
+        s [s], positive.
+    """
+
+    coefficients: FloatArray
+    time_offset: float = 0.0
+    time_scale: float = 1.0
+
+    @classmethod
+    def from_boundary_conditions(cls, conditions: Sequence[BoundaryCondition]) -> Polynomial:
+        """Return the unique polynomial of order n = len(conditions) − 1 meeting them.
+
+        Implements (3.3)–(3.4).
+
+        Raises
+        ------
+        SingularBoundaryConditionsError
+            The conditions do not determine the polynomial (T_c singular), for example two
+            conditions on the same derivative at the same time.
+        InvalidInputError
+            No conditions, a negative derivative order, non-finite or mismatched values.
+        """
+        if len(conditions) == 0:
+            raise InvalidInputError("at least one boundary condition is needed")
+        times = np.array([as_scalar(c.time, "boundary condition time") for c in conditions])
+        derivatives = [int(c.derivative) for c in conditions]
+        if min(derivatives) < 0:
+            raise InvalidInputError(f"derivative orders must be >= 0, got {derivatives}")
+        values = [as_array(c.value, "boundary condition value") for c in conditions]
+        value_shape = values[0].shape
+        if any(v.shape != value_shape for v in values):
+            raise InvalidInputError(
+                f"all boundary values must share one shape, got {[v.shape for v in values]}"
+            )
+        order = len(conditions) - 1
+        offset = float(times.min())
+        span = float(times.max() - offset)
+        scale = span if span > 0.0 else 1.0
+        tau = (times - offset) / scale
+        T_c = np.stack(
+            [time_vector(tau_i, order, d) for tau_i, d in zip(tau, derivatives, strict=True)]
+        )  # (3.3), rows in normalised time
+        condition_number = np.linalg.cond(T_c)
+        if not np.isfinite(condition_number) or condition_number > _MAX_CONDITION_NUMBER:
+            listed = ", ".join(f"f^({d})(t={t:g})" for t, d in zip(times, derivatives, strict=True))
+            raise SingularBoundaryConditionsError(
+                f"boundary conditions {listed} do not determine an order-{order} polynomial "
+                f"(cond(T_c) = {condition_number:.3g})"
+            )
+        # A condition on the d-th derivative in t is s^d times that derivative in τ.
+        f_c = np.stack([v * scale**d for v, d in zip(values, derivatives, strict=True)])
+        coefficients = np.linalg.solve(T_c, f_c.reshape(order + 1, -1))  # (3.4)
+        return cls(coefficients.reshape((order + 1, *value_shape)), offset, scale)
+
+    @property
+    def order(self) -> int:
+        """Polynomial order n."""
+        return int(self.coefficients.shape[0]) - 1
+
+    def evaluate(self, t: npt.ArrayLike, derivative: int = 0) -> FloatArray:
+        """Return f⁽ᵈ⁾(t) (3.2).
+
+        Parameters
+        ----------
+        t
+            Time(s) [s]; any shape S.
+        derivative
+            Derivative order d ≥ 0.
+
+        Returns
+        -------
+        FloatArray
+            Shape S + value shape, in [value unit]/[s]ᵈ.
+        """
+        tau = (np.asarray(t, dtype=np.float64) - self.time_offset) / self.time_scale
+        basis = time_vector(tau, self.order, derivative)
+        result: FloatArray = np.tensordot(basis, self.coefficients, axes=(-1, 0))
+        return result / self.time_scale**derivative
+
+    def sample(self, t: npt.ArrayLike) -> TrajectoryPoint:
+        """Return value, first and second derivative at ``t``."""
+        return TrajectoryPoint(self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
+
+
+def quintic_blend(
+    t: npt.ArrayLike, duration: float, start: npt.ArrayLike, end: npt.ArrayLike
+) -> TrajectoryPoint:
+    """Return the quintic blend from ``start`` to ``end`` over ``duration`` at time ``t``.
+
+    Implements (5.34)–(5.36): with τ = t/T,
+
+    .. math::
+        x(t) = x_0 + τ^3 (10 − 15τ + 6τ^2)(x_1 − x_0),
+
+    which meets the boundary conditions (5.37): zero velocity and acceleration at both ends.
+    Outside [0, T] the blend holds its end points (at rest), so the result is C2 for all t.
+
+    Parameters
+    ----------
+    t
+        Time(s) since the start of the blend [s]; scalar or shape (k,).
+    duration
+        T [s], positive.
+    start, end
+        Points x₀ and x₁, any shape P.
+
+    Returns
+    -------
+    TrajectoryPoint
+        Arrays of shape t.shape + P.
+    """
+    T = as_positive_duration(duration, "duration")
+    x0 = as_array(start, "start")
+    x1 = as_array(end, "end")
+    if x0.shape != x1.shape:
+        raise InvalidInputError(f"start and end must share one shape, got {x0.shape}, {x1.shape}")
+    tau = np.clip(as_array(t, "t") / T, 0.0, 1.0)[(...,) + (np.newaxis,) * x0.ndim]
+    delta = x1 - x0
+    position = x0 + tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2) * delta  # (5.34)
+    velocity = 30.0 * tau**2 * (1.0 - tau) ** 2 / T * delta  # (5.35)
+    acceleration = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau**2) / T**2 * delta  # (5.36)
+    return TrajectoryPoint(position, velocity, acceleration)
