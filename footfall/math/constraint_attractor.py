@@ -28,6 +28,7 @@ end stops, priority over velocity limits. Such bounds can go straight into a QP.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -61,6 +62,12 @@ class AttractorPoles:
         poles = (*self.position, self.velocity)
         if not all(np.isfinite(p) and p < 0.0 for p in poles):
             raise InvalidGainError(f"attractor poles must be negative and real, got {poles}")
+
+    @cached_property
+    def position_gains(self) -> tuple[float, float]:
+        """k_p = −λ₁λ₂ [1/s²] and k_d = λ₁ + λ₂ [1/s] of (3.9), by pole placement (Sec. 3.2)."""
+        k_p, k_d = pole_placement_gains(self.position)
+        return float(k_p), float(k_d)
 
 
 @dataclass(frozen=True)
@@ -125,6 +132,9 @@ class MotionLimits:
         return int(self.position_lower.size)
 
 
+_DEFAULT_POLES = AttractorPoles()
+
+
 class AccelerationBounds(NamedTuple):
     """Feasible acceleration interval [lower, upper], each shape (n,) [rad/s²] or [m/s²]."""
 
@@ -151,11 +161,11 @@ def acceleration_bounds(
     poles
         Attractor eigenvalues; default :class:`AttractorPoles`.
     """
-    poles = poles or AttractorPoles()
+    poles = poles or _DEFAULT_POLES
     n = limits.size
     q = as_array(position, "position", shape=(n,))
     qd = as_array(velocity, "velocity", shape=(n,))
-    k_p, k_d = pole_placement_gains(poles.position)  # k_p = −λ₁λ₂, k_d = λ₁ + λ₂
+    k_p, k_d = poles.position_gains
     position_lower = k_p * (q - limits.position_lower) + k_d * qd  # (3.9)
     position_upper = k_p * (q - limits.position_upper) + k_d * qd
     velocity_lower = poles.velocity * (qd - limits.velocity_lower)  # (3.10)

@@ -15,13 +15,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import lru_cache
 from math import factorial
 from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
-from footfall._checks import as_array, as_positive_duration, as_scalar
+from footfall._checks import as_array, as_positive_duration
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, SingularBoundaryConditionsError
 
@@ -48,6 +49,26 @@ class TrajectoryPoint(NamedTuple):
     acceleration: FloatArray
 
 
+@lru_cache(maxsize=32)
+def _falling_factorials(order: int) -> FloatArray:
+    """Table F[d, k] = k!/(k − d)! for k ≥ d, else 0; shape (n + 1, n + 1)."""
+    table = np.zeros((order + 1, order + 1))
+    for d in range(order + 1):
+        for k in range(d, order + 1):
+            table[d, k] = factorial(k) // factorial(k - d)
+    table.setflags(write=False)
+    return table
+
+
+def _time_matrix(tau: FloatArray, derivatives: npt.NDArray[np.int_], order: int) -> FloatArray:
+    """Rows t⁽ᵈⁱ⁾(τᵢ)ᵀ of (3.3) for 1-D τ and d of equal length; d > n gives a zero row."""
+    powers = np.arange(order + 1)
+    exponents = np.maximum(powers - derivatives[:, np.newaxis], 0)
+    falling = _falling_factorials(order)[np.minimum(derivatives, order)]
+    falling = np.where((derivatives <= order)[:, np.newaxis], falling, 0.0)
+    return falling * tau[:, np.newaxis] ** exponents
+
+
 def time_vector(t: npt.ArrayLike, order: int, derivative: int = 0) -> FloatArray:
     """Return t⁽ᵈ⁾(t), the d-th time derivative of [1, t, ..., tⁿ] (3.1)–(3.2).
 
@@ -69,15 +90,10 @@ def time_vector(t: npt.ArrayLike, order: int, derivative: int = 0) -> FloatArray
     """
     if order < 0 or derivative < 0:
         raise InvalidInputError(f"order and derivative must be >= 0, got {order}, {derivative}")
-    times = np.asarray(t, dtype=np.float64)[..., np.newaxis]
-    powers = np.arange(order + 1)
-    exponents = np.maximum(powers - derivative, 0)
-    falling = np.array(
-        [factorial(k) // factorial(k - derivative) if k >= derivative else 0 for k in powers],
-        dtype=np.float64,
-    )
-    result: FloatArray = falling * times**exponents
-    return result
+    times = np.asarray(t, dtype=np.float64)
+    flat = times.reshape(-1)
+    rows = _time_matrix(flat, np.full(flat.size, derivative), order)
+    return rows.reshape((*times.shape, order + 1))
 
 
 @dataclass(frozen=True)
@@ -116,24 +132,20 @@ class Polynomial:
         """
         if len(conditions) == 0:
             raise InvalidInputError("at least one boundary condition is needed")
-        times = np.array([as_scalar(c.time, "boundary condition time") for c in conditions])
-        derivatives = [int(c.derivative) for c in conditions]
-        if min(derivatives) < 0:
+        times = as_array([c.time for c in conditions], "boundary condition times")
+        derivatives = np.array([int(c.derivative) for c in conditions])
+        if derivatives.min() < 0:
             raise InvalidInputError(f"derivative orders must be >= 0, got {derivatives}")
-        values = [as_array(c.value, "boundary condition value") for c in conditions]
-        value_shape = values[0].shape
-        if any(v.shape != value_shape for v in values):
-            raise InvalidInputError(
-                f"all boundary values must share one shape, got {[v.shape for v in values]}"
-            )
+        shapes = [np.shape(c.value) for c in conditions]
+        if len(set(shapes)) > 1:
+            raise InvalidInputError(f"all boundary values must share one shape, got {shapes}")
+        values = as_array(np.array([c.value for c in conditions]), "boundary condition values")
+        value_shape = values.shape[1:]
         order = len(conditions) - 1
         offset = float(times.min())
         span = float(times.max() - offset)
         scale = span if span > 0.0 else 1.0
-        tau = (times - offset) / scale
-        T_c = np.stack(
-            [time_vector(tau_i, order, d) for tau_i, d in zip(tau, derivatives, strict=True)]
-        )  # (3.3), rows in normalised time
+        T_c = _time_matrix((times - offset) / scale, derivatives, order)  # (3.3), in τ
         condition_number = np.linalg.cond(T_c)
         if not np.isfinite(condition_number) or condition_number > _MAX_CONDITION_NUMBER:
             listed = ", ".join(f"f^({d})(t={t:g})" for t, d in zip(times, derivatives, strict=True))
@@ -142,8 +154,8 @@ class Polynomial:
                 f"(cond(T_c) = {condition_number:.3g})"
             )
         # A condition on the d-th derivative in t is s^d times that derivative in τ.
-        f_c = np.stack([v * scale**d for v, d in zip(values, derivatives, strict=True)])
-        coefficients = np.linalg.solve(T_c, f_c.reshape(order + 1, -1))  # (3.4)
+        f_c = (values.reshape(order + 1, -1).T * scale**derivatives).T
+        coefficients = np.linalg.solve(T_c, f_c)  # (3.4)
         return cls(coefficients.reshape((order + 1, *value_shape)), offset, scale)
 
     @property

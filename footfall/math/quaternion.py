@@ -83,7 +83,12 @@ def mapping_matrix(zeta: npt.ArrayLike) -> FloatArray:
     ζ may be any 4-vector (Z is linear in ζ, so Ż = Z(ζ̇)); for a unit ζ, Z is orthogonal
     (3.18).
     """
-    eta, e1, e2, e3 = as_quaternion(zeta, unit=False)
+    return _mapping_matrix(as_quaternion(zeta, unit=False))
+
+
+def _mapping_matrix(q: FloatArray) -> FloatArray:
+    """Z(ζ) of (3.17) for a checked shape-(4,) array."""
+    eta, e1, e2, e3 = q.tolist()
     return np.array(
         [
             [eta, -e1, -e2, -e3],
@@ -96,12 +101,14 @@ def mapping_matrix(zeta: npt.ArrayLike) -> FloatArray:
 
 def multiply(zeta_a: npt.ArrayLike, zeta_b: npt.ArrayLike) -> FloatArray:
     """Return the product Z(ζ_a) ζ_b = ζ_a ⊗ ζ_b, the rotation R(ζ_a) R(ζ_b) (3.19)."""
-    return mapping_matrix(zeta_a) @ as_quaternion(zeta_b, "zeta_b", unit=False)
+    a = as_quaternion(zeta_a, "zeta_a", unit=False)
+    return _mapping_matrix(a) @ as_quaternion(zeta_b, "zeta_b", unit=False)
 
 
 def relative(zeta_a: npt.ArrayLike, zeta_b: npt.ArrayLike) -> FloatArray:
     """Return ᵃζ_b = Z(⁰ζ_a)ᵀ ⁰ζ_b (3.19), the rotation of b seen from a."""
-    return mapping_matrix(zeta_a).T @ as_quaternion(zeta_b, "zeta_b", unit=False)
+    a = as_quaternion(zeta_a, "zeta_a", unit=False)
+    return _mapping_matrix(a).T @ as_quaternion(zeta_b, "zeta_b", unit=False)
 
 
 def conjugate(zeta: npt.ArrayLike) -> FloatArray:
@@ -112,9 +119,15 @@ def conjugate(zeta: npt.ArrayLike) -> FloatArray:
 
 def to_rotation_matrix(zeta: npt.ArrayLike) -> FloatArray:
     """Return R(ζ) = 2(η² I + ε εᵀ + η [ε×]) − I (3.21); R(ζ) = R(−ζ)."""
-    q = as_quaternion(zeta)
-    eta, eps = q[0], q[1:]
-    return 2.0 * (eta**2 * np.eye(3) + np.outer(eps, eps) + eta * skew(eps)) - np.eye(3)
+    eta, x, y, z = as_quaternion(zeta).tolist()
+    # (3.21) written out entry by entry.
+    return np.array(
+        [
+            [2 * (eta * eta + x * x) - 1, 2 * (x * y - eta * z), 2 * (x * z + eta * y)],
+            [2 * (x * y + eta * z), 2 * (eta * eta + y * y) - 1, 2 * (y * z - eta * x)],
+            [2 * (x * z - eta * y), 2 * (y * z + eta * x), 2 * (eta * eta + z * z) - 1],
+        ]
+    )
 
 
 def from_rotation_matrix(rotation: npt.ArrayLike) -> FloatArray:
@@ -185,19 +198,24 @@ def e_matrix(zeta: npt.ArrayLike) -> FloatArray:
 
     Also gives Ė of (3.43) when called with ζ̇, since E is linear in ζ.
     """
-    q = as_quaternion(zeta, unit=False)
-    eta, eps = q[0], q[1:]
-    return -0.5 * np.vstack((eps, skew(eps) - eta * np.eye(3)))
+    return _e_matrix(as_quaternion(zeta, unit=False))
+
+
+def _e_matrix(q: FloatArray) -> FloatArray:
+    """E of (3.40) for a checked shape-(4,) array."""
+    eta, x, y, z = (0.5 * q).tolist()
+    return np.array([[-x, -y, -z], [eta, z, -y], [-z, eta, x], [y, -x, eta]])
 
 
 def angular_velocity(zeta: npt.ArrayLike, zeta_dot: npt.ArrayLike) -> FloatArray:
     """Return ω = 4 Eᵀ ζ̇ (3.39) [rad/s], in the world frame."""
-    return 4.0 * e_matrix(zeta).T @ as_quaternion(zeta_dot, "zeta_dot", unit=False)
+    q = as_quaternion(zeta, unit=False)
+    return 4.0 * _e_matrix(q).T @ as_quaternion(zeta_dot, "zeta_dot", unit=False)
 
 
 def quaternion_velocity(zeta: npt.ArrayLike, omega: npt.ArrayLike) -> FloatArray:
     """Return ζ̇ = E ω (3.41) [1/s] for a world-frame ω [rad/s]."""
-    return e_matrix(zeta) @ as_array(omega, "omega", shape=(3,))
+    return _e_matrix(as_quaternion(zeta, unit=False)) @ as_array(omega, "omega", shape=(3,))
 
 
 def angular_acceleration(
@@ -207,9 +225,15 @@ def angular_acceleration(
 
     Only the part of ζ̈ tangent to the unit sphere matters: 4Eᵀ ignores the radial part.
     """
+    q = as_quaternion(zeta, unit=False)
     zd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
     zdd = as_quaternion(zeta_ddot, "zeta_ddot", unit=False)
-    return 4.0 * (e_matrix(zeta).T @ zdd + e_matrix(zd).T @ zd)
+    return _angular_acceleration(q, zd, zdd)
+
+
+def _angular_acceleration(q: FloatArray, zd: FloatArray, zdd: FloatArray) -> FloatArray:
+    """(3.42) for checked arrays."""
+    return 4.0 * (_e_matrix(q).T @ zdd + _e_matrix(zd).T @ zd)
 
 
 def quaternion_acceleration(
@@ -217,6 +241,6 @@ def quaternion_acceleration(
 ) -> FloatArray:
     """Return ζ̈ = Ė ω + E ω̇ (3.44) [1/s²], with Ė of (3.43) built from ζ̇ = E ω."""
     w = as_array(omega, "omega", shape=(3,))
-    E = e_matrix(zeta)
-    E_dot = e_matrix(E @ w)  # (3.43)
+    E = _e_matrix(as_quaternion(zeta, unit=False))
+    E_dot = _e_matrix(E @ w)  # (3.43)
     return E_dot @ w + E @ as_array(omega_dot, "omega_dot", shape=(3,))

@@ -10,6 +10,7 @@ acceleration by (3.42), ready for an orientation task of a whole-body controller
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,10 +22,10 @@ from footfall.errors import InvalidGainError
 from footfall.math.pole_placement import pole_placement_gains
 from footfall.math.quaternion import (
     IDENTITY,
-    angular_acceleration,
+    _angular_acceleration,
+    _e_matrix,
+    _mapping_matrix,
     as_quaternion,
-    mapping_matrix,
-    quaternion_velocity,
 )
 from footfall.math.quaternion_spline import QuaternionPoint
 
@@ -68,7 +69,7 @@ def closer_antipode(reference: QuaternionPoint, zeta: npt.ArrayLike) -> Quaterni
 
     The acceleration flips with ζ and ζ̇, so the flipped trajectory is again consistent.
     """
-    if float(reference.zeta @ as_quaternion(zeta)) >= 0.0:
+    if float(reference.zeta @ as_quaternion(zeta, unit=False)) >= 0.0:
         return reference
     return QuaternionPoint(-reference.zeta, -reference.zeta_dot, -reference.zeta_ddot)
 
@@ -95,14 +96,19 @@ def regulation_acceleration(
     """
     q = as_quaternion(zeta)
     qd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
-    q_ref = as_quaternion(zeta_ref_c, "zeta_ref_c")
-    tangent = q_ref - q * float(q @ q_ref)  # (I − ζζᵀ) ζ_ref,c, of length sin l_arc
-    arc = float(np.arccos(np.clip(q_ref @ q, -1.0, 1.0)))
-    arc_over_sin = 1.0 / float(np.sinc(arc / np.pi))  # l/sin l; np.sinc(x) = sin(πx)/(πx)
-    result: FloatArray = (
-        -float(qd @ qd) * q + gains.stiffness * arc_over_sin * tangent - gains.damping * qd
-    )
-    return result
+    return _regulation(q, qd, as_quaternion(zeta_ref_c, "zeta_ref_c"), gains)
+
+
+def _regulation(
+    q: FloatArray, qd: FloatArray, q_ref: FloatArray, gains: QuaternionGains
+) -> FloatArray:
+    """(3.31) for checked arrays."""
+    cos_arc = float(q_ref @ q)
+    tangent = q_ref - cos_arc * q  # (I − ζζᵀ) ζ_ref,c, of length sin l_arc
+    arc = math.acos(min(max(cos_arc, -1.0), 1.0))
+    # l/sin l, by its Taylor series where the quotient loses precision.
+    arc_over_sin = arc / math.sin(arc) if arc > 1e-4 else 1.0 + arc * arc / 6.0
+    return -float(qd @ qd) * q + gains.stiffness * arc_over_sin * tangent - gains.damping * qd
 
 
 def tracking_acceleration(
@@ -119,15 +125,29 @@ def tracking_acceleration(
     """
     q = as_quaternion(zeta)
     qd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
+    return _tracking(q, qd, _checked(reference), gains)
+
+
+def _checked(reference: QuaternionPoint) -> QuaternionPoint:
+    return QuaternionPoint(
+        as_quaternion(reference.zeta, "reference.zeta"),
+        as_quaternion(reference.zeta_dot, "reference.zeta_dot", unit=False),
+        as_quaternion(reference.zeta_ddot, "reference.zeta_ddot", unit=False),
+    )
+
+
+def _tracking(
+    q: FloatArray, qd: FloatArray, reference: QuaternionPoint, gains: QuaternionGains
+) -> FloatArray:
+    """(3.32)–(3.38) for checked arrays."""
     ref = closer_antipode(reference, q)  # (3.32)–(3.33)
-    Z = mapping_matrix(ref.zeta)
-    Z_dot = mapping_matrix(ref.zeta_dot)
-    Z_ddot = mapping_matrix(ref.zeta_ddot)
+    Z = _mapping_matrix(ref.zeta)
+    Z_dot = _mapping_matrix(ref.zeta_dot)
+    Z_ddot = _mapping_matrix(ref.zeta_ddot)
     zeta_rel = Z.T @ q  # (3.35)
     zeta_rel_dot = Z_dot.T @ q + Z.T @ qd  # (3.36)
-    zeta_rel_ddot_des = regulation_acceleration(zeta_rel, zeta_rel_dot, IDENTITY, gains)  # (3.34)
-    result: FloatArray = Z @ (zeta_rel_ddot_des - Z_ddot.T @ q - 2.0 * Z_dot.T @ qd)  # (3.38)
-    return result
+    zeta_rel_ddot_des = _regulation(zeta_rel, zeta_rel_dot, IDENTITY, gains)  # (3.34)
+    return Z @ (zeta_rel_ddot_des - Z_ddot.T @ q - 2.0 * Z_dot.T @ qd)  # (3.38)
 
 
 def angular_acceleration_command(
@@ -152,5 +172,5 @@ def angular_acceleration_command(
         Controller gains.
     """
     q = as_quaternion(zeta)
-    qd = quaternion_velocity(q, as_array(omega, "omega", shape=(3,)))
-    return angular_acceleration(q, qd, tracking_acceleration(q, qd, reference, gains))
+    qd = _e_matrix(q) @ as_array(omega, "omega", shape=(3,))  # (3.41)
+    return _angular_acceleration(q, qd, _tracking(q, qd, _checked(reference), gains))

@@ -1,0 +1,47 @@
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import footfall
+from footfall import errors
+from footfall.cli import main
+from footfall.scenarios import OrientationScenario, run_orientation_tracking
+
+
+def test_demo_writes_metrics_log_and_plot(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["demo", "--out", str(tmp_path), "--duration", "3"]) == 0
+    metrics = json.loads((tmp_path / "metrics.json").read_text())
+    assert metrics["initial_error_deg"] == pytest.approx(170.0, abs=0.01)
+    assert metrics["final_error_deg"] < 0.5
+    assert metrics["max_angular_speed_per_axis_rad_s"] <= metrics["angular_speed_limit_rad_s"]
+    log = np.load(tmp_path / "log.npz")
+    assert log["zeta"].shape == (3001, 4)
+    assert (tmp_path / "orientation_tracking.png").stat().st_size > 10_000
+    assert "settling_time_1deg_s" in capsys.readouterr().out
+
+
+def test_speed_limit_is_enforced_by_the_attractors() -> None:
+    slow = run_orientation_tracking(OrientationScenario(max_angular_speed=1.5, duration=4.0))
+    fast = run_orientation_tracking(OrientationScenario(max_angular_speed=50.0, duration=4.0))
+    assert np.abs(slow.omega).max() <= 1.5 + 1e-9
+    assert np.abs(fast.omega).max() > 1.5  # the limit was binding
+
+
+def test_footfall_errors_become_an_exit_status(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["demo", "--duration", "0", "--no-plots"]) == 2
+    assert "duration must be positive" in capsys.readouterr().err
+
+
+def test_every_named_error_derives_from_footfall_error() -> None:
+    named = [
+        value
+        for value in vars(errors).values()
+        if isinstance(value, type) and issubclass(value, Exception)
+    ]
+    assert len(named) > 5
+    assert all(issubclass(error, footfall.FootfallError) for error in named)
+    assert issubclass(errors.ShapeMismatchError, ValueError)
