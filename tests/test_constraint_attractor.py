@@ -16,8 +16,11 @@ LIMITS = MotionLimits.symmetric_velocity(
 )
 POLES = AttractorPoles(position=(-20.0, -30.0), velocity=-50.0)
 
-# Discretisation bound: with |λ| dt < 1 every Euler-discretised attractor has real, positive
-# discrete poles, so it approaches its limit without crossing; only rounding remains.
+# Discretisation bound: for the semi-implicit Euler step below, the discrete position
+# attractor has eigenvalues close to 1 + λᵢ dt and determinant 1 + (λ₁ + λ₂) dt, the velocity
+# attractor the eigenvalue 1 + λ_vel dt. With these poles and steps all are real and in
+# (0, 1), so each attractor approaches its limit without crossing it; only rounding
+# remains. (Much faster poles, |λ₁ + λ₂| dt near 1, do overshoot.)
 ROUNDING = 1e-9
 
 
@@ -40,6 +43,8 @@ def simulate_double_integrator(
 
 @pytest.mark.parametrize("dt", [1e-3, 5e-3])
 def test_aggressive_bang_bang_command_never_leaves_the_limits(dt: float) -> None:
+    assert abs(sum(POLES.position)) * dt < 1.0
+    assert abs(POLES.velocity) * dt < 1.0
     steps = int(20.0 / dt)
     t = dt * np.arange(steps)[:, None]
     desired = 1e4 * np.sign(np.sin(2 * np.pi * t * np.array([0.3, 0.7, 0.2, 0.45])))

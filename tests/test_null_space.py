@@ -88,6 +88,26 @@ def test_damping_keeps_a_singular_task_bounded() -> None:
     assert np.all(np.abs(u) < 1e-6)
 
 
+@pytest.mark.parametrize("sigma", [1e-3, 1e-6, 1e-8])
+def test_right_pseudo_inverse_is_accurate_for_ill_conditioned_tasks(sigma: float) -> None:
+    U = np.linalg.qr(RNG.normal(size=(3, 3)))[0]
+    V = np.linalg.qr(RNG.normal(size=(7, 3)))[0]
+    D = U @ np.diag([1.0, 1.0, sigma]) @ V.T
+    np.testing.assert_allclose(D @ right_pseudo_inverse(D), np.eye(3), atol=1e-6)
+    np.testing.assert_allclose(D @ null_space_projector(D), 0.0, atol=1e-12)
+
+
+def test_small_but_well_conditioned_tasks_are_accepted() -> None:
+    D = 1e-11 * np.eye(2, 3)
+    np.testing.assert_allclose(right_pseudo_inverse(D), 1e11 * np.eye(3, 2))
+
+
+def test_a_task_with_no_rows_leaves_the_whole_space_free() -> None:
+    reduced = reduced_null_space(np.zeros((0, 4)))
+    np.testing.assert_array_equal(reduced.matrix, np.eye(4))
+    assert reduced.free_columns == (0, 1, 2, 3)
+
+
 def test_bad_input_raises_named_errors() -> None:
     with pytest.raises(RankDeficientError, match="full row rank"):
         right_pseudo_inverse(np.array([[1.0, 2.0, 3.0], [2.0, 4.0, 6.0]]))
@@ -101,7 +121,13 @@ def test_bad_input_raises_named_errors() -> None:
         right_pseudo_inverse(np.array([[np.nan, 1.0]]))
     with pytest.raises(ShapeMismatchError):
         damped_pseudo_inverse(np.ones((2, 3)), task_weight=np.ones(3))
-    with pytest.raises(RankDeficientError, match="positive definite"):
+    with pytest.raises(InvalidInputError, match="positive definite"):
         damped_pseudo_inverse(np.ones((1, 2)), damping=0.0)
+    with pytest.raises(InvalidInputError, match="positive definite"):
+        damped_pseudo_inverse(np.ones((1, 2)), damping=-1.0)
+    with pytest.raises(InvalidInputError, match="symmetric"):
+        damped_pseudo_inverse(np.ones((2, 2)), task_weight=[[1.0, 2.0], [0.0, 1.0]])
+    with pytest.raises(InvalidInputError, match="semi-definite"):
+        damped_pseudo_inverse(np.ones((2, 2)), task_weight=[-1.0, 1.0])
     with pytest.raises(ShapeMismatchError):
         right_pseudo_inverse(np.ones(3))

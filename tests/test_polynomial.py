@@ -127,6 +127,8 @@ def test_bad_input_raises_named_errors() -> None:
         Polynomial.from_boundary_conditions(
             [BoundaryCondition(0.0, 0, [1.0, 2.0]), BoundaryCondition(1.0, 0, 1.0)]
         )
+    with pytest.raises(InvalidInputError, match="integers"):
+        Polynomial.from_boundary_conditions([BoundaryCondition(0.0, 1.7, 1.0)])  # type: ignore[arg-type]
     with pytest.raises(InvalidInputError, match=">= 0"):
         Polynomial.from_boundary_conditions([BoundaryCondition(0.0, -1, 1.0)])
     with pytest.raises(InvalidDurationError, match="positive"):

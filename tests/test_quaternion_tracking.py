@@ -101,6 +101,8 @@ def test_bad_gains_and_states_raise_named_errors() -> None:
         QuaternionGains(stiffness=1.0, damping=-1.0)
     with pytest.raises(InvalidGainError, match="negative"):
         QuaternionGains.from_poles(-1.0, 1.0)
+    with pytest.raises(InvalidGainError, match="real"):
+        QuaternionGains.from_poles(-2 + 1j, -2 - 1j)  # type: ignore[arg-type]
     ref = QuaternionPoint(np.array([1.0, 0, 0, 0]), np.zeros(4), np.zeros(4))
     with pytest.raises(NotUnitQuaternionError):
         angular_acceleration_command([0.5, 0, 0, 0], np.zeros(3), ref, GAINS)

@@ -18,7 +18,7 @@ from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, RankDeficientError, ShapeMismatchError
 
-# Singular values below this, relative to the largest, count as rank loss.
+# Singular values below this fraction of the largest count as rank loss.
 _RANK_TOLERANCE = 1e-10
 
 
@@ -50,9 +50,11 @@ def damped_pseudo_inverse(
     D
         Task matrix, shape (m, n).
     task_weight
-        W: scalar, diagonal (shape (m,)) or full (m, m); default identity.
+        W, symmetric positive semi-definite: scalar, diagonal (shape (m,)) or full (m, m);
+        default identity.
     damping
-        Λ: scalar, diagonal (shape (n,)) or full (n, n), positive definite; default 1e-6 I.
+        Λ, symmetric positive definite: scalar, diagonal (shape (n,)) or full (n, n);
+        default 1e-6 I.
 
     Returns
     -------
@@ -61,45 +63,52 @@ def damped_pseudo_inverse(
 
     Raises
     ------
-    RankDeficientError
-        Θ = DᵀWD + Λ is singular (Λ not positive definite).
+    InvalidInputError
+        W or Λ is not symmetric, or Λ is not positive definite, or W not semi-definite.
     """
     D_ = as_array(D, "D", shape=(None, None))
     m, n = D_.shape
     W = _as_weight(task_weight, m, "task_weight", default=1.0)
     Lambda = _as_weight(damping, n, "damping", default=1e-6)
+    for name, matrix in (("task_weight", W), ("damping", Lambda)):
+        if not np.allclose(matrix, matrix.T, rtol=1e-12, atol=0.0):
+            raise InvalidInputError(f"{name} must be symmetric")
+    if m and np.linalg.eigvalsh(W)[0] < -1e-12 * max(1.0, float(np.abs(W).max())):
+        raise InvalidInputError("task_weight must be positive semi-definite")
+    if n and np.linalg.eigvalsh(Lambda)[0] <= 0.0:
+        raise InvalidInputError("damping Λ must be positive definite (it keeps Θ invertible)")
     DtW = D_.T @ W
-    Theta = DtW @ D_ + Lambda  # Θ of (3.49)
-    try:
-        return np.asarray(scipy.linalg.solve(Theta, DtW, assume_a="sym"), dtype=np.float64)
-    except np.linalg.LinAlgError as error:
-        raise RankDeficientError(
-            "DᵀWD + Λ is singular: the damping Λ must be positive definite"
-        ) from error
+    Theta = DtW @ D_ + Lambda  # Θ of (3.49), positive definite since Λ is
+    return np.asarray(scipy.linalg.solve(Theta, DtW, assume_a="pos"), dtype=np.float64)
 
 
-def _check_full_row_rank(D: FloatArray) -> None:
+def _row_space_svd(D: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Return the thin SVD U, σ, Vᵀ of D after checking full row rank."""
     m, n = D.shape
     if m > n:
         raise RankDeficientError(f"D has more rows than columns ({m} > {n}): use (3.49)")
-    singular_values = np.linalg.svd(D, compute_uv=False)
-    if m and singular_values[-1] <= _RANK_TOLERANCE * max(singular_values[0], 1.0):
+    U, sigma, Vt = np.linalg.svd(D, full_matrices=False)
+    if m and (sigma[0] == 0.0 or sigma[-1] <= _RANK_TOLERANCE * sigma[0]):
         raise RankDeficientError(
-            f"D must have full row rank {m}; smallest singular value {singular_values[-1]:.3g}"
+            f"D must have full row rank {m}; singular values range from {sigma[0]:.3g} "
+            f"down to {sigma[-1]:.3g}"
         )
+    return U, sigma, Vt
 
 
 def right_pseudo_inverse(D: npt.ArrayLike) -> FloatArray:
     """Return D⁺ = Dᵀ (D Dᵀ)⁻¹ (3.51), shape (n, m), for D of full row rank.
 
+    Evaluated as V Σ⁻¹ Uᵀ from the SVD of D, which equals (3.51) but does not square the
+    condition number of D as forming D Dᵀ would.
+
     Raises
     ------
     RankDeficientError
-        D lacks full row rank.
+        D lacks full row rank (relative to its largest singular value).
     """
-    D_ = as_array(D, "D", shape=(None, None))
-    _check_full_row_rank(D_)
-    return np.asarray(scipy.linalg.solve(D_ @ D_.T, D_, assume_a="pos").T, dtype=np.float64)
+    U, sigma, Vt = _row_space_svd(as_array(D, "D", shape=(None, None)))
+    return (Vt.T / sigma) @ U.T
 
 
 def null_space_projector(D: npt.ArrayLike) -> FloatArray:
@@ -111,7 +120,8 @@ def null_space_projector(D: npt.ArrayLike) -> FloatArray:
         D lacks full row rank.
     """
     D_ = as_array(D, "D", shape=(None, None))
-    return np.eye(D_.shape[1]) - right_pseudo_inverse(D_) @ D_
+    _, _, Vt = _row_space_svd(D_)
+    return np.eye(D_.shape[1]) - Vt.T @ Vt  # D⁺D is the projector onto the row space
 
 
 class ReducedNullSpace(NamedTuple):
@@ -150,7 +160,9 @@ def reduced_null_space(D: npt.ArrayLike) -> ReducedNullSpace:
     """
     D_ = as_array(D, "D", shape=(None, None))
     m, n = D_.shape
-    _check_full_row_rank(D_)
+    _row_space_svd(D_)
+    if m == 0:
+        return ReducedNullSpace(np.eye(n), (), tuple(range(n)))
     if m == n:
         raise InvalidInputError("D is square: its null space is empty (n − m = 0)")
     square = list(range(m))

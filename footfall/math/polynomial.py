@@ -5,10 +5,10 @@ f⁽ᵈ⁾(t) = t⁽ᵈ⁾(t)ᵀ p (3.2) that are linear in p, so n + 1 boundary
 derivatives at arbitrary times stack into T_c p = f_c (3.3) and give p = T_c⁻¹ f_c (3.4).
 
 Numerics: T_c is a Vandermonde-like matrix whose condition number grows like (t_max)ⁿ. We
-solve and evaluate in the normalised time τ = (t − t₀)/s, with t₀ the earliest and s the
-span of the condition times. This is (3.1) after an exact affine change of variable
-(d/dt = s⁻¹ d/dτ), so the same conditions hold; T_c stays well conditioned for any time
-offset and scale.
+solve and evaluate in the normalised time τ = (t − t₀)/s ∈ [−1, 1], with t₀ the midpoint
+and s the half span of the condition times. This is (3.1) after an exact affine change of
+variable (d/dt = s⁻¹ d/dτ), so the same conditions hold; T_c stays well conditioned for any
+time offset and scale.
 """
 
 from __future__ import annotations
@@ -133,6 +133,8 @@ class Polynomial:
         if len(conditions) == 0:
             raise InvalidInputError("at least one boundary condition is needed")
         times = as_array([c.time for c in conditions], "boundary condition times")
+        if any(int(c.derivative) != c.derivative for c in conditions):
+            raise InvalidInputError("derivative orders must be integers")
         derivatives = np.array([int(c.derivative) for c in conditions])
         if derivatives.min() < 0:
             raise InvalidInputError(f"derivative orders must be >= 0, got {derivatives}")
@@ -142,9 +144,9 @@ class Polynomial:
         values = as_array(np.array([c.value for c in conditions]), "boundary condition values")
         value_shape = values.shape[1:]
         order = len(conditions) - 1
-        offset = float(times.min())
-        span = float(times.max() - offset)
-        scale = span if span > 0.0 else 1.0
+        offset = 0.5 * float(times.min() + times.max())
+        half_span = 0.5 * float(times.max() - times.min())
+        scale = half_span if half_span > 0.0 else 1.0
         T_c = _time_matrix((times - offset) / scale, derivatives, order)  # (3.3), in τ
         condition_number = np.linalg.cond(T_c)
         if not np.isfinite(condition_number) or condition_number > _MAX_CONDITION_NUMBER:

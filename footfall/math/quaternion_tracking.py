@@ -58,8 +58,8 @@ class QuaternionGains:
         Pole placement of Sec. 3.2 for the second-order error system: k_ζ,p = λ₁λ₂,
         k_ζ,d = −(λ₁ + λ₂). Both poles must be negative.
         """
-        if not (first < 0.0 and second < 0.0):
-            raise InvalidGainError(f"poles must be negative, got {first}, {second}")
+        if any(isinstance(p, complex) or not float(p) < 0.0 for p in (first, second)):
+            raise InvalidGainError(f"poles must be negative and real, got {first}, {second}")
         k_1, k_2 = pole_placement_gains((first, second))
         return cls(stiffness=-float(k_1), damping=-float(k_2))
 
