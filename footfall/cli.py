@@ -11,13 +11,58 @@ from footfall import __version__
 from footfall.errors import FootfallError
 
 
-def _demo(args: argparse.Namespace) -> int:
+def _progress(fraction: float) -> None:
+    print(f"\r  simulating ... {100 * fraction:3.0f} %", end="", flush=True)
+
+
+def _print_metrics(metrics: dict[str, object]) -> None:
+    for key, value in metrics.items():
+        if value is None:
+            shown = "n/a"
+        elif isinstance(value, float):
+            shown = f"{value:.6g}"
+        elif isinstance(value, list):
+            shown = "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
+        else:
+            shown = str(value)
+        print(f"  {key:40s} {shown}")
+
+
+def _simulate(args: argparse.Namespace) -> int:
+    from footfall.report import plot_walking, write_log, write_metrics
+    from footfall.scenarios.walking import load_walking_scenario, run_walking_scenario
+
+    scenario = load_walking_scenario(args.scenario)
+    if args.duration is not None:
+        from dataclasses import replace
+
+        scenario = replace(scenario, duration=args.duration)
+    print(f"footfall simulate {scenario.name}: {scenario.description}")
+    print(
+        f"  {len(scenario.footsteps) - 1} steps, {scenario.duration:g} s at "
+        f"{1.0 / scenario.dt:g} Hz, {len(scenario.perturbations)} perturbation(s)",
+        flush=True,
+    )
+    result = run_walking_scenario(scenario, None if args.quiet else _progress)
+    if not args.quiet:
+        print("\r  simulating ... done  ")
+    out_dir = Path(args.out or f"out/{scenario.name}")
+    written = [write_metrics(result.metrics, out_dir), write_log(result.log, out_dir)]
+    if not args.no_plots:
+        written.extend(plot_walking(result, out_dir))
+    _print_metrics(dict(result.metrics))
+    for path in written:
+        print(f"  wrote {path}")
+    return 0
+
+
+def _orientation(args: argparse.Namespace) -> int:
     from footfall.report import plot_orientation, write_metrics, write_orientation_log
     from footfall.scenarios import OrientationScenario, run_orientation_tracking
 
     scenario = OrientationScenario(duration=args.duration)
     print(
-        f"footfall demo: orientation tracking on SO(3), {scenario.duration:g} s at "
+        f"footfall orientation: tracking on SO(3), {scenario.duration:g} s at "
         f"{1.0 / scenario.dt:g} Hz, start {scenario.initial_error_deg:g}° off the plan",
         flush=True,
     )
@@ -26,9 +71,7 @@ def _demo(args: argparse.Namespace) -> int:
     written = [write_metrics(result.metrics, out_dir), write_orientation_log(result, out_dir)]
     if not args.no_plots:
         written.append(plot_orientation(result, out_dir))
-    for key, value in result.metrics.items():
-        shown = "never" if value is None else f"{value:.6g}"
-        print(f"  {key:40s} {shown}")
+    _print_metrics(dict(result.metrics))
     for path in written:
         print(f"  wrote {path}")
     return 0
@@ -42,15 +85,38 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"footfall {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
-    demo = commands.add_parser(
-        "demo",
-        help="run the main demo (until walking lands: quaternion tracking on SO(3))",
+
+    def add_simulate(name: str, help_text: str) -> argparse.ArgumentParser:
+        sub = commands.add_parser(name, help=help_text)
+        sub.add_argument("--out", help="output folder (default: out/<scenario>)")
+        sub.add_argument("--duration", type=float, help="simulated time [s] (default: the plan's)")
+        sub.add_argument("--no-plots", action="store_true", help="skip the figures")
+        sub.add_argument("--quiet", action="store_true", help="no progress output")
+        sub.set_defaults(handler=_simulate)
+        return sub
+
+    simulate = add_simulate("simulate", "run a scenario: a built-in name or a TOML file")
+    simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
+    demo = add_simulate("demo", "run the main demo (until whole-body walking lands: crater)")
+    demo.set_defaults(scenario="crater")
+    listing = commands.add_parser("scenarios", help="list the built-in scenarios")
+    listing.set_defaults(handler=_list)
+    orientation = commands.add_parser(
+        "orientation", help="the chapter-3 toolbox: quaternion tracking on SO(3)"
     )
-    demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
-    demo.add_argument("--duration", type=float, default=8.0, help="simulated time [s]")
-    demo.add_argument("--no-plots", action="store_true", help="skip the figures")
-    demo.set_defaults(handler=_demo)
+    orientation.add_argument("--out", default="out/orientation", help="output folder")
+    orientation.add_argument("--duration", type=float, default=8.0, help="simulated time [s]")
+    orientation.add_argument("--no-plots", action="store_true", help="skip the figures")
+    orientation.set_defaults(handler=_orientation)
     return parser
+
+
+def _list(args: argparse.Namespace) -> int:
+    from footfall.scenarios.walking import builtin_scenarios, load_walking_scenario
+
+    for name in builtin_scenarios():
+        print(f"  {name:20s} {load_walking_scenario(name).description}")
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -50,3 +50,7 @@ class RankDeficientError(FootfallError):
 
 class DegenerateQuaternionError(FootfallError):
     """A non-unit quaternion is too close to zero to be projected onto the unit sphere."""
+
+
+class ScenarioError(InvalidInputError):
+    """A scenario file is missing, malformed, or names an unknown or ill-typed key."""

@@ -9,9 +9,10 @@ from pathlib import Path
 import numpy as np
 
 from footfall.scenarios.orientation import OrientationTrackingResult
+from footfall.scenarios.walking import WalkingResult
 
 
-def write_metrics(metrics: Mapping[str, float | None], out_dir: Path) -> Path:
+def write_metrics(metrics: Mapping[str, object], out_dir: Path) -> Path:
     """Write ``metrics.json`` into ``out_dir`` (created if needed) and return its path."""
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "metrics.json"
@@ -21,18 +22,17 @@ def write_metrics(metrics: Mapping[str, float | None], out_dir: Path) -> Path:
 
 def write_orientation_log(result: OrientationTrackingResult, out_dir: Path) -> Path:
     """Write the time series of an orientation run as ``log.npz``."""
-    out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / "log.npz"
-    np.savez_compressed(
-        path,
-        time=result.time,
-        error_rad=result.error_rad,
-        omega=result.omega,
-        omega_ref=result.omega_ref,
-        zeta=result.zeta,
-        zeta_ref=result.zeta_ref,
+    return write_log(
+        {
+            "time": result.time,
+            "error_rad": result.error_rad,
+            "omega": result.omega,
+            "omega_ref": result.omega_ref,
+            "zeta": result.zeta,
+            "zeta_ref": result.zeta_ref,
+        },
+        out_dir,
     )
-    return path
 
 
 def plot_orientation(result: OrientationTrackingResult, out_dir: Path) -> Path:
@@ -70,3 +70,93 @@ def plot_orientation(result: OrientationTrackingResult, out_dir: Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def write_log(series: Mapping[str, np.ndarray], out_dir: Path) -> Path:
+    """Write named time series as ``log.npz``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    path = out_dir / "log.npz"
+    # numpy's stub types **kwds as if they could be its allow_pickle flag
+    np.savez_compressed(path, **dict(series))  # type: ignore[arg-type]
+    return path
+
+
+def plot_walking(result: WalkingResult, out_dir: Path) -> list[Path]:
+    """Plot a point-mass walking run like Fig. 5.9, 5.11 and 5.16; return the PNG paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    log = result.log
+    t = log["time"]
+    colours = ("tab:red", "tab:green", "tab:blue")
+    paths = []
+
+    fig, axes = plt.subplots(2, 1, figsize=(10.0, 7.0), sharex=True)
+    for i, axis in enumerate("xyz"):
+        axes[0].plot(t, log["dcm"][:, i], color=colours[i], label=f"ξ_{axis}")
+        axes[0].plot(t, log["dcm_ref"][:, i], "k--", linewidth=0.8)
+        axes[1].plot(t, log["ecmp_realised"][:, i], color=colours[i], label=f"eCMP_{axis}")
+        axes[1].plot(t, log["ecmp_ref"][:, i], "k--", linewidth=0.8)
+    axes[0].set_ylabel("DCM [m]\n(dashed: reference)")
+    axes[1].set_ylabel("eCMP [m]\n(dashed: planned foot)")
+    axes[1].set_xlabel("time [s]")
+    axes[0].set_title(f"{result.scenario.name}: DCM and eCMP tracking (cf. Fig. 5.11)")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(ncol=3, loc="upper left")
+    fig.tight_layout()
+    paths.append(out_dir / "dcm_ecmp.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    planned, placed = log["planned_footholds"], log["footholds"]
+    n_placed = int(np.sum(log["touchdown_times"] <= t[-1] + 1e-9))
+    fig, (side, top) = plt.subplots(2, 1, figsize=(10.0, 8.0), sharex=True)
+    xs = np.linspace(
+        min(planned[:, 0].min(), log["com"][:, 0].min()) - 0.5,
+        max(planned[:, 0].max(), log["com"][:, 0].max()) + 0.5,
+        400,
+    )
+    side.fill_between(
+        xs,
+        result.scenario.terrain.height(xs, 0.0 * xs),
+        xs * 0 - 0.3,
+        color="0.85",
+        label="ground at y = 0",
+    )
+    for ax, j in ((side, 2), (top, 1)):
+        ax.plot(log["com"][:, 0], log["com"][:, j], color="tab:blue", label="CoM")
+        ax.plot(log["dcm"][:, 0], log["dcm"][:, j], color="tab:orange", linewidth=0.8, label="DCM")
+        ax.plot(planned[:, 0], planned[:, j], "ko", markersize=4, label="planned footholds")
+        ax.plot(
+            placed[:n_placed, 0], placed[:n_placed, j], "rx", markersize=6, label="placed footholds"
+        )
+        ax.grid(True, alpha=0.3)
+    side.set_ylabel("z [m]")
+    side.set_title(f"{result.scenario.name}: side and top view (cf. Fig. 5.9)")
+    side.legend(loc="upper left", ncol=3)
+    top.set_ylabel("y [m]")
+    top.set_xlabel("x [m]")
+    top.set_aspect("equal", adjustable="datalim")
+    fig.tight_layout()
+    paths.append(out_dir / "terrain_views.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+
+    fig, ax = plt.subplots(figsize=(10.0, 3.5))
+    for i, axis in enumerate("xyz"):
+        ax.plot(t, log["perturbation"][:, i], color=colours[i], linewidth=0.8, label=f"F_{axis}")
+        ax.plot(t, log["force_estimate"][:, i], "--", color=colours[i], label=f"F̂_{axis}")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]\n(dashed: observer)")
+    ax.set_title(f"{result.scenario.name}: unknown force and its estimate (cf. Fig. 5.16)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(ncol=6, loc="upper right")
+    fig.tight_layout()
+    paths.append(out_dir / "force_estimate.png")
+    fig.savefig(paths[-1], dpi=120)
+    plt.close(fig)
+    return paths

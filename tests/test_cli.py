@@ -10,10 +10,10 @@ from footfall.cli import main
 from footfall.scenarios import OrientationScenario, run_orientation_tracking
 
 
-def test_demo_writes_metrics_log_and_plot(
+def test_orientation_writes_metrics_log_and_plot(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    assert main(["demo", "--out", str(tmp_path), "--duration", "3"]) == 0
+    assert main(["orientation", "--out", str(tmp_path), "--duration", "3"]) == 0
     metrics = json.loads((tmp_path / "metrics.json").read_text())
     assert metrics["initial_error_deg"] == pytest.approx(170.0, abs=0.01)
     assert metrics["final_error_deg"] < 0.5
@@ -32,8 +32,15 @@ def test_speed_limit_is_enforced_by_the_attractors() -> None:
 
 
 def test_footfall_errors_become_an_exit_status(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["demo", "--duration", "0", "--no-plots"]) == 2
+    assert main(["orientation", "--duration", "0", "--no-plots"]) == 2
     assert "duration must be positive" in capsys.readouterr().err
+    assert main(["simulate", "no-such-scenario"]) == 2
+    assert "built-in ones are" in capsys.readouterr().err
+
+
+def test_scenarios_lists_the_built_in_ones(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["scenarios"]) == 0
+    assert "crater" in capsys.readouterr().out
 
 
 def test_every_named_error_derives_from_footfall_error() -> None:

@@ -27,6 +27,7 @@ from footfall.math.polynomial import (
     Polynomial,
     TrajectoryPoint,
     quintic_blend,
+    quintic_blend_weights,
     time_vector,
 )
 from footfall.math.quaternion import (
@@ -98,6 +99,7 @@ __all__ = [
     "quaternion_acceleration",
     "quaternion_velocity",
     "quintic_blend",
+    "quintic_blend_weights",
     "reduced_null_space",
     "regulation_acceleration",
     "relative",

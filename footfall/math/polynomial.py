@@ -190,6 +190,20 @@ class Polynomial:
         return TrajectoryPoint(self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
 
 
+def quintic_blend_weights(t: float, duration: float) -> tuple[float, float, float]:
+    """Return the blend weight w(t) = τ³(10 − 15τ + 6τ²), τ = t/T, and its two derivatives.
+
+    The shape function of (5.34)–(5.36): x(t) = x₀ + w(t)(x₁ − x₀). Held at 0 before and at 1
+    after [0, T]. For scalars, without input checks: the fast path of :func:`quintic_blend`.
+    """
+    tau = min(max(t / duration, 0.0), 1.0)
+    return (
+        tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2),  # (5.34)
+        30.0 * tau**2 * (1.0 - tau) ** 2 / duration,  # (5.35)
+        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau**2) / duration**2,  # (5.36)
+    )
+
+
 def quintic_blend(
     t: npt.ArrayLike, duration: float, start: npt.ArrayLike, end: npt.ArrayLike
 ) -> TrajectoryPoint:

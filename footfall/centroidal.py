@@ -1,0 +1,68 @@
+"""The interface between a reduced-model controller and whatever executes it.
+
+Walking (:mod:`footfall.walking`) and running (:mod:`footfall.running`) controllers take a
+:class:`ComState` and return a :class:`CentroidalCommand`, so a point-mass simulator or a
+whole-body controller can drive either.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from footfall._checks import as_array
+from footfall._typing import FloatArray
+
+GRAVITY = 9.81
+"""g [m/s²]; the world z axis points up."""
+
+GRAVITY_VECTOR: FloatArray = np.array([0.0, 0.0, -GRAVITY])
+"""g = [0, 0, −g] [m/s²]."""
+
+
+@dataclass(frozen=True)
+class ComState:
+    """Centre-of-mass position and velocity in the world frame.
+
+    Attributes
+    ----------
+    position
+        x [m], shape (3,).
+    velocity
+        ẋ [m/s], shape (3,).
+    """
+
+    position: FloatArray
+    velocity: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "position", as_array(self.position, "CoM position", (3,)))
+        object.__setattr__(self, "velocity", as_array(self.velocity, "CoM velocity", (3,)))
+
+
+@dataclass(frozen=True)
+class CentroidalCommand:
+    """What a reduced-model controller asks of the robot at one instant.
+
+    Attributes
+    ----------
+    external_force
+        F_ext,des [N], shape (3,): the sum of contact forces to apply at the CoM.
+    support
+        Indices of the footsteps in contact now.
+    footholds
+        Where each footstep of the plan is (placed) or will be (targeted) [m], shape (n, 3):
+        placed footsteps where they were put, the next one at its possibly adjusted target,
+        later ones as planned.
+    phase
+        Index of the current transition phase.
+    diagnostics
+        Named reference and internal quantities for logs and plots, each an array.
+    """
+
+    external_force: FloatArray
+    support: tuple[int, ...]
+    footholds: FloatArray
+    phase: int
+    diagnostics: dict[str, FloatArray] = field(default_factory=dict)

@@ -1,0 +1,36 @@
+"""Footsteps, contact sequences, terrain and plan generators."""
+
+from __future__ import annotations
+
+from footfall.footsteps.footstep import (
+    ContactSequence,
+    Footstep,
+    Side,
+    TransitionPhase,
+    finite_foot_sequence,
+    point_foot_sequence,
+)
+from footfall.footsteps.generators import straight_walk, turning_walk
+from footfall.footsteps.terrain import (
+    CraterTerrain,
+    FlatTerrain,
+    HeightMapTerrain,
+    StairsTerrain,
+    Terrain,
+)
+
+__all__ = [
+    "ContactSequence",
+    "CraterTerrain",
+    "FlatTerrain",
+    "Footstep",
+    "HeightMapTerrain",
+    "Side",
+    "StairsTerrain",
+    "Terrain",
+    "TransitionPhase",
+    "finite_foot_sequence",
+    "point_foot_sequence",
+    "straight_walk",
+    "turning_walk",
+]

@@ -1,0 +1,301 @@
+"""Point-mass walking scenarios: TOML files naming model, terrain, plan, gains, perturbations.
+
+A scenario file has the tables ``[model]``, ``[terrain]``, ``[plan]``, ``[gait]``,
+``[control]`` and an array ``[[perturbation]]``; see the built-in files in
+``footfall/scenarios/data`` for every key. :func:`load_walking_scenario` reads one (by
+built-in name or path) and refuses unknown keys; :func:`run_walking_scenario` simulates it
+in the point-mass simulator and computes the metrics.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.centroidal import ComState
+from footfall.errors import FootfallError, ScenarioError
+from footfall.footsteps import (
+    CraterTerrain,
+    FlatTerrain,
+    Footstep,
+    HeightMapTerrain,
+    StairsTerrain,
+    Terrain,
+    turning_walk,
+)
+from footfall.footsteps.footstep import FiniteFootGait, Gait, PointFootGait
+from footfall.scenarios.config import Table
+from footfall.sim import FallCriteria, ForceRamp, ForceWindow, Perturbation, Push
+from footfall.sim.perturbations import last_perturbation_time
+from footfall.sim.point_mass import simulate_point_mass_walking
+from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+RECOVERY_TOLERANCE = 0.02
+"""Foothold distance from the plan [m] below which a step counts as back on the plan."""
+
+
+@dataclass(frozen=True)
+class WalkingScenario:
+    """A point-mass walking experiment, as read from a scenario file."""
+
+    name: str
+    description: str
+    terrain: Terrain
+    footsteps: tuple[Footstep, ...]
+    gait: Gait
+    parameters: WalkingParameters
+    perturbations: tuple[Perturbation, ...]
+    duration: float
+    dt: float
+
+
+@dataclass(frozen=True)
+class WalkingResult:
+    """Log (name → array) and metrics of one run."""
+
+    scenario: WalkingScenario
+    log: dict[str, FloatArray]
+    metrics: dict[str, float | int | bool | None]
+
+
+def builtin_scenarios() -> list[str]:
+    """Return the names of the scenarios shipped with footfall."""
+    folder = resources.files("footfall.scenarios") / "data"
+    return sorted(
+        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
+    )
+
+
+def _read(source: str | Path) -> tuple[dict[str, object], Path | None]:
+    path = Path(source)
+    if path.suffix == ".toml" or path.exists():
+        try:
+            return tomllib.loads(path.read_text()), path.parent
+        except FileNotFoundError as error:
+            raise ScenarioError(f"no scenario file {path}") from error
+        except tomllib.TOMLDecodeError as error:
+            raise ScenarioError(f"{path} is not valid TOML: {error}") from error
+    resource = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
+    if not resource.is_file():
+        raise ScenarioError(
+            f"unknown scenario {str(source)!r}: not a file, and the built-in ones are "
+            f"{', '.join(builtin_scenarios())}"
+        )
+    return tomllib.loads(resource.read_text()), None
+
+
+def _terrain(table: Table, folder: Path | None) -> Terrain:
+    kind = table.choice("type", ("flat", "stairs", "crater", "heightmap"))
+    terrain: Terrain
+    if kind == "flat":
+        terrain = FlatTerrain(table.get("elevation", float, 0.0))
+    elif kind == "stairs":
+        terrain = StairsTerrain.from_rises(
+            table.get("first_edge", float), table.get("tread", float), table.numbers("rises")
+        )
+    elif kind == "crater":
+        default = CraterTerrain()
+        terrain = CraterTerrain(
+            center=table.vector("center", 2, default.center),  # type: ignore[arg-type]
+            rim=table.get("rim", float, default.rim),
+            floor=table.get("floor", float, default.floor),
+            rim_radius=table.get("rim_radius", float, default.rim_radius),
+            outer_radius=table.get("outer_radius", float, default.outer_radius),
+        )
+    else:
+        file = Path(table.get("file", str))
+        if not file.is_absolute() and folder is not None:
+            file = folder / file
+        try:
+            data = np.load(file)
+        except OSError as error:
+            raise ScenarioError(
+                f"cannot read height map 'terrain.file' = {file}: {error}"
+            ) from error
+        terrain = HeightMapTerrain(data["x"], data["y"], data["heights"])
+    table.finish()
+    return terrain
+
+
+def _footsteps(table: Table, terrain: Terrain) -> tuple[Footstep, ...]:
+    kind = table.choice("type", ("straight", "turn"))
+    footsteps = turning_walk(
+        steps=table.get("steps", int),
+        step_length=table.get("step_length", float),
+        step_width=table.get("step_width", float),
+        step_duration=table.get("step_duration", float),
+        turn_per_step=math.radians(table.get("turn_per_step_deg", float, 0.0))
+        if kind == "turn"
+        else 0.0,
+        terrain=terrain,
+        start=table.vector("start", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+    )
+    table.finish()
+    return footsteps
+
+
+def _gait(table: Table) -> Gait:
+    kind = table.choice("type", ("point_foot", "finite_foot"))
+    gait: Gait
+    if kind == "point_foot":
+        gait = PointFootGait(table.get("final_duration", float, 0.5))
+    else:
+        default = FiniteFootGait()
+        gait = FiniteFootGait(
+            table.get("double_support_duration", float, default.double_support_duration),
+            table.get("heel_offset", float, default.heel_offset),
+            table.get("toe_offset", float, default.toe_offset),
+            table.get("final_duration", float, default.final_duration),
+        )
+    table.finish()
+    return gait
+
+
+def _parameters(control: Table, model: Table) -> WalkingParameters:
+    default = WalkingParameters(mass=1.0, dz_vrp=1.0)
+    preview = control.get("preview", int, 4)
+    poles = control.vector("dcm_poles", 2) if control.has("dcm_poles") else None
+    parameters = WalkingParameters(
+        mass=model.get("mass", float),
+        dz_vrp=model.get("dz_vrp", float),
+        dcm_gain=control.get("dcm_gain", float, default.dcm_gain),
+        dcm_poles=poles,  # type: ignore[arg-type]
+        preview=None if preview == 0 else preview,
+        observer_gain=control.get("observer_gain", float, default.observer_gain),
+        observer_force_limit=control.get("observer_force_limit", float, math.inf),
+        leaning=control.get("leaning", bool, default.leaning),
+        step_adjustment=StepAdjustment(
+            control.choice("step_adjustment", tuple(s.value for s in StepAdjustment), "off")
+        ),
+        max_adjustment=control.get("max_adjustment", float, default.max_adjustment),
+        prediction_step=control.get("prediction_step", float, default.prediction_step),
+        adjustment_period=control.get("adjustment_period", float, default.adjustment_period),
+    )
+    model.finish()
+    control.finish()
+    return parameters
+
+
+def _perturbation(table: Table) -> Perturbation:
+    kind = table.choice("type", ("force", "ramp", "push"))
+    perturbation: Perturbation
+    if kind == "push":
+        perturbation = Push(table.get("time", float), np.array(table.vector("velocity_change", 3)))
+    else:
+        start, end = table.get("start", float), table.get("end", float)
+        force = np.array(table.vector("force", 3))
+        perturbation = (
+            ForceWindow(start, end, force) if kind == "force" else ForceRamp(start, end, force)
+        )
+    table.finish()
+    return perturbation
+
+
+def load_walking_scenario(source: str | Path) -> WalkingScenario:
+    """Read a walking scenario by built-in name or file path.
+
+    Raises
+    ------
+    ScenarioError
+        The file is missing or malformed; the message names the offending key.
+    """
+    data, folder = _read(source)
+    root = Table(data, "")
+    try:
+        terrain = _terrain(root.table("terrain"), folder)
+        footsteps = _footsteps(root.table("plan"), terrain)
+        gait = _gait(root.table("gait"))
+        parameters = _parameters(root.table("control"), root.table("model"))
+        raw = root.get("perturbation", list, [])
+        perturbations = tuple(
+            _perturbation(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
+        )
+        plan_end = gait.sequence(footsteps).end_time
+        scenario = WalkingScenario(
+            name=root.get("name", str, Path(str(source)).stem),
+            description=root.get("description", str, ""),
+            terrain=terrain,
+            footsteps=footsteps,
+            gait=gait,
+            parameters=parameters,
+            perturbations=perturbations,
+            duration=root.get("duration", float, plan_end),
+            dt=root.get("dt", float, 1e-3),
+        )
+        root.finish()
+    except ScenarioError:
+        raise
+    except FootfallError as error:
+        raise ScenarioError(f"scenario {source}: {error}") from error
+    return scenario
+
+
+def _recovery_steps(
+    placed_times: FloatArray, errors: FloatArray, last_perturbation: float | None
+) -> int | None:
+    """Return the steps after the last perturbation until all later footholds are on plan."""
+    if last_perturbation is None:
+        return 0
+    after = errors[placed_times > last_perturbation]
+    outside = np.nonzero(after > RECOVERY_TOLERANCE)[0]
+    if outside.size == 0:
+        return 0
+    if outside[-1] == after.size - 1:
+        return None  # still off the plan at the end
+    return int(outside[-1]) + 1
+
+
+def run_walking_scenario(
+    scenario: WalkingScenario, progress: Callable[[float], None] | None = None
+) -> WalkingResult:
+    """Simulate the scenario on the point-mass model and compute its metrics."""
+    p = scenario.parameters
+    controller = WalkingController(scenario.footsteps, scenario.gait, p, scenario.terrain)
+    start = controller.planner.reference(controller.sequence(), 0.0)
+    initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
+    log = simulate_point_mass_walking(
+        lambda t, com, force: controller.update(t, com, force),
+        initial,
+        p.mass,
+        p.dz_vrp,
+        scenario.terrain,
+        scenario.duration,
+        scenario.perturbations,
+        scenario.dt,
+        FallCriteria(min_height=0.35 * p.dz_vrp, max_leg_length=2.0 * p.dz_vrp),
+        progress,
+    )
+    series = log.arrays()
+    error = np.linalg.norm(series["dcm"] - series["dcm_ref"], axis=1)
+    planned = np.array([f.position for f in scenario.footsteps])
+    touchdowns = np.array([f.touchdown_time for f in scenario.footsteps])
+    placed = touchdowns <= series["time"][-1] + 1e-9
+    foothold_error = np.linalg.norm(series["footholds"] - planned, axis=1)[placed]
+    series["planned_footholds"] = planned
+    series["touchdown_times"] = touchdowns
+    metrics: dict[str, float | int | bool | None] = {
+        "fell": log.fell,
+        "duration_s": float(series["time"][-1]),
+        "dcm_error_rms_m": float(np.sqrt(np.mean(error**2))),
+        "dcm_error_max_m": float(error.max()),
+        "foothold_error_max_m": float(foothold_error.max()),
+        "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
+        "recovery_steps": _recovery_steps(
+            touchdowns[placed], foothold_error, last_perturbation_time(scenario.perturbations)
+        ),
+        "steps_taken": int(placed.sum()) - 1,
+        "force_estimate_final_n": [float(v) for v in series["force_estimate"][-1]],  # type: ignore[dict-item]
+    }
+    return WalkingResult(scenario, series, metrics)

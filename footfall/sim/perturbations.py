@@ -1,0 +1,86 @@
+"""Unknown perturbations for simulators: force windows and pushes.
+
+A push is an instantaneous change of the CoM velocity, i.e. an impulse m Δv.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from footfall._checks import as_array, as_scalar
+from footfall._typing import FloatArray
+from footfall.errors import InvalidDurationError
+
+
+@dataclass(frozen=True)
+class ForceWindow:
+    """A constant force [N] on the CoM for ``start`` ≤ t < ``end`` [s]."""
+
+    start: float
+    end: float
+    force: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "force", as_array(self.force, "force", (3,)))
+        if not as_scalar(self.end, "end") > as_scalar(self.start, "start"):
+            raise InvalidDurationError(f"force window must end after it starts: {self}")
+
+
+@dataclass(frozen=True)
+class ForceRamp:
+    """A force rising linearly from zero at ``start`` to ``force`` [N] at ``end`` [s], then held."""
+
+    start: float
+    end: float
+    force: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "force", as_array(self.force, "force", (3,)))
+        if not as_scalar(self.end, "end") > as_scalar(self.start, "start"):
+            raise InvalidDurationError(f"force ramp must end after it starts: {self}")
+
+
+@dataclass(frozen=True)
+class Push:
+    """A sudden CoM velocity change [m/s] at ``time`` [s]."""
+
+    time: float
+    velocity_change: FloatArray
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "velocity_change", as_array(self.velocity_change, "velocity_change", (3,))
+        )
+        as_scalar(self.time, "time")
+
+
+Perturbation = ForceWindow | ForceRamp | Push
+
+
+def perturbation_force(perturbations: Sequence[Perturbation], t: float) -> FloatArray:
+    """Return the sum of the perturbation forces acting at time ``t`` [s] [N]."""
+    total = np.zeros(3)
+    for p in perturbations:
+        if isinstance(p, ForceWindow) and p.start <= t < p.end:
+            total += p.force
+        elif isinstance(p, ForceRamp) and t >= p.start:
+            total += min((t - p.start) / (p.end - p.start), 1.0) * p.force
+    return total
+
+
+def pushes_between(perturbations: Sequence[Perturbation], t0: float, t1: float) -> FloatArray:
+    """Return the summed velocity change [m/s] of the pushes with t0 ≤ time < t1."""
+    total = np.zeros(3)
+    for p in perturbations:
+        if isinstance(p, Push) and t0 <= p.time < t1:
+            total += p.velocity_change
+    return total
+
+
+def last_perturbation_time(perturbations: Sequence[Perturbation]) -> float | None:
+    """Return when the last perturbation ends [s], or None without perturbations."""
+    ends = [p.time if isinstance(p, Push) else p.end for p in perturbations]
+    return max(ends) if ends else None

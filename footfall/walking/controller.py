@@ -1,0 +1,330 @@
+"""The DCM walking controller: planner, tracking, observer, leaning and step adjustment.
+
+One object per walk. Each control tick, :meth:`WalkingController.update` takes the time and
+the CoM state and returns a :class:`~footfall.centroidal.CentroidalCommand`: the external
+force for the contacts, the current support and the footholds (placed, targeted, planned).
+
+Footholds: a footstep is *placed* at its touchdown time, at its target of that instant,
+and stays there. The reference is always planned through the placed footsteps and the
+*planned* positions of the others, so after a perturbation the plan routes the DCM back
+onto the original footsteps while step adjustment moves only the next target.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array, as_scalar
+from footfall._typing import FloatArray
+from footfall.centroidal import CentroidalCommand, ComState
+from footfall.errors import InvalidInputError
+from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Terrain
+from footfall.footsteps.footstep import Gait
+from footfall.walking.dcm import gravity_force
+from footfall.walking.observer import DisturbanceObserver
+from footfall.walking.planner import DcmPlanner, DcmReference
+from footfall.walking.step_adjustment import (
+    adjustment_gains,
+    point_foot_feasible_ecmp,
+    point_foot_target,
+    step_adjustment,
+)
+from footfall.walking.tracking import DcmTracker, DcmTrackingGains
+
+
+class StepAdjustment(str, Enum):
+    """How the next foothold reacts to DCM errors."""
+
+    OFF = "off"
+    OFFSET = "offset"  # (5.64)–(5.67)
+    POINT_FOOT = "point_foot"  # Sec. 5.4.1, Fig. 5.10
+
+
+@dataclass(frozen=True)
+class WalkingParameters:
+    """Model and gains of the walking controller.
+
+    Attributes
+    ----------
+    mass
+        m [kg].
+    dz_vrp
+        Δz_vrp [m], VRP height above the eCMP (about the CoM height over the ground).
+    dcm_gain
+        k_ξ [1/s] of (5.61).
+    dcm_poles
+        λ₁, λ₂ [1/s] for the general law (5.47)–(5.53) instead of k_ξ; None for (5.61).
+    preview
+        n_prev, phases in the planner's view; None for the whole plan.
+    observer_gain
+        k_F [1/s] of (5.70).
+    observer_force_limit
+        Largest estimated force [N].
+    leaning
+        Use the force estimate: lean into it (5.78)–(5.86). Otherwise the observer runs
+        for the record only and (5.63) is applied.
+    step_adjustment
+        See :class:`StepAdjustment`.
+    max_adjustment
+        Largest horizontal distance of an adjusted foothold from the plan [m].
+    prediction_step
+        Integration step of the point-foot state prediction [s].
+    adjustment_period
+        How often the point-foot target is recomputed [s].
+    """
+
+    mass: float
+    dz_vrp: float
+    dcm_gain: float = 4.0
+    dcm_poles: tuple[float, float] | None = None
+    preview: int | None = 4
+    observer_gain: float = 10.0
+    observer_force_limit: float = math.inf
+    leaning: bool = True
+    step_adjustment: StepAdjustment = StepAdjustment.OFF
+    max_adjustment: float = 0.6
+    prediction_step: float = 0.01
+    adjustment_period: float = 0.01
+
+
+class WalkingController:
+    """DCM walking over a footstep plan.
+
+    Parameters
+    ----------
+    footsteps
+        The planned footsteps, touchdown times increasing; the first is placed at its
+        touchdown time.
+    gait
+        How footsteps become transition phases.
+    parameters
+        Model and gains.
+    terrain
+        Ground for adjusted footholds; None keeps the planned heights.
+    initial_velocity
+        CoM velocity at the first update [m/s], for the observer.
+    """
+
+    def __init__(
+        self,
+        footsteps: tuple[Footstep, ...],
+        gait: Gait,
+        parameters: WalkingParameters,
+        terrain: Terrain | None = None,
+        initial_velocity: npt.ArrayLike = (0.0, 0.0, 0.0),
+    ) -> None:
+        if not footsteps:
+            raise InvalidInputError("the walking plan has no footsteps")
+        self.parameters = parameters
+        self.gait = gait
+        self.terrain = terrain
+        self.planned = tuple(footsteps)
+        gait.sequence(self.planned)  # refuse a bad plan now, not at the first tick
+        self.planner = DcmPlanner(parameters.dz_vrp, parameters.preview)
+        b = self.planner.b
+        gains = (
+            DcmTrackingGains.from_poles(*parameters.dcm_poles, b)
+            if parameters.dcm_poles is not None
+            else DcmTrackingGains.from_dcm_gain(parameters.dcm_gain, b)
+        )
+        self.tracker = DcmTracker(parameters.mass, parameters.dz_vrp, gains)
+        self.observer = DisturbanceObserver(
+            parameters.mass,
+            parameters.observer_gain,
+            initial_velocity,
+            parameters.observer_force_limit,
+        )
+        self._footholds = np.array([f.position for f in self.planned])
+        self._placed = 0
+        self._sequence_cache: tuple[int, ContactSequence, FloatArray, FloatArray] | None = None
+        self._last_time: float | None = None
+        self._last_force = -gravity_force(parameters.mass)
+        self._next_adjustment_time = -math.inf
+
+    @property
+    def placed_count(self) -> int:
+        """How many footsteps have been placed."""
+        return self._placed
+
+    @property
+    def footholds(self) -> FloatArray:
+        """Placed footholds, then the next target, then the planned ones [m], shape (n, 3)."""
+        return self._footholds.copy()
+
+    def sequence(self) -> ContactSequence:
+        """Return the contact sequence through the placed and the planned footsteps."""
+        return self._sequence()[0]
+
+    def _sequence(self) -> tuple[ContactSequence, FloatArray, FloatArray]:
+        """Return the reference sequence and the weights v (start, end) of each phase.
+
+        v is how far each phase waypoint moves when all unplaced footsteps move by one
+        unit; the builders are linear in the positions, so a unit shift measures it.
+        """
+        if self._sequence_cache is None or self._sequence_cache[0] != self._placed:
+            footsteps = tuple(
+                f.moved_to(self._footholds[i]) if i < self._placed else f
+                for i, f in enumerate(self.planned)
+            )
+            sequence = self.gait.sequence(footsteps)
+            unit = np.array([1.0, 0.0, 0.0])
+            shifted = self.gait.sequence(
+                tuple(
+                    f if i < self._placed else f.moved_to(f.position + unit)
+                    for i, f in enumerate(footsteps)
+                )
+            )
+            v_start = np.array(
+                [
+                    (s.ecmp_start - p.ecmp_start)[0]
+                    for p, s in zip(sequence.phases, shifted.phases, strict=True)
+                ]
+            )
+            v_end = np.array(
+                [
+                    (s.ecmp_end - p.ecmp_end)[0]
+                    for p, s in zip(sequence.phases, shifted.phases, strict=True)
+                ]
+            )
+            self._sequence_cache = (self._placed, sequence, v_start, v_end)
+        return self._sequence_cache[1:]
+
+    def _place_footsteps(self, t: float) -> None:
+        while (
+            self._placed < len(self.planned)
+            and self.planned[self._placed].touchdown_time <= t + 1e-9
+        ):
+            self._placed += 1
+            self._next_adjustment_time = -math.inf
+
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_external_force: npt.ArrayLike | None = None,
+    ) -> CentroidalCommand:
+        """Return the command for time ``t`` [s] and the measured CoM state.
+
+        Parameters
+        ----------
+        applied_external_force
+            The external (contact) force [N] actually applied since the previous update,
+            for the observer; default: the previous command's force.
+        """
+        time = as_scalar(t, "t")
+        p = self.parameters
+        if self._last_time is not None:
+            dt = time - self._last_time
+            if dt <= 0.0:
+                raise InvalidInputError(
+                    f"update times must increase, got {time} after {self._last_time}"
+                )
+            applied = (
+                self._last_force
+                if applied_external_force is None
+                else as_array(applied_external_force, "applied_external_force", (3,))
+            )
+            self.observer.integrate(applied + gravity_force(p.mass), dt)
+        force_estimate = self.observer.update(com.velocity)
+        self._place_footsteps(time)
+        sequence, v_start, v_end = self._sequence()
+        reference = self.planner.reference(sequence, time)
+        command = self.tracker.command(
+            com.position, com.velocity, reference, force_estimate if p.leaning else None
+        )
+        if self._placed < len(self.planned):
+            if p.step_adjustment is StepAdjustment.OFFSET:
+                self._adjust_by_offset(com, reference, sequence, v_start, v_end)
+            elif (
+                p.step_adjustment is StepAdjustment.POINT_FOOT
+                and time >= self._next_adjustment_time
+            ):
+                self._adjust_point_foot(time, com, force_estimate, sequence)
+                self._next_adjustment_time = time + p.adjustment_period
+        self._last_time = time
+        self._last_force = command.external_force
+        dcm = com.position + self.planner.b * com.velocity
+        return CentroidalCommand(
+            external_force=command.external_force,
+            support=sequence.phases[reference.phase].support,
+            footholds=self.footholds,
+            phase=reference.phase,
+            diagnostics={
+                "dcm": dcm,
+                "dcm_ref": reference.dcm,
+                "dcm_ref_velocity": reference.dcm_velocity,
+                "vrp_ref": reference.vrp,
+                "ecmp_ref": reference.ecmp,
+                "vrp_des": command.vrp,
+                "ecmp_des": command.ecmp,
+                "force_estimate": force_estimate,
+            },
+        )
+
+    def _set_next_target(self, target: FloatArray) -> None:
+        """Move the next footstep's target, capped at ``max_adjustment`` from the plan."""
+        planned = self.planned[self._placed].position
+        offset = target[:2] - planned[:2]
+        distance = float(np.linalg.norm(offset))
+        if distance > self.parameters.max_adjustment:
+            offset *= self.parameters.max_adjustment / distance
+        x, y = planned[0] + offset[0], planned[1] + offset[1]
+        z = planned[2] if self.terrain is None else self.terrain.height_at(x, y)
+        self._footholds[self._placed] = (x, y, z)
+
+    def _adjust_by_offset(
+        self,
+        com: ComState,
+        reference: DcmReference,
+        sequence: ContactSequence,
+        v_start: FloatArray,
+        v_end: FloatArray,
+    ) -> None:
+        """Step adjustment (5.64)–(5.67) of all unplaced footsteps by one offset."""
+        k = reference.phase
+        phases = self.planner.previewed_phases(sequence, k)
+        n = len(phases)
+        affected = np.nonzero((v_start[k : k + n] > 0.0) | (v_end[k : k + n] > 0.0))[0]
+        if affected.size == 0:
+            return
+        alpha = adjustment_gains(phases, v_start[k : k + n], v_end[k : k + n], self.planner.b)
+        dcm_error = com.position + self.planner.b * com.velocity - reference.dcm
+        offset = step_adjustment(dcm_error, float(alpha[affected[0]]))  # (5.67)
+        self._set_next_target(self.planned[self._placed].position + offset)
+
+    def _adjust_point_foot(
+        self, t: float, com: ComState, force_estimate: FloatArray, sequence: ContactSequence
+    ) -> None:
+        """Point-foot step adjustment of Fig. 5.10: predict, find the ideal VRP, intersect."""
+        p = self.parameters
+        touchdown = self.planned[self._placed].touchdown_time
+        b, m = self.planner.b, p.mass
+        x, xd = com.position.copy(), com.velocity.copy()
+        stance = self._footholds[sequence.phases[sequence.phase_index(t)].support[0]]
+        tau = t
+        while tau < touchdown - 1e-9:
+            h = min(p.prediction_step, touchdown - tau)
+            reference = self.planner.reference(sequence, tau)
+            command = self.tracker.command(x, xd, reference, force_estimate if p.leaning else None)
+            ecmp = point_foot_feasible_ecmp(x, command.ecmp, stance)
+            acceleration = (m / b**2 * (x - ecmp) + force_estimate) / m + gravity_force(1.0)
+            x = x + h * xd + 0.5 * h**2 * acceleration
+            xd = xd + h * acceleration
+            tau += h
+        next_phase = sequence.phase_index(touchdown)
+        phases = self.planner.previewed_phases(sequence, next_phase)
+        final_dcm = self.planner.boundary_dcms(phases)[1][0]
+        ground = self.terrain or FlatTerrain(float(self.planned[self._placed].position[2]))
+        shift = -(b**2 / m) * force_estimate if p.leaning else np.zeros(3)
+        try:
+            target = point_foot_target(
+                x, x + b * xd, final_dcm, phases[0].duration, b, p.dz_vrp, ground, shift
+            )
+        except InvalidInputError:
+            return  # the ideal eCMP is not below the CoM: keep the current target
+        self._set_next_target(target)

@@ -1,0 +1,153 @@
+"""Multi-step 3D DCM reference planning (thesis Sec. 5.3.1).
+
+Within transition phase i the eCMP reference moves by the quintic blend (5.34)–(5.36)
+from r_ecmp,ini,i to r_ecmp,end,i; the VRP is Δz_vrp above it (5.38). The DCM reference
+solving ξ̇ = (ξ − r_vrp)/b (5.39) with end value ξ_end,i is (5.40)–(5.41). Over a preview
+of n_prev phases the DCM comes to rest at the last VRP waypoint (terminal constraint), and
+the phase-initial DCMs are iterated backwards by (5.42)–(5.43); the current reference is
+(5.44) with rate (5.45).
+
+The horizon recedes: when a phase ends, one more phase enters the preview and the terminal
+constraint moves on. Its effect on the current reference is damped by the product of
+e^(−T_j/b) over the previewed phases, which is why n_prev ≥ 3 is advised; with the whole
+plan in view (``preview=None``) the reference is exactly continuous.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError
+from footfall.footsteps import ContactSequence, TransitionPhase
+from footfall.math.polynomial import quintic_blend_weights
+from footfall.walking.dcm import time_constant
+
+
+def phase_shape(t: float, T: float, b: float) -> tuple[float, float]:
+    """Return ε_i(t) = e^((t − T)/b) and s_i(t) of (5.41) for time in phase t ∈ [0, T] [s]."""
+    eps = math.exp((t - T) / b)
+    gamma = 1.0 - 6.0 * b / T + 12.0 * b**2 / T**2
+    s = (
+        60.0 * b**2 * gamma * (t + b - eps * (T + b))
+        + 30.0 * b * gamma * (t**2 - eps * T**2)
+        + 10.0 * gamma * (t**3 - eps * T**3)
+        + (-15.0 / T + 30.0 * b / T**2) * (t**4 - eps * T**4)
+        + 6.0 / T**2 * (t**5 - eps * T**5)
+    ) / T**3
+    return eps, s
+
+
+@dataclass(frozen=True)
+class DcmReference:
+    """The DCM plan at one instant.
+
+    Attributes
+    ----------
+    dcm
+        ξ_ref,1(t₁) [m] (5.44).
+    dcm_velocity
+        ξ̇_ref,1(t₁) [m/s] (5.45).
+    vrp
+        r_vrp,ref,1(t₁) [m] (5.38).
+    ecmp
+        r_ecmp,ref,1(t₁) [m] (5.34).
+    phase
+        Index of the current phase in the sequence.
+    time_in_phase
+        t₁ ∈ [0, T₁] [s].
+    phase_initial_dcms
+        ξ_ref,ini,i of the previewed phases, current first [m], shape (n, 3) (5.42).
+    phase_final_dcms
+        ξ_ref,end,i of the previewed phases [m], shape (n, 3) (5.43).
+    """
+
+    dcm: FloatArray
+    dcm_velocity: FloatArray
+    vrp: FloatArray
+    ecmp: FloatArray
+    phase: int
+    time_in_phase: float
+    phase_initial_dcms: FloatArray
+    phase_final_dcms: FloatArray
+
+
+class DcmPlanner:
+    """DCM references over a receding preview of transition phases.
+
+    Parameters
+    ----------
+    dz_vrp
+        Δz_vrp [m], the VRP height above the eCMP, about the CoM height over the ground.
+    preview
+        n_prev, the number of phases in view (current included), ≥ 1; ``None`` for all
+        remaining phases.
+    """
+
+    def __init__(self, dz_vrp: float, preview: int | None = 4) -> None:
+        self.b = time_constant(dz_vrp)
+        self.dz_vrp = float(dz_vrp)
+        if preview is not None and preview < 1:
+            raise InvalidInputError(f"preview must be at least one phase, got {preview}")
+        self.preview = preview
+        self._offset = np.array([0.0, 0.0, self.dz_vrp])
+        self._cache: tuple[ContactSequence, int, FloatArray, FloatArray] | None = None
+
+    def _vrp(self, ecmp: FloatArray) -> FloatArray:
+        return ecmp + self._offset  # (5.28), (5.38)
+
+    def previewed_phases(
+        self, sequence: ContactSequence, phase: int
+    ) -> tuple[TransitionPhase, ...]:
+        """Return the phases in view from ``phase`` on."""
+        last = len(sequence.phases) if self.preview is None else phase + self.preview
+        return sequence.phases[phase:last]
+
+    def boundary_dcms(self, phases: tuple[TransitionPhase, ...]) -> tuple[FloatArray, FloatArray]:
+        """Return ξ_ref,ini,i and ξ_ref,end,i [m] of ``phases``, each shape (n, 3).
+
+        Backward iteration (5.42)–(5.43) from the terminal constraint ξ_end = r_vrp,end of
+        the last phase.
+        """
+        n = len(phases)
+        initial, final = np.empty((n, 3)), np.empty((n, 3))
+        end = self._vrp(phases[-1].ecmp_end)
+        for i in range(n - 1, -1, -1):
+            phase = phases[i]
+            final[i] = end
+            eps0, s0 = phase_shape(0.0, phase.duration, self.b)
+            r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
+            end = r_ini + eps0 * (end - r_ini) + s0 * (r_end - r_ini)  # (5.42), (5.43)
+            initial[i] = end
+        return initial, final
+
+    def reference(self, sequence: ContactSequence, t: float) -> DcmReference:
+        """Return the DCM reference at time ``t`` [s] (held at rest after the last phase)."""
+        k = sequence.phase_index(t)
+        cache = self._cache
+        if cache is not None and cache[0] is sequence and cache[1] == k:
+            initial, final = cache[2], cache[3]
+        else:  # the boundary DCMs change only with the phase or the plan
+            initial, final = self.boundary_dcms(self.previewed_phases(sequence, k))
+            self._cache = (sequence, k, initial, final)
+        phase = sequence.phases[k]
+        t1 = min(max(t - phase.start_time, 0.0), phase.duration)
+        eps, s = phase_shape(t1, phase.duration, self.b)
+        r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
+        dcm = r_ini + eps * (final[0] - r_ini) + s * (r_end - r_ini)  # (5.44)
+        weight = quintic_blend_weights(t1, phase.duration)[0]
+        ecmp = phase.ecmp_start + weight * (phase.ecmp_end - phase.ecmp_start)  # (5.34)
+        vrp = self._vrp(ecmp)
+        return DcmReference(
+            dcm=dcm,
+            dcm_velocity=(dcm - vrp) / self.b,  # (5.45)
+            vrp=vrp,
+            ecmp=ecmp,
+            phase=k,
+            time_in_phase=t1,
+            phase_initial_dcms=initial,
+            phase_final_dcms=final,
+        )
