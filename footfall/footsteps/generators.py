@@ -27,8 +27,9 @@ def turning_walk(
     straight walking; step_length 0 turns on the spot). Feet alternate at
     ±``step_width``/2 [m] beside the centreline, starting with a stance footstep of
     ``first_side`` at t = 0; footstep k touches down at k · ``step_duration`` [s]. The
-    first and last footsteps are placed beside their neighbours (no advance), so the walk
-    starts and ends with the feet side by side.
+    first and last footsteps are placed beside their neighbours (no advance, no turn), so
+    the walk starts and ends with the feet side by side and turns by
+    (``steps`` − 2) · ``turn_per_step`` in all.
 
     Parameters
     ----------
@@ -50,8 +51,6 @@ def turning_walk(
             x += step_length * np.cos(heading)
             y += step_length * np.sin(heading)
             heading += 0.5 * turn_per_step
-        elif k == steps and steps > 1:
-            heading += turn_per_step
         lateral = 0.5 * step_width * side.lateral_sign
         fx, fy = x - lateral * np.sin(heading), y + lateral * np.cos(heading)
         footsteps.append(

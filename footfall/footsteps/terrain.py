@@ -184,4 +184,4 @@ class HeightMapTerrain(Terrain):
         points = np.stack(
             (np.clip(xs, self._x[0], self._x[-1]), np.clip(ys, self._y[0], self._y[-1])), -1
         )
-        return np.asarray(self._interpolate(points), dtype=np.float64)
+        return np.asarray(self._interpolate(points), dtype=np.float64).reshape(xs.shape)

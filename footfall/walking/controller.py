@@ -22,10 +22,10 @@ import numpy.typing as npt
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Terrain
 from footfall.footsteps.footstep import Gait
-from footfall.walking.dcm import gravity_force
+from footfall.walking.dcm import gravity_force, time_constant
 from footfall.walking.observer import DisturbanceObserver
 from footfall.walking.planner import DcmPlanner, DcmReference
 from footfall.walking.step_adjustment import (
@@ -90,6 +90,25 @@ class WalkingParameters:
     max_adjustment: float = 0.6
     prediction_step: float = 0.01
     adjustment_period: float = 0.01
+
+    def __post_init__(self) -> None:
+        time_constant(self.dz_vrp)  # checks dz_vrp > 0
+        positive = {
+            "mass": self.mass,
+            "dcm_gain": self.dcm_gain,
+            "observer_gain": self.observer_gain,
+            "observer_force_limit": self.observer_force_limit,
+            "max_adjustment": self.max_adjustment,
+            "prediction_step": self.prediction_step,
+            "adjustment_period": self.adjustment_period,
+        }
+        for name, value in positive.items():
+            if not value > 0.0:
+                raise InvalidGainError(f"{name} must be positive, got {value}")
+        if self.dcm_poles is None:
+            DcmTrackingGains.from_dcm_gain(self.dcm_gain, 1.0)  # checks k_xi
+        if self.preview is not None and self.preview < 1:
+            raise InvalidInputError(f"preview must be at least one phase, got {self.preview}")
 
 
 class WalkingController:

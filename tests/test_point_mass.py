@@ -1,0 +1,76 @@
+import numpy as np
+import pytest
+
+from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError, NonFiniteValueError
+from footfall.footsteps import FlatTerrain, straight_walk
+from footfall.footsteps.footstep import PointFootGait
+from footfall.sim import Push, simulate_point_mass_walking
+from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
+from tests.walking_helpers import DZ_VRP, MASS
+
+FOOTSTEPS = straight_walk(10, 0.3, 0.2, 0.5)
+GAIT = PointFootGait(0.5)
+
+
+def walk(adjustment: StepAdjustment, perturbations=()):  # type: ignore[no-untyped-def]
+    parameters = WalkingParameters(MASS, DZ_VRP, step_adjustment=adjustment, max_adjustment=1.0)
+    controller = WalkingController(FOOTSTEPS, GAIT, parameters, FlatTerrain())
+    start = controller.planner.reference(controller.sequence(), 0.0).dcm
+    log = simulate_point_mass_walking(
+        lambda t, com, force: controller.update(t, com, force),
+        ComState(start, np.zeros(3)),
+        MASS,
+        DZ_VRP,
+        FlatTerrain(),
+        5.5,
+        perturbations,
+    )
+    return log.arrays(), log
+
+
+def test_the_leg_only_pushes_along_the_leg() -> None:
+    series, _ = walk(StepAdjustment.POINT_FOOT)
+    leg = series["com"] - series["stance_foot"]
+    force = series["applied_force"]
+    cross = np.linalg.norm(np.cross(force, leg), axis=1)
+    assert np.all(
+        cross <= 1e-9 * np.linalg.norm(force, axis=1) * np.linalg.norm(leg, axis=1) + 1e-9
+    )
+    assert np.all(np.einsum("ij,ij->i", force, leg) >= 0.0)  # pushes, never pulls
+
+
+def test_unperturbed_point_foot_walking_stays_on_the_plan() -> None:
+    series, log = walk(StepAdjustment.POINT_FOOT)
+    assert not log.fell
+    planned = np.array([f.position for f in FOOTSTEPS])
+    assert np.abs(series["footholds"] - planned).max() < 0.01  # [m]
+    assert np.linalg.norm(series["dcm"] - series["dcm_ref"], axis=1).max() < 0.01
+
+
+def test_without_step_adjustment_point_feet_fall() -> None:
+    # Only the leg direction is actuated: small DCM errors diverge across the leg.
+    _, log = walk(StepAdjustment.OFF)
+    assert log.fell
+
+
+def test_a_push_changes_the_velocity_by_its_amount() -> None:
+    push = Push(1.2, np.array([0.0, 0.4, 0.0]))
+    series, log = walk(StepAdjustment.POINT_FOOT, [push])
+    assert not log.fell
+    k = int(np.searchsorted(series["time"], 1.2))
+    jump = series["com_velocity"][k + 1] - series["com_velocity"][k]
+    smooth = series["com_velocity"][k] - series["com_velocity"][k - 1]
+    np.testing.assert_allclose(jump - smooth, [0.0, 0.4, 0.0], atol=0.01)
+
+
+def test_bad_controller_input_raises_named_errors() -> None:
+    parameters = WalkingParameters(MASS, DZ_VRP)
+    with pytest.raises(InvalidInputError, match="no footsteps"):
+        WalkingController((), GAIT, parameters)
+    controller = WalkingController(FOOTSTEPS, GAIT, parameters)
+    with pytest.raises(NonFiniteValueError):
+        controller.update(0.0, ComState(np.array([0.0, np.nan, 0.8]), np.zeros(3)))
+    controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))
+    with pytest.raises(InvalidInputError, match="increase"):
+        controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))

@@ -1,0 +1,84 @@
+from pathlib import Path
+
+import pytest
+
+from footfall.cli import main
+from footfall.errors import ScenarioError
+from footfall.scenarios.walking import (
+    builtin_scenarios,
+    load_walking_scenario,
+    run_walking_scenario,
+)
+
+CRATER = (Path(__file__).resolve().parents[1] / "footfall/scenarios/data/crater.toml").read_text()
+
+
+@pytest.fixture(scope="module")
+def crater_metrics() -> dict[str, object]:
+    return dict(run_walking_scenario(load_walking_scenario("crater")).metrics)
+
+
+def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> None:
+    assert crater_metrics["fell"] is False
+    assert crater_metrics["steps_taken"] == 24
+    assert crater_metrics["duration_s"] == pytest.approx(12.5)
+
+
+def test_crater_footholds_are_back_on_the_plan_within_3_steps(
+    crater_metrics: dict[str, object],
+) -> None:
+    recovery = crater_metrics["recovery_steps"]
+    assert isinstance(recovery, int)
+    assert recovery <= 3
+
+
+def test_simulate_command_writes_metrics_and_plots(tmp_path: Path) -> None:
+    scenario = tmp_path / "short.toml"
+    scenario.write_text(
+        CRATER.replace("steps = 24", "steps = 4").replace('name = "crater"', 'name = "short"')
+    )
+    assert main(["simulate", str(scenario), "--out", str(tmp_path / "out"), "--quiet"]) == 0
+    for name in (
+        "metrics.json",
+        "log.npz",
+        "dcm_ecmp.png",
+        "terrain_views.png",
+        "force_estimate.png",
+    ):
+        assert (tmp_path / "out" / name).is_file()
+
+
+def write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "bad.toml"
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        (("steps = 24", "steps = 24\nstepz = 3"), "unknown key 'plan.stepz'"),
+        (("mass = 60.0", ""), "missing key 'model.mass'"),
+        (("dz_vrp = 0.8", 'dz_vrp = "high"'), "'model.dz_vrp' must be float"),
+        (("dz_vrp = 0.8", "dz_vrp = -0.8"), "dz_vrp must be positive"),
+        (("dcm_gain = 4.0", "dcm_gain = 0.0"), "dcm_gain must be positive"),
+        (("steps = 24", "steps = 0"), "steps must be at least 1"),
+        (("step_duration = 0.5", "step_duration = 0.0"), "step_duration must be positive"),
+        (('type = "crater"', 'type = "volcano"'), "'terrain.type' must be one of"),
+        (("end = 6.75", "end = 1.0"), "must end after it starts"),
+        (("[model]", "[model"), "not valid TOML"),
+    ],
+)
+def test_malformed_scenarios_name_the_problem(
+    tmp_path: Path, edit: tuple[str, str], message: str
+) -> None:
+    with pytest.raises(ScenarioError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        load_walking_scenario(write(tmp_path, CRATER.replace(*edit, 1)))
+
+
+def test_builtin_scenarios_load() -> None:
+    assert "crater" in builtin_scenarios()
+    for name in builtin_scenarios():
+        load_walking_scenario(name)
+    with pytest.raises(ScenarioError, match="unknown scenario"):
+        load_walking_scenario("no-such-walk")
