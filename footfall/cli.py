@@ -56,6 +56,47 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _push_envelope(args: argparse.Namespace) -> int:
+    from footfall.report import plot_push_envelope, write_metrics
+    from footfall.scenarios.push_envelope import push_envelope
+    from footfall.scenarios.walking import load_walking_scenario
+
+    scenario = load_walking_scenario(args.scenario)
+    directions = tuple(args.directions.split(",")) if args.directions else None
+    phases = tuple(args.phases.split(",")) if args.phases else None
+    print(
+        f"footfall push-envelope {scenario.name}: bisecting pushes up to {args.max_speed:g} m/s "
+        f"in {args.iterations} steps, on {args.workers or 'all'} cores ...",
+        flush=True,
+    )
+    entries = push_envelope(
+        scenario,
+        step=args.step,
+        max_speed=args.max_speed,
+        iterations=args.iterations,
+        selected_directions=directions,
+        selected_phases=phases,
+        workers=args.workers,
+    )
+    mass = scenario.parameters.mass
+    print(f"  {'direction':14s} {'phase':6s} {'survived Δv':>12s} {'impulse':>10s}")
+    for e in entries:
+        more = "+" if e.failed == float("inf") else ""
+        print(
+            f"  {e.direction:14s} {e.phase:6s} {e.survived:9.3f}{more:1s} m/s "
+            f"{mass * e.survived:7.1f} N·s"
+        )
+    out_dir = Path(args.out or f"out/{scenario.name}-push-envelope")
+    table = {
+        f"{e.direction}/{e.phase}": {"survived_mps": e.survived, "impulse_ns": mass * e.survived}
+        for e in entries
+    }
+    written = [write_metrics(table, out_dir), plot_push_envelope(entries, scenario.name, out_dir)]
+    for path in written:
+        print(f"  wrote {path}")
+    return 0
+
+
 def _orientation(args: argparse.Namespace) -> int:
     from footfall.report import plot_orientation, write_metrics, write_orientation_log
     from footfall.scenarios import OrientationScenario, run_orientation_tracking
@@ -99,6 +140,18 @@ def build_parser() -> argparse.ArgumentParser:
     simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
     demo = add_simulate("demo", "run the main demo (until whole-body walking lands: crater)")
     demo.set_defaults(scenario="crater")
+    envelope = commands.add_parser(
+        "push-envelope", help="largest push survived per direction and step phase"
+    )
+    envelope.add_argument("scenario", help="built-in name or path to a .toml file")
+    envelope.add_argument("--out", help="output folder")
+    envelope.add_argument("--step", type=int, help="footstep whose stance is pushed")
+    envelope.add_argument("--max-speed", type=float, default=3.0, help="bisection bound [m/s]")
+    envelope.add_argument("--iterations", type=int, default=6, help="bisection steps")
+    envelope.add_argument("--directions", help="comma-separated subset, e.g. left,forward")
+    envelope.add_argument("--phases", help="comma-separated subset of early,mid,late")
+    envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
+    envelope.set_defaults(handler=_push_envelope)
     listing = commands.add_parser("scenarios", help="list the built-in scenarios")
     listing.set_defaults(handler=_list)
     orientation = commands.add_parser(

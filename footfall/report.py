@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from footfall.scenarios.orientation import OrientationTrackingResult
+from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
 from footfall.scenarios.walking import WalkingResult
 
 
@@ -97,10 +98,10 @@ def plot_walking(result: WalkingResult, out_dir: Path) -> list[Path]:
     fig, axes = plt.subplots(2, 1, figsize=(10.0, 7.0), sharex=True)
     for i, axis in enumerate("xyz"):
         axes[0].plot(t, log["dcm"][:, i], color=colours[i], label=f"ξ_{axis}")
-        axes[0].plot(t, log["dcm_ref"][:, i], "k--", linewidth=0.8)
+        axes[0].plot(t, log["dcm_target"][:, i], "k--", linewidth=0.8)
         axes[1].plot(t, log["ecmp_realised"][:, i], color=colours[i], label=f"eCMP_{axis}")
         axes[1].plot(t, log["ecmp_ref"][:, i], "k--", linewidth=0.8)
-    axes[0].set_ylabel("DCM [m]\n(dashed: reference)")
+    axes[0].set_ylabel("DCM [m]\n(dashed: reference,\nleaning included)")
     axes[1].set_ylabel("eCMP [m]\n(dashed: planned foot)")
     axes[1].set_xlabel("time [s]")
     axes[0].set_title(f"{result.scenario.name}: DCM and eCMP tracking (cf. Fig. 5.11)")
@@ -160,3 +161,34 @@ def plot_walking(result: WalkingResult, out_dir: Path) -> list[Path]:
     fig.savefig(paths[-1], dpi=120)
     plt.close(fig)
     return paths
+
+
+def plot_push_envelope(entries: list[EnvelopeEntry], name: str, out_dir: Path) -> Path:
+    """Polar plot of the horizontal push envelope, one curve per step phase; return the PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    units = directions()
+    fig = plt.figure(figsize=(6.5, 6.0))
+    ax = fig.add_subplot(projection="polar")
+    for phase in PHASES:
+        horizontal = [e for e in entries if e.phase == phase and units[e.direction][2] == 0.0]
+        if not horizontal:
+            continue
+        horizontal.sort(
+            key=lambda e: float(np.arctan2(units[e.direction][1], units[e.direction][0]))
+        )
+        angles = [
+            float(np.arctan2(units[e.direction][1], units[e.direction][0])) for e in horizontal
+        ]
+        speeds = [e.survived for e in horizontal]
+        ax.plot([*angles, angles[0]], [*speeds, speeds[0]], marker="o", label=phase)
+    ax.set_title(f"{name}: largest push survived [m/s]\n(0° = forward, 90° = left)")
+    ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.1))
+    path = out_dir / "push_envelope.png"
+    fig.savefig(path, dpi=120, bbox_inches="tight")
+    plt.close(fig)
+    return path

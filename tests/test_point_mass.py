@@ -3,8 +3,7 @@ import pytest
 
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError, NonFiniteValueError
-from footfall.footsteps import FlatTerrain, straight_walk
-from footfall.footsteps.footstep import PointFootGait
+from footfall.footsteps import FlatTerrain, PointFootGait, straight_walk
 from footfall.sim import Push, simulate_point_mass_walking
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
 from tests.walking_helpers import DZ_VRP, MASS

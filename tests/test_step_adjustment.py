@@ -2,8 +2,13 @@ import numpy as np
 import pytest
 
 from footfall.errors import RankDeficientError
-from footfall.footsteps import FlatTerrain, finite_foot_sequence, point_foot_sequence
-from footfall.footsteps.footstep import FiniteFootGait, PointFootGait
+from footfall.footsteps import (
+    FiniteFootGait,
+    FlatTerrain,
+    PointFootGait,
+    finite_foot_sequence,
+    point_foot_sequence,
+)
 from footfall.walking import (
     DcmPlanner,
     adjustment_gains,

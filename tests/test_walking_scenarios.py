@@ -82,3 +82,30 @@ def test_builtin_scenarios_load() -> None:
         load_walking_scenario(name)
     with pytest.raises(ScenarioError, match="unknown scenario"):
         load_walking_scenario("no-such-walk")
+
+
+def test_push_envelope_brackets_the_survivable_push() -> None:
+    from dataclasses import replace
+
+    import numpy as np
+
+    from footfall.scenarios.push_envelope import _survives, push_envelope
+    from footfall.sim import Push
+
+    scenario = replace(load_walking_scenario("point-mass-stairs"), duration=6.0)
+    (entry,) = push_envelope(
+        scenario,
+        step=4,
+        max_speed=2.0,
+        iterations=3,
+        settle_time=2.0,
+        selected_directions=("left",),
+        selected_phases=("mid",),
+        workers=1,
+    )
+    assert 0.0 < entry.survived < entry.failed <= 2.0
+    assert entry.failed - entry.survived == pytest.approx(2.0 / 2**3)
+    push_time = 2.0 + 0.5 * 0.5
+    left = np.array([0.0, 1.0, 0.0])
+    assert _survives(scenario, Push(push_time, entry.survived * left), 2.0)
+    assert not _survives(scenario, Push(push_time, entry.failed * left), 2.0)

@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from footfall.footsteps.footstep import (
     ContactSequence,
+    FiniteFootGait,
     Footstep,
+    Gait,
+    PointFootGait,
     Side,
     TransitionPhase,
     finite_foot_sequence,
@@ -22,9 +25,12 @@ from footfall.footsteps.terrain import (
 __all__ = [
     "ContactSequence",
     "CraterTerrain",
+    "FiniteFootGait",
     "FlatTerrain",
     "Footstep",
+    "Gait",
     "HeightMapTerrain",
+    "PointFootGait",
     "Side",
     "StairsTerrain",
     "Terrain",

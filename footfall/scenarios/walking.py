@@ -23,14 +23,16 @@ from footfall.centroidal import ComState
 from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import (
     CraterTerrain,
+    FiniteFootGait,
     FlatTerrain,
     Footstep,
+    Gait,
     HeightMapTerrain,
+    PointFootGait,
     StairsTerrain,
     Terrain,
     turning_walk,
 )
-from footfall.footsteps.footstep import FiniteFootGait, Gait, PointFootGait
 from footfall.scenarios.config import Table
 from footfall.sim import FallCriteria, ForceRamp, ForceWindow, Perturbation, Push
 from footfall.sim.perturbations import last_perturbation_time
@@ -278,7 +280,8 @@ def run_walking_scenario(
         progress,
     )
     series = log.arrays()
-    error = np.linalg.norm(series["dcm"] - series["dcm_ref"], axis=1)
+    # Against the reference the robot should track: shifted by (5.79) when leaning.
+    error = np.linalg.norm(series["dcm"] - series["dcm_target"], axis=1)
     planned = np.array([f.position for f in scenario.footsteps])
     touchdowns = np.array([f.touchdown_time for f in scenario.footsteps])
     placed = touchdowns <= series["time"][-1] + 1e-9

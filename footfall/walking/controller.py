@@ -23,8 +23,7 @@ from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidGainError, InvalidInputError
-from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Terrain
-from footfall.footsteps.footstep import Gait
+from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Gait, Terrain
 from footfall.walking.dcm import gravity_force, time_constant
 from footfall.walking.observer import DisturbanceObserver
 from footfall.walking.planner import DcmPlanner, DcmReference
@@ -268,6 +267,7 @@ class WalkingController:
         self._last_time = time
         self._last_force = command.external_force
         dcm = com.position + self.planner.b * com.velocity
+        lean = -(self.planner.b**2 / p.mass) * force_estimate if p.leaning else np.zeros(3)
         return CentroidalCommand(
             external_force=command.external_force,
             support=sequence.phases[reference.phase].support,
@@ -276,6 +276,7 @@ class WalkingController:
             diagnostics={
                 "dcm": dcm,
                 "dcm_ref": reference.dcm,
+                "dcm_target": reference.dcm + lean,  # the reference shifted by (5.79)
                 "dcm_ref_velocity": reference.dcm_velocity,
                 "vrp_ref": reference.vrp,
                 "ecmp_ref": reference.ecmp,
