@@ -54,3 +54,7 @@ class DegenerateQuaternionError(FootfallError):
 
 class ScenarioError(InvalidInputError):
     """A scenario file is missing, malformed, or names an unknown or ill-typed key."""
+
+
+class InfeasibleGaitError(FootfallError):
+    """A running plan has no real solution, e.g. an apex the stance cannot reach (6.17)."""

@@ -1,0 +1,358 @@
+"""The BID running controller (thesis Ch. 6): state machine, feedback, force output.
+
+Flight → stance when the CoM is below z_TD and falling; stance → flight after T_s
+(Sec. 6.2). In flight the touch-down state is previewed by (6.7) and the first foothold is
+the control variable of the targeting (6.42). At touch-down the stance plan is frozen; in
+stance its force (6.44)–(6.45) is commanded while the take-off is predicted by (6.43) and
+the next foothold becomes the control variable. Previewed footholds keep their legs from
+crossing (Fig. 6.7), and active leg length control (6.53) lowers touch-downs whose leg
+would be too long. With a :class:`~footfall.running.reference.Joystick` and a
+:class:`~footfall.running.gait.GaitDesign`, the gait follows the commanded speed
+(6.47)–(6.52).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from footfall._checks import as_scalar
+from footfall._typing import FloatArray
+from footfall.centroidal import CentroidalCommand, ComState
+from footfall.errors import InvalidGainError, InvalidInputError
+from footfall.math import time_vector
+from footfall.running.crossover import avoid_cross_over
+from footfall.running.flight import relative_touchdown_height, touchdown_state
+from footfall.running.gait import GaitDesign, GaitParameters, adjusted_touchdown_height, design_gait
+from footfall.running.horizontal import ORDER
+from footfall.running.reference import FootholdReference, Joystick
+from footfall.running.targeting import (
+    PreviewedStance,
+    first_foothold,
+    horizontal_parameters,
+    vertical_preview,
+)
+from footfall.walking.dcm import gravity_force
+
+
+class RunningPhase(str, Enum):
+    """Contact state of the runner."""
+
+    FLIGHT = "flight"
+    STANCE = "stance"
+
+
+@dataclass(frozen=True)
+class RunningParameters:
+    """Model and design parameters of the BID controller.
+
+    Attributes
+    ----------
+    mass
+        m [kg].
+    stance_time
+        T_s [s].
+    touchdown_height
+        Δz_TD,des [m] above the floor.
+    apex_height
+        Δz_apex,des [m] above the floor.
+    min_apex_clearance
+        Δ_apex,TD,min [m] of the guard (6.8).
+    preview
+        N ≥ 2 previewed stances.
+    cross_over_margin
+        Least lateral distance [m] of a previewed foothold beyond its predecessor, on its
+        side; None switches cross-over avoidance off.
+    max_touchdown_leg
+        l_leg,TD,max [m] for active leg length control (6.53); None for none.
+    leg_length_iterations
+        Iterations of (6.53).
+    gait_design
+        Derive T_s, Δz_TD,des, Δz_apex,des from the joystick speed (6.47)–(6.52).
+    """
+
+    mass: float
+    stance_time: float = 0.25
+    touchdown_height: float = 0.95
+    apex_height: float = 1.0
+    min_apex_clearance: float = 0.02
+    preview: int = 3
+    cross_over_margin: float | None = 0.05
+    max_touchdown_leg: float | None = None
+    leg_length_iterations: int = 3
+    gait_design: GaitDesign | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("mass", "stance_time", "touchdown_height", "min_apex_clearance"):
+            if not getattr(self, name) > 0.0:
+                raise InvalidGainError(f"{name} must be positive, got {getattr(self, name)}")
+        if not self.apex_height > self.touchdown_height:
+            raise InvalidInputError(
+                f"apex_height ({self.apex_height} m) must lie above touchdown_height "
+                f"({self.touchdown_height} m)"
+            )
+        if self.preview < 2:
+            raise InvalidInputError(f"the BID preview needs N >= 2 stances, got {self.preview}")
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """A solved preview: stances, footholds (first = control variable) and parameters."""
+
+    stances: tuple[PreviewedStance, ...]
+    feet: FloatArray  # (N, 3)
+    parameters: FloatArray  # (2, N, 6): x and y
+    touchdown_offsets: FloatArray  # (N,) Δz_TD of each stance
+
+
+class RunningController:
+    """BID running over a foothold reference.
+
+    Parameters
+    ----------
+    reference
+        Desired footholds: a list (stepping stones) or a joystick.
+    parameters
+        Model and design parameters.
+    """
+
+    def __init__(self, reference: FootholdReference, parameters: RunningParameters) -> None:
+        self.reference = reference
+        self.parameters = parameters
+        self.phase = RunningPhase.FLIGHT
+        self.stance_index = 0
+        self.placed: list[FloatArray] = []
+        self.target = reference.foothold(0, 0.0).position
+        self._touchdown_height = -math.inf  # no touch-down before the first preview
+        self._stance_start = 0.0
+        self._stance_plan: _Plan | None = None
+        self._next_plan: _Plan | None = None
+
+    def gait(self, t: float) -> GaitParameters:
+        """Return the gait parameters for a touch-down at ``t`` [s]."""
+        p = self.parameters
+        if p.gait_design is not None and isinstance(self.reference, Joystick):
+            return design_gait(self.reference.speed(t), p.gait_design)
+        flight = math.sqrt(8.0 * (p.apex_height - p.touchdown_height) / 9.81)
+        return GaitParameters(p.touchdown_height, p.apex_height, p.stance_time, flight)
+
+    # -- planning ---------------------------------------------------------------------------
+
+    def _desired(
+        self, first: int, touchdown_time: float, gait: GaitParameters, flights: list[float]
+    ) -> FloatArray:
+        """Return the desired footholds of the preview, kept from crossing, shape (N, 3)."""
+        n = self.parameters.preview
+        times = [touchdown_time]
+        for j in range(n - 1):
+            times.append(times[-1] + gait.stance_time + flights[j])
+        desired = [self.reference.foothold(first + j, times[j]) for j in range(n)]
+        feet = np.array([d.position for d in desired])
+        if self.parameters.cross_over_margin is not None:
+            feet = avoid_cross_over(
+                feet,
+                [d.side for d in desired],
+                [d.heading for d in desired],
+                self.parameters.cross_over_margin,
+                range(1, n - 1),
+            )
+        return feet
+
+    def _solve(
+        self,
+        touchdown_time: float,
+        position: FloatArray,
+        velocity: FloatArray,
+        first: int,
+        fixed_first: FloatArray | None,
+        offsets: FloatArray,
+    ) -> _Plan:
+        """Solve the preview from a touch-down state; the first foothold is free unless fixed."""
+        gait = self.gait(touchdown_time)
+        n = self.parameters.preview
+        flights = [gait.flight_time] * (n - 1)
+        feet = self._desired(first, touchdown_time, gait, flights)
+        if fixed_first is not None:
+            feet[0] = fixed_first
+        stances = vertical_preview(
+            position[2],
+            velocity[2],
+            feet[:, 2],
+            [gait.stance_time] * n,
+            offsets[1:],
+            gait.apex_height,
+        )
+        if isinstance(self.reference, Joystick):  # footholds depend on the previewed times
+            floors = feet[:, 2].copy()
+            feet = self._desired(first, touchdown_time, gait, [s.flight_time for s in stances[:-1]])
+            if fixed_first is not None:
+                feet[0] = fixed_first
+            if not np.array_equal(feet[:, 2], floors):  # other floors, other vertical plans
+                stances = vertical_preview(
+                    position[2],
+                    velocity[2],
+                    feet[:, 2],
+                    [gait.stance_time] * n,
+                    offsets[1:],
+                    gait.apex_height,
+                )
+        parameters = np.empty((2, n, ORDER + 1))
+        for axis in range(2):
+            tau = np.array([position[axis], velocity[axis]])
+            if fixed_first is None:
+                feet[0, axis] = first_foothold(stances, tau, feet[1:, axis])  # (6.42)
+            parameters[axis] = horizontal_parameters(stances, tau, feet[:, axis])
+        return _Plan(stances, feet, parameters, offsets)
+
+    def _plan(
+        self,
+        touchdown_time: float,
+        position: FloatArray,
+        velocity: FloatArray,
+        first: int,
+        fixed_first: FloatArray | None = None,
+    ) -> _Plan:
+        """Solve the preview, with active leg length control (6.53) when asked for."""
+        p = self.parameters
+        desired = self.gait(touchdown_time).touchdown_height
+        offsets = np.full(p.preview, desired)  # offsets[0]: the touch-down given by `position`
+        plan = self._solve(touchdown_time, position, velocity, first, fixed_first, offsets)
+        if p.max_touchdown_leg is None:
+            return plan
+        for _ in range(p.leg_length_iterations):
+            legs = self._touchdown_legs(plan, position, velocity)
+            new = offsets.copy()
+            for j in range(1, p.preview):
+                new[j] = adjusted_touchdown_height(
+                    offsets[j], desired, legs[j], p.max_touchdown_leg
+                )
+            if np.allclose(new, offsets):
+                break
+            offsets = new
+            plan = self._solve(touchdown_time, position, velocity, first, fixed_first, offsets)
+        return plan
+
+    @staticmethod
+    def _touchdown_legs(plan: _Plan, position: FloatArray, velocity: FloatArray) -> FloatArray:
+        """Return the previewed touch-down leg lengths |x_TD,i − foot_i| [m]."""
+        legs = np.empty(len(plan.stances))
+        td = np.array(position, dtype=float)
+        for j, stance in enumerate(plan.stances):
+            legs[j] = float(np.linalg.norm(td - plan.feet[j]))
+            if j + 1 < len(plan.stances):
+                nxt = [stance.maps.next_touchdown @ plan.parameters[a, j] for a in range(2)]
+                td = np.array(
+                    [nxt[0][0], nxt[1][0], plan.feet[j + 1, 2] + plan.touchdown_offsets[j + 1]]
+                )
+        return legs
+
+    # -- control --------------------------------------------------------------------------
+
+    def update(self, t: float, com: ComState) -> CentroidalCommand:
+        """Return the command at time ``t`` [s] for the measured CoM state."""
+        time = as_scalar(t, "t")
+        x, v = com.position, com.velocity
+        p = self.parameters
+        if self.phase is RunningPhase.STANCE and time - self._stance_start >= self._stance_time():
+            self.phase = RunningPhase.FLIGHT
+            self.stance_index += 1
+            if self._next_plan is not None:
+                self.target = self._next_plan.feet[0]
+        if self.phase is RunningPhase.FLIGHT and x[2] < self._touchdown_height and v[2] < 0.0:
+            self._touch_down(time, x, v)
+        if self.phase is RunningPhase.FLIGHT:
+            force = np.zeros(3)
+            floor = float(self.target[2])
+            gait = self.gait(time)
+            dz = relative_touchdown_height(
+                x[2], v[2], floor, gait.touchdown_height, p.min_apex_clearance
+            )
+            self._touchdown_height = floor + dz  # (6.8)
+            td, dt = touchdown_state(x, v, self._touchdown_height)  # (6.7)
+            plan = self._plan(time + dt, td.position, td.velocity, self.stance_index)
+            self.target = plan.feet[0]
+            upcoming = plan.feet
+        else:
+            force = self._stance_force(time)
+            upcoming = self._predict_next(time, x, v)
+        feet = np.array([*self.placed, *upcoming]) if self.placed else upcoming
+        in_stance = self.phase is RunningPhase.STANCE
+        return CentroidalCommand(
+            external_force=force,
+            support=(self.stance_index,) if in_stance else (),
+            footholds=feet,
+            phase=self.stance_index,
+            diagnostics={
+                "in_stance": np.array([1.0 if in_stance else 0.0]),
+                "target": upcoming[0].copy(),
+                "touchdown_height": np.array([self._touchdown_height]),
+            },
+        )
+
+    def _stance_time(self) -> float:
+        assert self._stance_plan is not None
+        return self._stance_plan.stances[0].vertical.stance_time
+
+    def _touch_down(self, t: float, x: FloatArray, v: FloatArray) -> None:
+        """Place the foot at its target and freeze the stance plan from the actual state."""
+        foot = self.target.copy()
+        self.placed.append(foot)
+        self._stance_plan = self._plan(t, x, v, self.stance_index, fixed_first=foot)
+        self._stance_start = t
+        self.phase = RunningPhase.STANCE
+
+    def _stance_force(self, t: float) -> FloatArray:
+        """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the frozen plan."""
+        plan = self._stance_plan
+        assert plan is not None
+        t_s = t - self._stance_start
+        acceleration = np.array(
+            [
+                time_vector(t_s, ORDER, 2) @ plan.parameters[0, 0],
+                time_vector(t_s, ORDER, 2) @ plan.parameters[1, 0],
+                plan.stances[0].vertical.evaluate(t_s, 2),
+            ]
+        )
+        m = self.parameters.mass
+        return m * acceleration - gravity_force(m)
+
+    def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> FloatArray:
+        """Predict the take-off by (6.43) and solve the next preview; return its footholds."""
+        plan = self._stance_plan
+        assert plan is not None
+        t_s, T = t - self._stance_start, self._stance_time()
+        vertical = plan.stances[0].vertical
+        rows = (
+            time_vector(T, ORDER, 0) - time_vector(t_s, ORDER, 0),
+            time_vector(T, ORDER, 1) - time_vector(t_s, ORDER, 1),
+        )
+        takeoff_x = np.array(
+            [
+                x[0] + rows[0] @ plan.parameters[0, 0],
+                x[1] + rows[0] @ plan.parameters[1, 0],
+                x[2] + vertical.evaluate(T) - vertical.evaluate(t_s),
+            ]
+        )  # (6.43), feedback + preview
+        takeoff_v = np.array(
+            [
+                v[0] + rows[1] @ plan.parameters[0, 0],
+                v[1] + rows[1] @ plan.parameters[1, 0],
+                v[2] + vertical.evaluate(T, 1) - vertical.evaluate(t_s, 1),
+            ]
+        )
+        nxt = self.stance_index + 1
+        floor = float(plan.feet[1, 2])
+        gait = self.gait(t)
+        dz = relative_touchdown_height(
+            takeoff_x[2],
+            takeoff_v[2],
+            floor,
+            gait.touchdown_height,
+            self.parameters.min_apex_clearance,
+        )
+        td, dt = touchdown_state(takeoff_x, takeoff_v, floor + dz)
+        self._next_plan = self._plan(t + (T - t_s) + dt, td.position, td.velocity, nxt)
+        return self._next_plan.feet

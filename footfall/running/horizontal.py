@@ -1,0 +1,155 @@
+"""Horizontal stance plan with force focusing (thesis Sec. 6.4.2).
+
+Per horizontal axis χ ∈ {x, y}, the CoM during stance i is a quintic χ(t) = t_χ(t)ᵀ p_χ,i.
+Five linear conditions (6.18) fix the touch-down state, zero horizontal force at both ends
+and the next touch-down position after the flight of duration T_f (6.19); the one free
+direction r_χ of their solutions (6.20) shapes the leg-force rays. The rays meet the floor
+at χ_int(t) = d_χ(t)ᵀ p_χ (6.21), (6.26), whose mean over the stance is e_χᵀ p_χ (6.27)–
+(6.28) and mean-square spread pᵀ M p (6.29)–(6.34). The focusing choice p̃* (6.35) gives
+the map Ω B⁺ (6.36) from conditions to parameters; setting the mean intersection to the
+foot gives the touch-down-state and foot maps of (6.37)–(6.38), and (6.39) previews the
+next touch-down.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.centroidal import GRAVITY
+from footfall.math import right_pseudo_inverse, time_vector
+from footfall.running.vertical import VerticalPlan
+
+ORDER = 5
+"""Horizontal polynomial order: six parameters."""
+
+
+def boundary_matrix(stance_time: float, flight_time: float) -> FloatArray:
+    """Return B_χ of (6.18), shape (5, 6).
+
+    The fourth row is the *acceleration* at take-off, t_χ̈(T_s): the text and (6.23) ask
+    for zero horizontal force at both ends; the printed (6.18) shows t_χ̇ there, a typo.
+    """
+    T = stance_time
+    return np.vstack(
+        [
+            time_vector(0.0, ORDER, 0),
+            time_vector(0.0, ORDER, 1),
+            time_vector(0.0, ORDER, 2),
+            time_vector(T, ORDER, 2),
+            time_vector(T, ORDER, 0) + flight_time * time_vector(T, ORDER, 1),  # (6.19)
+        ]
+    )
+
+
+def intersection_map(vertical: VerticalPlan, floor: float, t: float) -> FloatArray:
+    """Return d_χ(t) of (6.26), shape (6,): χ_int(t) = d_χ(t)ᵀ p_χ for p_χ of form (6.23)."""
+    T, p = vertical.stance_time, vertical.null_parameter
+    z_td, zd_td = vertical.coefficients[0], vertical.coefficients[1]
+    beta = z_td - floor + zd_td * t - 0.5 * GRAVITY * t**2 - 2.0 * p * T * t**3 + p * t**4
+    return np.array([1.0, t, 0.0, t**3, t**4 - beta / p, t**5 - 5.0 * beta / (3.0 * p) * (t + T)])
+
+
+def mean_intersection_map(vertical: VerticalPlan, floor: float) -> FloatArray:
+    """Return e_χ of (6.28), shape (6,): the stance mean of d_χ(t) (6.27)."""
+    T, p = vertical.stance_time, vertical.null_parameter
+    z_td, zd_td, g = vertical.coefficients[0], vertical.coefficients[1], GRAVITY
+    return np.array(
+        [
+            1.0,
+            T / 2.0,
+            0.0,
+            T**3 / 4.0,
+            (floor - z_td - zd_td * T / 2.0 + g * T**2 / 6.0) / p + T**4 / 2.0,
+            5.0 * T / (2.0 * p) * (floor - z_td - 5.0 * zd_td * T / 9.0 + 7.0 * g * T**2 / 36.0)
+            + 19.0 * T**5 / 18.0,
+        ]
+    )
+
+
+def spread_matrix(vertical: VerticalPlan, floor: float) -> FloatArray:
+    """Return M_χ = Φ T Φᵀ (6.32)–(6.34), shape (6, 6): the mean-square spread pᵀ M p."""
+    T, p = vertical.stance_time, vertical.null_parameter
+    z_td, zd_td, g = vertical.coefficients[0], vertical.coefficients[1], GRAVITY
+    v1 = floor - z_td - zd_td * T
+    v2 = g * T / 2.0 - zd_td
+    v3 = 2.0 * p * T**2 + g / 2.0
+    c = 5.0 / (3.0 * p)
+    Phi = np.array(
+        [
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0],
+            [-zd_td / p, g / (2.0 * p), 2.0 * T, 0.0, 0.0],
+            [c * v1, c * v2, c * v3, 5.0 * T / 3.0, -2.0 / 3.0],
+        ]
+    )  # (6.33)
+    Tf = np.array(
+        [
+            [T**2 / 12, T**3 / 12, 3 * T**4 / 40, T**5 / 15, 5 * T**6 / 84],
+            [T**3 / 12, 4 * T**4 / 45, T**5 / 12, 8 * T**6 / 105, 5 * T**7 / 72],
+            [3 * T**4 / 40, T**5 / 12, 9 * T**6 / 112, 3 * T**7 / 40, 5 * T**8 / 72],
+            [T**5 / 15, 8 * T**6 / 105, 3 * T**7 / 40, 16 * T**8 / 225, T**9 / 15],
+            [5 * T**6 / 84, 5 * T**7 / 72, 5 * T**8 / 72, T**9 / 15, 25 * T**10 / 396],
+        ]
+    )  # (6.34)
+    return Phi @ Tf @ Phi.T
+
+
+@dataclass(frozen=True)
+class StanceMaps:
+    """Linear maps of one stance, per horizontal axis.
+
+    Attributes
+    ----------
+    touchdown_map
+        A_TD,χ (6.37), shape (6, 2): p_χ from the touch-down state τ = [χ_TD, χ̇_TD].
+    foot_map
+        e_χ^⊕ (6.37), shape (6,): p_χ from the foot position (mean intersection).
+    next_touchdown
+        S (6.39), shape (2, 6): the next touch-down state from p_χ.
+    mean_intersection
+        e_χ (6.28), shape (6,).
+    focusing
+        Ω_χ B_χ⁺ (6.36), shape (6, 5): p_χ from the boundary values b_χ.
+    spread
+        M_χ (6.32), shape (6, 6).
+    """
+
+    touchdown_map: FloatArray
+    foot_map: FloatArray
+    next_touchdown: FloatArray
+    mean_intersection: FloatArray
+    focusing: FloatArray
+    spread: FloatArray
+
+    def parameters(self, touchdown: FloatArray, foot: float) -> FloatArray:
+        """Return p_χ = A_TD τ + e^⊕ χ_foot (6.38) [m, m/s, ...], shape (6,)."""
+        return self.touchdown_map @ touchdown + self.foot_map * foot
+
+
+def stance_maps(vertical: VerticalPlan, floor: float, flight_time: float) -> StanceMaps:
+    """Return the maps (6.36)–(6.39) of a stance with ``vertical`` plan over ``floor`` [m].
+
+    ``flight_time`` [s] is T_f of the flight that follows, from the vertical take-off.
+    """
+    T = vertical.stance_time
+    B = boundary_matrix(T, flight_time)
+    B_plus = right_pseudo_inverse(B)
+    r = np.append(-np.linalg.solve(B[:, :ORDER], B[:, ORDER]), 1.0)  # (6.11)
+    M = spread_matrix(vertical, floor)
+    Omega = np.eye(ORDER + 1) - np.outer(r, r @ M) / float(r @ M @ r)  # (6.35)–(6.36)
+    e = mean_intersection_map(vertical, floor)
+    Pi, pi = B_plus[:, :2], B_plus[:, 4]
+    e_plus = Omega @ pi / float(e @ Omega @ pi)  # (6.37)
+    A_td = (np.eye(ORDER + 1) - np.outer(e_plus, e)) @ Omega @ Pi
+    S = np.vstack(
+        [
+            time_vector(T, ORDER, 0) + flight_time * time_vector(T, ORDER, 1),
+            time_vector(T, ORDER, 1),
+        ]
+    )  # (6.39)
+    return StanceMaps(A_td, e_plus, S, e, Omega @ B_plus, M)

@@ -1,0 +1,135 @@
+"""Footstep targeting over a multi-stance preview (thesis Sec. 6.4.3).
+
+The BID preview chains N ≥ 2 stances. Vertically each stance aims at the apex above the next
+floor (6.15)–(6.17), the last at rest (ż_TO,N = 0), and the flights between them follow from
+the take-offs (6.5)–(6.6). Horizontally, per axis, each stance's parameters are
+p_i = A_TD,i τ_i + e_i^⊕ χ_foot,i (6.38) and the next touch-down is τ_{i+1} = S_i p_i (6.39).
+Chaining them, p_N is affine in τ₁ and the footholds (6.40); the terminal constraint
+χ̇_TO,N = 0 (6.41) then fixes the first foothold, the control variable, while all later
+footholds are the desired ones (6.42).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array
+from footfall._typing import FloatArray
+from footfall.centroidal import GRAVITY
+from footfall.errors import InvalidInputError
+from footfall.math import time_vector
+from footfall.running.flight import time_to_touchdown
+from footfall.running.horizontal import ORDER, StanceMaps, stance_maps
+from footfall.running.vertical import VerticalPlan
+
+
+@dataclass(frozen=True)
+class PreviewedStance:
+    """One stance of the preview.
+
+    Attributes
+    ----------
+    vertical
+        Its vertical plan.
+    floor
+        z_floor,i [m], the height of its foothold.
+    flight_time
+        T_f,i [s] of the flight after it (0 for the last stance, which ends at rest).
+    maps
+        Its horizontal maps (6.36)–(6.39).
+    """
+
+    vertical: VerticalPlan
+    floor: float
+    flight_time: float
+    maps: StanceMaps
+
+
+def vertical_preview(
+    touchdown_height: float,
+    touchdown_velocity: float,
+    floors: npt.ArrayLike,
+    stance_times: npt.ArrayLike,
+    touchdown_offset: npt.ArrayLike,
+    apex_offset: float,
+) -> tuple[PreviewedStance, ...]:
+    """Return the chained stances of the preview, vertical plans first (Sec. 6.4.1).
+
+    Parameters
+    ----------
+    touchdown_height, touchdown_velocity
+        z_TD,1 [m] and ż_TD,1 [m/s] of the first stance.
+    floors
+        z_floor,i [m] of the N previewed footholds.
+    stance_times
+        T_s,i [s], shape (N,).
+    touchdown_offset
+        Δz_TD [m] above the floor of the touch-downs on stances 2 ... N: a scalar or
+        shape (N − 1,) (leg length control (6.53) lowers them one by one).
+    apex_offset
+        Δz_apex,des [m] above the floor.
+    """
+    z_floor = as_array(floors, "floors", (None,))
+    T_s = as_array(stance_times, "stance_times", (z_floor.size,))
+    if z_floor.size < 2:
+        raise InvalidInputError("the BID preview needs at least two stances")
+    offsets = np.broadcast_to(as_array(touchdown_offset, "touchdown_offset"), (z_floor.size - 1,))
+    if not np.all(apex_offset > offsets):
+        raise InvalidInputError(
+            f"the apex ({apex_offset} m) must lie above the touch-down height ({offsets} m)"
+        )
+    stances = []
+    z_td, zd_td = float(touchdown_height), float(touchdown_velocity)
+    for i in range(z_floor.size):
+        last = i == z_floor.size - 1
+        apex = None if last else float(z_floor[i + 1]) + apex_offset  # (6.15)
+        vertical = VerticalPlan.through(z_td, zd_td, float(T_s[i]), apex)
+        flight = 0.0
+        if not last:
+            z_to, zd_to = vertical.takeoff()
+            z_td = float(z_floor[i + 1] + offsets[i])
+            flight = time_to_touchdown(z_to, zd_to, z_td)  # (6.6)
+            zd_td = zd_to - GRAVITY * flight
+        maps = stance_maps(vertical, float(z_floor[i]), flight)
+        stances.append(PreviewedStance(vertical, float(z_floor[i]), flight, maps))
+    return tuple(stances)
+
+
+def first_foothold(
+    stances: tuple[PreviewedStance, ...], touchdown: npt.ArrayLike, desired_feet: npt.ArrayLike
+) -> float:
+    """Return χ_foot,1 (6.42) [m] for one horizontal axis.
+
+    Parameters
+    ----------
+    touchdown
+        τ_χ,1 = [χ_TD,1, χ̇_TD,1] [m, m/s].
+    desired_feet
+        χ_foot,des,i [m] of stances 2 ... N, shape (N − 1,).
+    """
+    tau = as_array(touchdown, "touchdown", (2,))
+    feet = as_array(desired_feet, "desired_feet", (len(stances) - 1,))
+    n = len(stances)
+    G = [np.eye(ORDER + 1) for _ in range(n)]
+    for i in range(n - 2, -1, -1):  # G_i = G_{i+1} A_TD,i+1 S_i, from G_N = I
+        G[i] = G[i + 1] @ stances[i + 1].maps.touchdown_map @ stances[i].maps.next_touchdown
+    eta = sum((G[i] @ stances[i].maps.foot_map * feet[i - 1] for i in range(1, n)), np.zeros(6))
+    velocity_row = time_vector(stances[-1].vertical.stance_time, ORDER, 1)  # (6.41)
+    free = G[0] @ stances[0].maps.touchdown_map @ tau + eta
+    return float(-(velocity_row @ free) / (velocity_row @ G[0] @ stances[0].maps.foot_map))
+
+
+def horizontal_parameters(
+    stances: tuple[PreviewedStance, ...], touchdown: npt.ArrayLike, feet: npt.ArrayLike
+) -> FloatArray:
+    """Return p_χ,i of every stance, shape (N, 6), by alternating (6.38) and (6.39)."""
+    tau = as_array(touchdown, "touchdown", (2,))
+    footholds = as_array(feet, "feet", (len(stances),))
+    parameters = np.empty((len(stances), ORDER + 1))
+    for i, stance in enumerate(stances):
+        parameters[i] = stance.maps.parameters(tau, float(footholds[i]))
+        tau = stance.maps.next_touchdown @ parameters[i]
+    return parameters
