@@ -1,0 +1,178 @@
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError
+from footfall.footsteps import FlatTerrain, Footstep, Side
+from footfall.running import (
+    FootholdList,
+    GaitDesign,
+    Joystick,
+    RunningController,
+    RunningParameters,
+    apex_height,
+    design_gait,
+    first_foothold,
+    horizontal_parameters,
+    keep_side,
+    touchdown_state,
+    vertical_preview,
+)
+from footfall.sim.point_mass_running import simulate_point_mass_running
+
+MASS = 50.0  # [kg]
+G = 9.81
+PARAMETERS = RunningParameters(
+    MASS, stance_time=0.25, touchdown_height=0.95, apex_height=1.03, preview=3
+)
+DESIRED = tuple(
+    Footstep(
+        np.array([0.45 * k, 0.1 * (-1) ** k, 0.03 * (k % 3)]),
+        Side.LEFT if k % 2 == 0 else Side.RIGHT,
+        0.0,
+    )
+    for k in range(12)
+)
+
+
+def test_deadbeat_after_one_stance() -> None:
+    controller = RunningController(FootholdList(DESIRED), PARAMETERS)
+    x0, v0 = np.array([-0.2, 0.05, 1.05]), np.array([1.6, -0.3, 0.2])  # perturbed flight
+    controller.update(0.0, ComState(x0, v0))
+    z_td = float(controller.update(1e-9, ComState(x0, v0)).diagnostics["touchdown_height"][0])
+    td1, t_td = touchdown_state(x0, v0, z_td)
+    t1 = t_td + 1e-9
+    state1 = (td1.position + 1e-9 * td1.velocity, td1.velocity)
+    command = controller.update(t1, ComState(*state1))
+    assert command.support == (0,)
+    foot1 = command.footholds[0]
+
+    def rhs(t: float, s: np.ndarray) -> np.ndarray:
+        force = controller.update(t, ComState(s[:3], s[3:])).external_force
+        return np.concatenate((s[3:], force / MASS + [0, 0, -G]))
+
+    T = PARAMETERS.stance_time
+    stance = solve_ivp(
+        rhs, (t1, t1 + T - 1e-9), np.concatenate(state1), rtol=1e-12, atol=1e-12, dense_output=True
+    )
+    x_to, v_to = stance.y[:3, -1], stance.y[3:, -1]
+    floors = [foot1[2], DESIRED[1].position[2], DESIRED[2].position[2]]
+    # The force rays of the stance meet the floor, on average over the stance, at the foot:
+    # (6.21) from the integrated trajectory and the commanded forces, by Gauss-Legendre
+    # quadrature (exact for the polynomial ray; the end points, where f_z = 0, are avoided).
+    nodes, weights = np.polynomial.legendre.leggauss(12)
+    mean = np.zeros(2)
+    for node, weight in zip(nodes, weights, strict=True):
+        t = t1 + 0.5 * (node + 1.0) * (T - 1e-9)
+        s = stance.sol(t)
+        force = controller.update(t, ComState(s[:3], s[3:])).external_force
+        mean += 0.5 * weight * (s[:2] - force[:2] / force[2] * (s[2] - foot1[2]))
+    np.testing.assert_allclose(mean, foot1[:2], atol=1e-6)
+    # The apex of the next flight is the desired one above the next floor (6.15).
+    assert apex_height(x_to[2], v_to[2]) == pytest.approx(
+        floors[1] + PARAMETERS.apex_height, abs=1e-6
+    )
+    # The next touch-down state is the one previewed at the first touch-down (6.39).
+    stances = vertical_preview(
+        state1[0][2],
+        state1[1][2],
+        floors,
+        [T] * 3,
+        PARAMETERS.touchdown_height,
+        PARAMETERS.apex_height,
+    )
+    td2, _ = touchdown_state(x_to, v_to, floors[1] + PARAMETERS.touchdown_height)
+    vertical_td2 = stances[0].vertical.takeoff()[1] - G * stances[0].flight_time
+    assert td2.velocity[2] == pytest.approx(vertical_td2, abs=1e-6)
+    for axis in range(2):
+        feet = [foot1[axis], DESIRED[1].position[axis], DESIRED[2].position[axis]]
+        p = horizontal_parameters(stances, [state1[0][axis], state1[1][axis]], feet)
+        previewed = stances[0].maps.next_touchdown @ p[0]
+        np.testing.assert_allclose(previewed, [td2.position[axis], td2.velocity[axis]], atol=1e-6)
+        for i in range(1, 3):  # previewed footholds except the first are the desired ones
+            assert stances[i].maps.mean_intersection @ p[i] == pytest.approx(feet[i], abs=1e-9)
+        # Deadbeat: replanned at the second touch-down over the rest of the same preview,
+        # the control variable, the second foothold, is exactly the desired one.
+        rest = (stances[1], stances[2])
+        foot2 = first_foothold(rest, [td2.position[axis], td2.velocity[axis]], [feet[2]])
+        assert foot2 == pytest.approx(feet[1], abs=1e-6)
+
+
+def run(reference, parameters: RunningParameters, duration: float, project: bool = True):  # type: ignore[no-untyped-def]
+    controller = RunningController(reference, parameters)
+    start = ComState(np.array([0.0, 0.0, parameters.apex_height]), np.zeros(3))
+    log = simulate_point_mass_running(
+        lambda t, s: controller.update(t, s), start, MASS, FlatTerrain(), duration, project=project
+    )
+    return log, controller
+
+
+def test_running_from_rest_to_a_steady_speed_with_projected_forces() -> None:
+    joystick = Joystick([0.0, 1.5], [0.0, 2.0], lateral_offset=0.1)
+    log, controller = run(joystick, PARAMETERS, 4.0)
+    assert not log.fell
+    series = log.arrays()
+    assert series["com_velocity"][-500:, 0].mean() == pytest.approx(2.0, abs=0.2)
+    # Projected forces point along the leg and never pull.
+    stance = ~np.isnan(series["stance_foot"][:, 0])
+    leg = series["com"][stance] - series["stance_foot"][stance]
+    force = series["applied_force"][stance]
+    assert np.all(np.einsum("ij,ij->i", force, leg) >= -1e-9)
+    assert controller.stance_index >= 6
+
+
+def test_footholds_track_a_foothold_list_better_with_longer_previews() -> None:
+    # Each replanning moves the terminal constraint one stance on (receding horizon), so
+    # the control-variable foothold differs from the desired one by an amount that
+    # shrinks with the preview length N.
+    errors = {}
+    for n in (3, 4):
+        parameters = RunningParameters(MASS, 0.25, 0.95, 1.03, preview=n)
+        log, _ = run(FootholdList(DESIRED[:10]), parameters, 3.0, project=False)
+        assert not log.fell
+        placed = log.footholds
+        planned = np.array([f.position for f in DESIRED[: len(placed)]])
+        errors[n] = float(np.abs(placed[2:, :2] - planned[2:, :2]).max())
+    assert errors[4] < errors[3] / 3
+    assert errors[4] < 0.01  # [m]
+
+
+def test_gait_design_6_47_to_6_52() -> None:
+    design = GaitDesign()
+    for speed in (0.5, 2.0, 5.0):
+        gait = design_gait(speed, design)
+        f = gait.flight_time / (gait.flight_time + gait.stance_time)
+        assert f == pytest.approx(design.flight_fraction)
+        stride = speed * (gait.stance_time + gait.flight_time)
+        assert stride <= design.max_stride + 1e-9  # (6.48)–(6.49)
+        assert (
+            np.hypot(gait.touchdown_height, speed * gait.stance_time / 2)
+            <= design.max_touchdown_leg + 1e-9
+        )
+        assert gait.flight_time == pytest.approx(
+            np.sqrt(8 * (gait.apex_height - gait.touchdown_height) / G)
+        )
+
+
+def test_keep_side_projects_onto_the_safe_half_plane() -> None:
+    other = np.array([1.0, 0.0, 0.0])
+    crossing = np.array([1.3, -0.05, 0.0])  # a left foot placed right of the right foot
+    moved = keep_side(crossing, other, 0.0, Side.LEFT, 0.08)
+    np.testing.assert_allclose(moved, [1.3, 0.08, 0.0])  # smallest move: straight across
+    fine = np.array([1.3, 0.2, 0.0])
+    np.testing.assert_array_equal(keep_side(fine, other, 0.0, Side.LEFT, 0.08), fine)
+    turned = keep_side(np.array([1.0, 1.0, 0.0]), other, np.pi / 2, Side.RIGHT, 0.1)
+    assert turned[0] == pytest.approx(1.1)  # heading +y: the right side is +x
+
+
+def test_bad_running_parameters_raise_named_errors() -> None:
+    with pytest.raises(InvalidInputError, match="apex_height"):
+        RunningParameters(MASS, touchdown_height=1.0, apex_height=0.9)
+    with pytest.raises(InvalidInputError, match="N >= 2"):
+        RunningParameters(MASS, preview=1)
+    with pytest.raises(InvalidInputError, match="positive"):
+        RunningParameters(MASS, stance_time=0.0)
+    controller = RunningController(FootholdList(DESIRED), PARAMETERS)
+    with pytest.raises(InvalidInputError):
+        controller.update(0.0, ComState(np.array([0, np.inf, 1.0]), np.zeros(3)))
