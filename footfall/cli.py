@@ -15,8 +15,12 @@ def _progress(fraction: float) -> None:
     print(f"\r  simulating ... {100 * fraction:3.0f} %", end="", flush=True)
 
 
-def _print_metrics(metrics: dict[str, object]) -> None:
+def _print_metrics(metrics: dict[str, object], indent: str = "  ") -> None:
     for key, value in metrics.items():
+        if isinstance(value, dict):
+            print(f"{indent}{key}:")
+            _print_metrics(value, indent + "  ")
+            continue
         if value is None:
             shown = "n/a"
         elif isinstance(value, float):
@@ -25,32 +29,46 @@ def _print_metrics(metrics: dict[str, object]) -> None:
             shown = "[" + ", ".join(f"{v:.4g}" for v in value) + "]"
         else:
             shown = str(value)
-        print(f"  {key:40s} {shown}")
+        print(f"{indent}{key:40s} {shown}")
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from footfall.report import plot_walking, write_log, write_metrics
-    from footfall.scenarios.walking import load_walking_scenario, run_walking_scenario
+    from dataclasses import replace
 
-    scenario = load_walking_scenario(args.scenario)
+    from footfall.report import plot_running, plot_walking, write_log, write_metrics
+    from footfall.scenarios.catalog import load_scenario
+    from footfall.scenarios.running import RunningScenario, run_running_scenario
+    from footfall.scenarios.walking import run_walking_scenario
+
+    scenario = load_scenario(args.scenario)
     if args.duration is not None:
-        from dataclasses import replace
-
         scenario = replace(scenario, duration=args.duration)
     print(f"footfall simulate {scenario.name}: {scenario.description}")
-    print(
-        f"  {len(scenario.footsteps) - 1} steps, {scenario.duration:g} s at "
-        f"{1.0 / scenario.dt:g} Hz, {len(scenario.perturbations)} perturbation(s)",
-        flush=True,
-    )
-    result = run_walking_scenario(scenario, None if args.quiet else _progress)
+    progress = None if args.quiet else _progress
+    out_dir = Path(args.out or f"out/{scenario.name}")
+    if isinstance(scenario, RunningScenario):
+        print(
+            f"  {len(scenario.variants)} run(s) of {scenario.duration:g} s at "
+            f"{1.0 / scenario.dt:g} Hz",
+            flush=True,
+        )
+        running = run_running_scenario(scenario, progress)
+        metrics = running.metrics
+        series = {f"{r.variant.name}__{k}": v for r in running.runs for k, v in r.log.items()}
+        plots = [] if args.no_plots else plot_running(running, out_dir)
+    else:
+        print(
+            f"  {len(scenario.footsteps) - 1} steps, {scenario.duration:g} s at "
+            f"{1.0 / scenario.dt:g} Hz, {len(scenario.perturbations)} perturbation(s)",
+            flush=True,
+        )
+        walking = run_walking_scenario(scenario, progress)
+        metrics, series = dict(walking.metrics), walking.log
+        plots = [] if args.no_plots else plot_walking(walking, out_dir)
     if not args.quiet:
         print("\r  simulating ... done  ")
-    out_dir = Path(args.out or f"out/{scenario.name}")
-    written = [write_metrics(result.metrics, out_dir), write_log(result.log, out_dir)]
-    if not args.no_plots:
-        written.extend(plot_walking(result, out_dir))
-    _print_metrics(dict(result.metrics))
+    written = [write_metrics(metrics, out_dir), write_log(series, out_dir), *plots]
+    _print_metrics(metrics)
     for path in written:
         print(f"  wrote {path}")
     return 0
@@ -136,7 +154,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub.set_defaults(handler=_simulate)
         return sub
 
-    simulate = add_simulate("simulate", "run a scenario: a built-in name or a TOML file")
+    simulate = add_simulate("simulate", "run a walking or running scenario: name or TOML file")
     simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
     demo = add_simulate("demo", "run the main demo (until whole-body walking lands: crater)")
     demo.set_defaults(scenario="crater")
@@ -165,10 +183,11 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from footfall.scenarios.walking import builtin_scenarios, load_walking_scenario
+    from footfall.scenarios.catalog import load_scenario, scenario_kind
+    from footfall.scenarios.common import builtin_scenarios
 
     for name in builtin_scenarios():
-        print(f"  {name:20s} {load_walking_scenario(name).description}")
+        print(f"  {name:20s} {scenario_kind(name):8s} {load_scenario(name).description}")
     return 0
 
 

@@ -8,8 +8,11 @@ from pathlib import Path
 
 import numpy as np
 
+from footfall.footsteps import SteppingStonesTerrain
+from footfall.running import Joystick
 from footfall.scenarios.orientation import OrientationTrackingResult
 from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
+from footfall.scenarios.running import RunningResult
 from footfall.scenarios.walking import WalkingResult
 
 
@@ -192,3 +195,119 @@ def plot_push_envelope(entries: list[EnvelopeEntry], name: str, out_dir: Path) -
     fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
     return path
+
+
+def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
+    """Plot a point-mass running run like Fig. 6.10–6.12; return the PNG paths."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    scenario = result.scenario
+    paths: list[Path] = []
+    joystick = scenario.reference if isinstance(scenario.reference, Joystick) else None
+
+    fig, axes = plt.subplots(
+        len(result.runs), 3, figsize=(12.0, 3.2 * len(result.runs)), squeeze=False
+    )
+    for row, run in zip(axes, result.runs, strict=True):
+        log = run.log
+        t, com, vel = log["time"], log["com"], log["com_velocity"]
+        reference = np.zeros((len(t), 2))
+        if joystick is not None:
+            reference = np.array([joystick.pose(float(ti))[:2] for ti in t])
+        stance = log["in_stance"][:, 0] > 0.5
+        perturbed = np.linalg.norm(log["perturbation"], axis=1) > 0.0
+        coords = [
+            (com[:, 0] - reference[:, 0], vel[:, 0], "Δx [m]", "ẋ [m/s]"),
+            (com[:, 1] - reference[:, 1], vel[:, 1], "Δy [m]", "ẏ [m/s]"),
+            (com[:, 2], vel[:, 2], "z [m]", "ż [m/s]"),
+        ]
+        for ax, (a, b, xl, yl) in zip(row, coords, strict=True):
+            for mask, colour, label in (
+                (~stance, "tab:blue", "flight"),
+                (stance & ~perturbed, "tab:green", "stance"),
+                (stance & perturbed, "tab:red", "stance, force on"),
+            ):
+                ax.plot(a[mask], b[mask], ".", markersize=1.0, color=colour, label=label)
+            ax.plot(a[0], b[0], "k*", markersize=9)
+            ax.set_xlabel(xl)
+            ax.set_ylabel(yl)
+            ax.grid(True, alpha=0.3)
+        row[0].set_title(f"{run.variant.name}", loc="left")
+    axes[0, 2].legend(loc="upper right", markerscale=8)
+    fig.suptitle(f"{scenario.name}: phase plots (cf. Fig. 6.10; star: start)")
+    fig.tight_layout()
+    paths.append(out_dir / "running_phase.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+
+    fig, (top, errors) = plt.subplots(2, 1, figsize=(11.0, 7.5))
+    if isinstance(scenario.terrain, SteppingStonesTerrain):
+        for cx, cy, _, half in scenario.terrain.stones:
+            top.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, color="0.85"))
+    for run in result.runs:
+        log = run.log
+        (line,) = top.plot(
+            log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label=f"CoM ({run.variant.name})"
+        )
+        top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "x", color=line.get_color())
+        error = np.linalg.norm((log["footholds"] - log["desired_footholds"])[:, :2], axis=1)
+        errors.plot(
+            np.arange(error.size), 100 * error, "o-", color=line.get_color(), label=run.variant.name
+        )
+    desired = result.runs[0].log["desired_footholds"]
+    top.plot(desired[:, 0], desired[:, 1], "ko", markersize=3, label="desired footholds")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.legend(loc="best", fontsize=8)
+    top.set_title(f"{scenario.name}: CoM and footholds (x: placed)")
+    errors.set_xlabel("step")
+    errors.set_ylabel("foothold error [cm]")
+    errors.grid(True, alpha=0.3)
+    errors.legend()
+    fig.tight_layout()
+    paths.append(out_dir / "running_footholds.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+
+    steps = result.runs[0].steps
+    fig, axes = plt.subplots(5, 1, figsize=(9.0, 9.0), sharex=True)
+    rows = [
+        ("stance_time_s", "T_s [s]"),
+        ("flight_time_s", "T_f [s]"),
+        ("apex_height_m", "apex [m]"),
+        ("touchdown_height_m", "Δz_TD [m]"),
+        ("touchdown_leg_m", "leg at TD [m]"),
+    ]
+    for ax, (key, label) in zip(axes, rows, strict=True):
+        ax.plot(steps["touchdown_time_s"], steps[key], "o-", markersize=3)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("touch-down time [s]")
+    axes[0].set_title(f"{scenario.name} ({result.runs[0].variant.name}): gait per step")
+    fig.tight_layout()
+    paths.append(out_dir / "running_steps.png")
+    fig.savefig(paths[-1], dpi=110)
+    plt.close(fig)
+
+    deviation = result.runs[0].log.get("intersection_deviation")
+    if deviation is not None and len(deviation):
+        fig, ax = plt.subplots(figsize=(10.0, 3.5))
+        pieced = np.arange(len(deviation)) * scenario.dt  # stance phases pieced together
+        ax.plot(pieced, 1000 * deviation[:, 1], label="x_int − mean")
+        ax.plot(pieced, 1000 * deviation[:, 2], label="y_int − mean")
+        ax.set_xlabel("time in stance, stances pieced together [s]")
+        ax.set_ylabel("deviation [mm]")
+        ax.set_title(f"{scenario.name}: force-ray intersection about its mean (cf. Fig. 6.12)")
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        fig.tight_layout()
+        paths.append(out_dir / "force_focus.png")
+        fig.savefig(paths[-1], dpi=110)
+        plt.close(fig)
+    return paths

@@ -4,11 +4,9 @@ import pytest
 
 from footfall.cli import main
 from footfall.errors import ScenarioError
-from footfall.scenarios.walking import (
-    builtin_scenarios,
-    load_walking_scenario,
-    run_walking_scenario,
-)
+from footfall.scenarios.catalog import load_scenario
+from footfall.scenarios.common import builtin_scenarios
+from footfall.scenarios.walking import load_walking_scenario, run_walking_scenario
 
 CRATER = (Path(__file__).resolve().parents[1] / "footfall/scenarios/data/crater.toml").read_text()
 
@@ -79,7 +77,7 @@ def test_malformed_scenarios_name_the_problem(
 def test_builtin_scenarios_load() -> None:
     assert "crater" in builtin_scenarios()
     for name in builtin_scenarios():
-        load_walking_scenario(name)
+        load_scenario(name)
     with pytest.raises(ScenarioError, match="unknown scenario"):
         load_walking_scenario("no-such-walk")
 

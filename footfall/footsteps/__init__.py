@@ -19,6 +19,7 @@ from footfall.footsteps.terrain import (
     FlatTerrain,
     HeightMapTerrain,
     StairsTerrain,
+    SteppingStonesTerrain,
     Terrain,
 )
 
@@ -33,6 +34,7 @@ __all__ = [
     "PointFootGait",
     "Side",
     "StairsTerrain",
+    "SteppingStonesTerrain",
     "Terrain",
     "TransitionPhase",
     "finite_foot_sequence",

@@ -185,3 +185,22 @@ class HeightMapTerrain(Terrain):
             (np.clip(xs, self._x[0], self._x[-1]), np.clip(ys, self._y[0], self._y[-1])), -1
         )
         return np.asarray(self._interpolate(points), dtype=np.float64).reshape(xs.shape)
+
+
+class SteppingStonesTerrain(Terrain):
+    """Square stones over a pit: each stone (x, y, top z, half side) [m]; ``pit`` elsewhere."""
+
+    def __init__(self, stones: npt.ArrayLike, pit: float = -1.0) -> None:
+        self.stones = as_array(stones, "stones", shape=(None, 4))
+        if np.any(self.stones[:, 3] <= 0.0):
+            raise InvalidInputError("every stone needs a positive half side")
+        self.pit = float(pit)
+
+    def height(self, x: npt.ArrayLike, y: npt.ArrayLike) -> FloatArray:
+        """Return the top of the highest stone under each point, or the pit."""
+        xs, ys = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        result = np.full(xs.shape, self.pit)
+        for cx, cy, top, half in self.stones:
+            on = (np.abs(xs - cx) <= half) & (np.abs(ys - cy) <= half)
+            result = np.where(on, np.maximum(result, top), result)
+        return result

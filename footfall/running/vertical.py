@@ -79,7 +79,14 @@ class VerticalPlan:
         stance_time: float,
         apex: float | None,
     ) -> VerticalPlan:
-        """Return the plan to the apex ``apex`` [m], or to rest (ż_TO = 0) for None."""
+        """Return the plan to the apex ``apex`` [m], or to rest (ż_TO = 0) for None.
+
+        Raises
+        ------
+        InfeasibleGaitError
+            No real root (6.17), or the root takes off downwards: the apex would lie
+            behind the take-off, and the next flight would not rise.
+        """
         if apex is None:
             p = rest_null_space_parameter(touchdown_velocity, stance_time)
         else:
@@ -87,7 +94,13 @@ class VerticalPlan:
         coefficients = np.array(
             [touchdown_height, touchdown_velocity, -0.5 * GRAVITY, -2.0 * stance_time * p, p]
         )  # (6.22)
-        return cls(coefficients, stance_time, p)
+        plan = cls(coefficients, stance_time, p)
+        if apex is not None and plan.takeoff()[1] < 0.0:
+            raise InfeasibleGaitError(
+                f"the stance would take off downwards towards the apex {apex:.3f} m "
+                f"(z_TD = {touchdown_height:.3f} m, ż_TD = {touchdown_velocity:.3f} m/s)"
+            )
+        return plan
 
     def evaluate(self, t: float, derivative: int = 0) -> float:
         """Return z⁽ᵈ⁾(t) [m/sᵈ] (6.2)."""

@@ -10,10 +10,8 @@ in the point-mass simulator and computes the metrics.
 from __future__ import annotations
 
 import math
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -22,30 +20,24 @@ from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import (
-    CraterTerrain,
     FiniteFootGait,
-    FlatTerrain,
     Footstep,
     Gait,
-    HeightMapTerrain,
     PointFootGait,
-    StairsTerrain,
     Terrain,
     turning_walk,
 )
+from footfall.scenarios.common import (
+    perturbation_from,
+    read_scenario_file,
+    recovery_steps,
+    terrain_from,
+)
 from footfall.scenarios.config import Table
-from footfall.sim import FallCriteria, ForceRamp, ForceWindow, Perturbation, Push
+from footfall.sim import FallCriteria, Perturbation
 from footfall.sim.perturbations import last_perturbation_time
 from footfall.sim.point_mass import simulate_point_mass_walking
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
-
-RECOVERY_TOLERANCE = 0.02
-"""Foothold distance from the plan [m] below which a step counts as back on the plan."""
 
 
 @dataclass(frozen=True)
@@ -70,65 +62,6 @@ class WalkingResult:
     scenario: WalkingScenario
     log: dict[str, FloatArray]
     metrics: dict[str, float | int | bool | None]
-
-
-def builtin_scenarios() -> list[str]:
-    """Return the names of the scenarios shipped with footfall."""
-    folder = resources.files("footfall.scenarios") / "data"
-    return sorted(
-        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
-    )
-
-
-def _read(source: str | Path) -> tuple[dict[str, object], Path | None]:
-    path = Path(source)
-    if path.suffix == ".toml" or path.exists():
-        try:
-            return tomllib.loads(path.read_text()), path.parent
-        except FileNotFoundError as error:
-            raise ScenarioError(f"no scenario file {path}") from error
-        except tomllib.TOMLDecodeError as error:
-            raise ScenarioError(f"{path} is not valid TOML: {error}") from error
-    resource = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
-    if not resource.is_file():
-        raise ScenarioError(
-            f"unknown scenario {str(source)!r}: not a file, and the built-in ones are "
-            f"{', '.join(builtin_scenarios())}"
-        )
-    return tomllib.loads(resource.read_text()), None
-
-
-def _terrain(table: Table, folder: Path | None) -> Terrain:
-    kind = table.choice("type", ("flat", "stairs", "crater", "heightmap"))
-    terrain: Terrain
-    if kind == "flat":
-        terrain = FlatTerrain(table.get("elevation", float, 0.0))
-    elif kind == "stairs":
-        terrain = StairsTerrain.from_rises(
-            table.get("first_edge", float), table.get("tread", float), table.numbers("rises")
-        )
-    elif kind == "crater":
-        default = CraterTerrain()
-        terrain = CraterTerrain(
-            center=table.vector("center", 2, default.center),  # type: ignore[arg-type]
-            rim=table.get("rim", float, default.rim),
-            floor=table.get("floor", float, default.floor),
-            rim_radius=table.get("rim_radius", float, default.rim_radius),
-            outer_radius=table.get("outer_radius", float, default.outer_radius),
-        )
-    else:
-        file = Path(table.get("file", str))
-        if not file.is_absolute() and folder is not None:
-            file = folder / file
-        try:
-            data = np.load(file)
-        except OSError as error:
-            raise ScenarioError(
-                f"cannot read height map 'terrain.file' = {file}: {error}"
-            ) from error
-        terrain = HeightMapTerrain(data["x"], data["y"], data["heights"])
-    table.finish()
-    return terrain
 
 
 def _footsteps(table: Table, terrain: Terrain) -> tuple[Footstep, ...]:
@@ -190,21 +123,6 @@ def _parameters(control: Table, model: Table) -> WalkingParameters:
     return parameters
 
 
-def _perturbation(table: Table) -> Perturbation:
-    kind = table.choice("type", ("force", "ramp", "push"))
-    perturbation: Perturbation
-    if kind == "push":
-        perturbation = Push(table.get("time", float), np.array(table.vector("velocity_change", 3)))
-    else:
-        start, end = table.get("start", float), table.get("end", float)
-        force = np.array(table.vector("force", 3))
-        perturbation = (
-            ForceWindow(start, end, force) if kind == "force" else ForceRamp(start, end, force)
-        )
-    table.finish()
-    return perturbation
-
-
 def load_walking_scenario(source: str | Path) -> WalkingScenario:
     """Read a walking scenario by built-in name or file path.
 
@@ -213,16 +131,18 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
     ScenarioError
         The file is missing or malformed; the message names the offending key.
     """
-    data, folder = _read(source)
+    data, folder = read_scenario_file(source)
     root = Table(data, "")
+    if root.choice("kind", ("walking", "running"), "walking") != "walking":
+        raise ScenarioError(f"{source} is a running scenario: use load_running_scenario")
     try:
-        terrain = _terrain(root.table("terrain"), folder)
+        terrain = terrain_from(root.table("terrain"), folder)
         footsteps = _footsteps(root.table("plan"), terrain)
         gait = _gait(root.table("gait"))
         parameters = _parameters(root.table("control"), root.table("model"))
         raw = root.get("perturbation", list, [])
         perturbations = tuple(
-            _perturbation(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
+            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
         )
         plan_end = gait.sequence(footsteps).end_time
         scenario = WalkingScenario(
@@ -242,21 +162,6 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
     except FootfallError as error:
         raise ScenarioError(f"scenario {source}: {error}") from error
     return scenario
-
-
-def _recovery_steps(
-    placed_times: FloatArray, errors: FloatArray, last_perturbation: float | None
-) -> int | None:
-    """Return the steps after the last perturbation until all later footholds are on plan."""
-    if last_perturbation is None:
-        return 0
-    after = errors[placed_times > last_perturbation]
-    outside = np.nonzero(after > RECOVERY_TOLERANCE)[0]
-    if outside.size == 0:
-        return 0
-    if outside[-1] == after.size - 1:
-        return None  # still off the plan at the end
-    return int(outside[-1]) + 1
 
 
 def run_walking_scenario(
@@ -295,7 +200,7 @@ def run_walking_scenario(
         "dcm_error_max_m": float(error.max()),
         "foothold_error_max_m": float(foothold_error.max()),
         "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
-        "recovery_steps": _recovery_steps(
+        "recovery_steps": recovery_steps(
             touchdowns[placed], foothold_error, last_perturbation_time(scenario.perturbations)
         ),
         "steps_taken": int(placed.sum()) - 1,

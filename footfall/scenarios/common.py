@@ -1,0 +1,127 @@
+"""What walking and running scenario files share: reading, terrain, perturbations, metrics."""
+
+from __future__ import annotations
+
+import sys
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.errors import ScenarioError
+from footfall.footsteps import (
+    CraterTerrain,
+    FlatTerrain,
+    HeightMapTerrain,
+    StairsTerrain,
+    SteppingStonesTerrain,
+    Terrain,
+)
+from footfall.scenarios.config import Table
+from footfall.sim import ForceRamp, ForceWindow, Perturbation, Push
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
+
+RECOVERY_TOLERANCE = 0.02
+"""Foothold distance from the plan [m] below which a step counts as back on the plan."""
+
+
+def builtin_scenarios() -> list[str]:
+    """Return the names of the scenarios shipped with footfall."""
+    folder = resources.files("footfall.scenarios") / "data"
+    return sorted(
+        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
+    )
+
+
+def read_scenario_file(source: str | Path) -> tuple[dict[str, object], Path | None]:
+    """Return the parsed TOML of a built-in name or a file, and the file's folder."""
+    path = Path(source)
+    if path.suffix == ".toml" or path.exists():
+        try:
+            return tomllib.loads(path.read_text()), path.parent
+        except FileNotFoundError as error:
+            raise ScenarioError(f"no scenario file {path}") from error
+        except tomllib.TOMLDecodeError as error:
+            raise ScenarioError(f"{path} is not valid TOML: {error}") from error
+    resource = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
+    if not resource.is_file():
+        raise ScenarioError(
+            f"unknown scenario {str(source)!r}: not a file, and the built-in ones are "
+            f"{', '.join(builtin_scenarios())}"
+        )
+    return tomllib.loads(resource.read_text()), None
+
+
+def terrain_from(table: Table, folder: Path | None) -> Terrain:
+    """Return the terrain of a ``[terrain]`` table."""
+    kind = table.choice("type", ("flat", "stairs", "crater", "heightmap", "stones"))
+    terrain: Terrain
+    if kind == "flat":
+        terrain = FlatTerrain(table.get("elevation", float, 0.0))
+    elif kind == "stairs":
+        terrain = StairsTerrain.from_rises(
+            table.get("first_edge", float), table.get("tread", float), table.numbers("rises")
+        )
+    elif kind == "stones":
+        stones = table.get("stones", list)
+        terrain = SteppingStonesTerrain(
+            np.array(stones, dtype=float), table.get("pit", float, -1.0)
+        )
+    elif kind == "crater":
+        default = CraterTerrain()
+        terrain = CraterTerrain(
+            center=table.vector("center", 2, default.center),  # type: ignore[arg-type]
+            rim=table.get("rim", float, default.rim),
+            floor=table.get("floor", float, default.floor),
+            rim_radius=table.get("rim_radius", float, default.rim_radius),
+            outer_radius=table.get("outer_radius", float, default.outer_radius),
+        )
+    else:
+        file = Path(table.get("file", str))
+        if not file.is_absolute() and folder is not None:
+            file = folder / file
+        try:
+            data = np.load(file)
+        except OSError as error:
+            raise ScenarioError(
+                f"cannot read height map 'terrain.file' = {file}: {error}"
+            ) from error
+        terrain = HeightMapTerrain(data["x"], data["y"], data["heights"])
+    table.finish()
+    return terrain
+
+
+def perturbation_from(table: Table) -> Perturbation:
+    """Return the perturbation of one ``[[perturbation]]`` table."""
+    kind = table.choice("type", ("force", "ramp", "push"))
+    perturbation: Perturbation
+    if kind == "push":
+        perturbation = Push(table.get("time", float), np.array(table.vector("velocity_change", 3)))
+    else:
+        start, end = table.get("start", float), table.get("end", float)
+        force = np.array(table.vector("force", 3))
+        perturbation = (
+            ForceWindow(start, end, force) if kind == "force" else ForceRamp(start, end, force)
+        )
+    table.finish()
+    return perturbation
+
+
+def recovery_steps(
+    placed_times: FloatArray, errors: FloatArray, last_perturbation: float | None
+) -> int | None:
+    """Return the steps after the last perturbation until all later footholds are on plan."""
+    if last_perturbation is None:
+        return 0
+    after = errors[placed_times > last_perturbation]
+    outside = np.nonzero(after > RECOVERY_TOLERANCE)[0]
+    if outside.size == 0:
+        return 0
+    if outside[-1] == after.size - 1:
+        return None  # still off the plan at the end
+    return int(outside[-1]) + 1

@@ -1,0 +1,369 @@
+"""Point-mass running scenarios (thesis Sec. 6.8.1): TOML files with ``kind = "running"``.
+
+Tables: ``[model]``, ``[terrain]`` (as for walking, plus ``stones``), ``[reference]``
+(``joystick``, ``footholds`` or ``stones``), ``[gait]`` (optionally ``[gait.design]`` for
+(6.47)–(6.52)), ``[control]``, ``[initial]``, ``[[perturbation]]``, and ``[[variant]]``
+entries that rerun the scenario with other perturbations or control settings (one run
+each for x, y and z in ``run-perturbed``). :func:`run_running_scenario` returns the log and
+metrics of every variant.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.centroidal import ComState
+from footfall.errors import FootfallError, ScenarioError
+from footfall.footsteps import Footstep, Side, SteppingStonesTerrain, Terrain
+from footfall.running import (
+    FootholdList,
+    FootholdReference,
+    GaitDesign,
+    Joystick,
+    RunningController,
+    RunningParameters,
+)
+from footfall.scenarios.common import (
+    perturbation_from,
+    read_scenario_file,
+    recovery_steps,
+    terrain_from,
+)
+from footfall.scenarios.config import Table
+from footfall.sim import FallCriteria, Perturbation
+from footfall.sim.perturbations import last_perturbation_time
+from footfall.sim.point_mass_running import simulate_point_mass_running
+
+
+@dataclass(frozen=True)
+class RunningVariant:
+    """One run of a scenario: its name, perturbations and controller parameters."""
+
+    name: str
+    perturbations: tuple[Perturbation, ...]
+    parameters: RunningParameters
+
+
+@dataclass(frozen=True)
+class RunningScenario:
+    """A point-mass running experiment, as read from a scenario file."""
+
+    name: str
+    description: str
+    terrain: Terrain
+    reference: FootholdReference
+    variants: tuple[RunningVariant, ...]
+    project: bool
+    initial: ComState
+    duration: float
+    dt: float
+
+
+@dataclass(frozen=True)
+class RunningRun:
+    """Log (name → array), per-step table and metrics of one variant."""
+
+    variant: RunningVariant
+    log: dict[str, FloatArray]
+    steps: dict[str, list[float]]
+    metrics: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class RunningResult:
+    """All variants of a scenario."""
+
+    scenario: RunningScenario
+    runs: tuple[RunningRun, ...]
+
+    @property
+    def metrics(self) -> dict[str, Any]:
+        """Metrics of the single run, or ``{variant: metrics}`` with ``fell`` = any."""
+        if len(self.runs) == 1:
+            return dict(self.runs[0].metrics)
+        result: dict[str, Any] = {"fell": any(r.metrics["fell"] for r in self.runs)}
+        result.update({r.variant.name: r.metrics for r in self.runs})
+        return result
+
+
+def _reference(table: Table, terrain: Terrain) -> FootholdReference:
+    kind = table.choice("type", ("joystick", "footholds", "stones"))
+    reference: FootholdReference
+    if kind == "joystick":
+        times = table.numbers("times")
+        yaw = table.numbers("yaw_rates_deg") if table.has("yaw_rates_deg") else (0.0,) * len(times)
+        reference = Joystick(
+            times,
+            table.numbers("speeds"),
+            [math.radians(w) for w in yaw],
+            lateral_offset=table.get("lateral_offset", float, 0.1),
+            start=table.vector("start", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+            terrain=terrain,
+        )
+    else:
+        if kind == "stones":
+            if not isinstance(terrain, SteppingStonesTerrain):
+                raise ScenarioError(
+                    "'reference.type' = \"stones\" needs 'terrain.type' = \"stones\""
+                )
+            points = [tuple(stone[:3]) for stone in terrain.stones]
+        else:
+            points = [tuple(float(v) for v in p) for p in table.get("footholds", list)]
+        side = Side(table.choice("first_side", ("left", "right"), "left"))
+        footsteps = []
+        for k, point in enumerate(points):
+            footsteps.append(Footstep(np.array(point), side, float(k)))
+            side = side.other
+        reference = FootholdList(tuple(footsteps))
+    table.finish()
+    return reference
+
+
+def _parameters(gait: Table, control: Table, model: Table) -> RunningParameters:
+    default = RunningParameters(mass=1.0)
+    design = None
+    if gait.has("design"):
+        d = gait.table("design")
+        base = GaitDesign()
+        design = GaitDesign(
+            d.get("flight_fraction", float, base.flight_fraction),
+            d.get("max_stride", float, base.max_stride),
+            d.get("max_touchdown_leg", float, base.max_touchdown_leg),
+            d.get("nominal_touchdown_height", float, base.nominal_touchdown_height),
+            d.get("nominal_apex_rise", float, base.nominal_apex_rise),
+        )
+        d.finish()
+    margin = control.get("cross_over_margin", float, 0.05)
+    leg = control.get("max_touchdown_leg", float, 0.0)
+    parameters = RunningParameters(
+        mass=model.get("mass", float),
+        stance_time=gait.get("stance_time", float, default.stance_time),
+        touchdown_height=gait.get("touchdown_height", float, default.touchdown_height),
+        apex_height=gait.get("apex_height", float, default.apex_height),
+        min_apex_clearance=gait.get("min_apex_clearance", float, default.min_apex_clearance),
+        preview=control.get("preview", int, 4),
+        cross_over_margin=None if margin <= 0.0 else margin,
+        max_touchdown_leg=None if leg <= 0.0 else leg,
+        leg_length_iterations=control.get("leg_length_iterations", int, 3),
+        gait_design=design,
+    )
+    return parameters
+
+
+def load_running_scenario(source: str | Path) -> RunningScenario:
+    """Read a running scenario by built-in name or file path.
+
+    Raises
+    ------
+    ScenarioError
+        The file is missing or malformed; the message names the offending key.
+    """
+    data, folder = read_scenario_file(source)
+    root = Table(data, "")
+    if root.choice("kind", ("walking", "running"), "walking") != "running":
+        raise ScenarioError(f'{source} is not a running scenario (kind = "running")')
+    try:
+        terrain = terrain_from(root.table("terrain"), folder)
+        reference = _reference(root.table("reference"), terrain)
+        control = root.table("control")
+        project = control.get("project", bool, True)
+        model = root.table("model")
+        parameters = _parameters(root.table("gait"), control, model)
+        model.finish()
+        raw = root.get("perturbation", list, [])
+        base = tuple(
+            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
+        )
+        variants = []
+        for i, item in enumerate(root.get("variant", list, [])):
+            table = Table(item, f"variant[{i}]")
+            name = table.get("name", str)
+            extra = table.get("perturbation", list, [])
+            perturbations = base + tuple(
+                perturbation_from(Table(e, f"variant[{i}].perturbation[{j}]"))
+                for j, e in enumerate(extra)
+            )
+            overrides = table.table("control") if table.has("control") else None
+            variant_parameters = parameters
+            if overrides is not None:
+                margin = overrides.get(
+                    "cross_over_margin", float, parameters.cross_over_margin or 0.0
+                )
+                variant_parameters = replace(
+                    parameters,
+                    cross_over_margin=None if margin <= 0.0 else margin,
+                    preview=overrides.get("preview", int, parameters.preview),
+                )
+                overrides.finish()
+            table.finish()
+            variants.append(RunningVariant(name, perturbations, variant_parameters))
+        control.finish()
+        if not variants:
+            variants.append(RunningVariant("nominal", base, parameters))
+        initial_table = root.table("initial") if root.has("initial") else Table({}, "initial")
+        start = initial_table.vector("position", 3, (0.0, 0.0, parameters.apex_height))
+        velocity = initial_table.vector("velocity", 3, (0.0, 0.0, 0.0))
+        initial_table.finish()
+        scenario = RunningScenario(
+            name=root.get("name", str, Path(str(source)).stem),
+            description=root.get("description", str, ""),
+            terrain=terrain,
+            reference=reference,
+            variants=tuple(variants),
+            project=project,
+            initial=ComState(np.array(start), np.array(velocity)),
+            duration=root.get("duration", float),
+            dt=root.get("dt", float, 1e-3),
+        )
+        root.finish()
+    except ScenarioError:
+        raise
+    except FootfallError as error:
+        raise ScenarioError(f"scenario {source}: {error}") from error
+    return scenario
+
+
+def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, list[float]]:
+    """Per stance: touch-down time, stance and flight time, apex, touch-down height, leg."""
+    in_stance = log["in_stance"][:, 0] > 0.5
+    t, com = log["time"], log["com"]
+    starts = list(np.nonzero(in_stance[1:] & ~in_stance[:-1])[0] + 1)
+    ends = list(np.nonzero(~in_stance[1:] & in_stance[:-1])[0] + 1)
+    table: dict[str, list[float]] = {
+        "touchdown_time_s": [],
+        "stance_time_s": [],
+        "flight_time_s": [],
+        "apex_height_m": [],
+        "touchdown_height_m": [],
+        "touchdown_leg_m": [],
+    }
+    for k, start in enumerate(starts):
+        end = next((e for e in ends if e > start), None)
+        if end is None or k >= len(feet):
+            break
+        following = next((s for s in starts if s > end), len(t) - 1)
+        table["touchdown_time_s"].append(float(t[start]))
+        table["stance_time_s"].append(float(t[end] - t[start]))
+        table["flight_time_s"].append(float(t[following] - t[end]))
+        table["apex_height_m"].append(
+            float(com[end : following + 1, 2].max() - feet[min(k + 1, len(feet) - 1), 2])
+        )
+        table["touchdown_height_m"].append(float(com[start, 2] - feet[k, 2]))
+        table["touchdown_leg_m"].append(float(np.linalg.norm(com[start] - feet[k])))
+    return table
+
+
+def _intersection_spread(log: Mapping[str, FloatArray]) -> tuple[list[float], FloatArray]:
+    """Return the range [m] of the force-ray floor intersection about its mean, per stance.
+
+    Also returns the deviations χ_int − χ̄_int of every stance sample (Fig. 6.12), rows
+    (t [s], Δx [m], Δy [m]).
+    """
+    in_stance = log["in_stance"][:, 0] > 0.5
+    foot, com, force = log["stance_foot"], log["com"], log["applied_force"]
+    spreads, deviations = [], []
+    index = np.nonzero(in_stance)[0]
+    for group in np.split(index, np.nonzero(np.diff(index) > 1)[0] + 1):
+        if group.size < 5:
+            continue
+        inner = group[1:-1]  # the vertical force vanishes at the ends of stance
+        f = force[inner]
+        valid = f[:, 2] > 1e-6 * np.abs(f[:, 2]).max()
+        points = com[inner][valid, :2] - f[valid, :2] / f[valid, 2:3] * (
+            com[inner][valid, 2:3] - foot[inner][valid, 2:3]
+        )
+        deviation = points - points.mean(axis=0)
+        spreads.append(float(np.linalg.norm(deviation, axis=1).max()))
+        deviations.append(np.column_stack((log["time"][inner][valid], deviation)))
+    return spreads, np.concatenate(deviations) if deviations else np.zeros((0, 3))
+
+
+def _lateral_clearance(
+    reference: FootholdReference, feet: FloatArray, touchdowns: FloatArray
+) -> float | None:
+    """Return the least distance [m] by which a foothold lies on its own side of the one before.
+
+    Negative: the legs crossed. Measured across the heading of travel at the earlier one.
+    """
+    clearances = []
+    for k in range(1, len(feet)):
+        before = reference.foothold(k - 1, float(touchdowns[k - 1]))
+        side = reference.foothold(k, float(touchdowns[k])).side
+        left = np.array([-np.sin(before.heading), np.cos(before.heading)])
+        clearances.append(float((feet[k, :2] - feet[k - 1, :2]) @ left) * side.lateral_sign)
+    return min(clearances) if clearances else None
+
+
+def _run_variant(
+    scenario: RunningScenario, variant: RunningVariant, progress: Callable[[float], None] | None
+) -> RunningRun:
+    controller = RunningController(scenario.reference, variant.parameters)
+    p = variant.parameters
+    log = simulate_point_mass_running(
+        lambda t, com: controller.update(t, com),
+        scenario.initial,
+        p.mass,
+        scenario.terrain,
+        scenario.duration,
+        variant.perturbations,
+        scenario.dt,
+        scenario.project,
+        FallCriteria(min_height=0.35 * p.touchdown_height, max_leg_length=1.6 * p.touchdown_height),
+        progress,
+    )
+    series = log.arrays()
+    feet = log.footholds
+    steps = _step_table(series, feet)
+    in_stance = series["in_stance"][:, 0] > 0.5
+    touchdowns = series["time"][np.nonzero(in_stance[1:] & ~in_stance[:-1])[0] + 1]
+    desired = np.array(
+        [scenario.reference.foothold(k, float(touchdowns[k])).position for k in range(len(feet))]
+    ).reshape(-1, 3)
+    error = np.linalg.norm((feet - desired)[:, :2], axis=1)
+    series["desired_footholds"] = desired
+    metrics: dict[str, Any] = {
+        "fell": log.fell,
+        "fall_reason": log.fall_reason or None,
+        "duration_s": float(series["time"][-1]),
+        "dcm_error_rms_m": None,  # no DCM in running
+        "dcm_error_max_m": None,
+        "foothold_error_max_m": float(error[1:].max()) if error.size > 1 else None,
+        "foothold_error_rms_m": float(np.sqrt(np.mean(error[1:] ** 2))) if error.size > 1 else None,
+        "recovery_steps": recovery_steps(
+            touchdowns[1 : len(error)], error[1:], last_perturbation_time(variant.perturbations)
+        ),
+        "steps_taken": len(feet),
+        "min_lateral_clearance_m": _lateral_clearance(scenario.reference, feet, touchdowns),
+    }
+    if not scenario.project:
+        spreads, deviations = _intersection_spread(series)
+        series["intersection_deviation"] = deviations
+        if spreads:
+            metrics["intersection_spread_m"] = {
+                "initial": max(spreads[:2]),
+                "steady_state": float(np.median(spreads[-5:])),
+            }
+    return RunningRun(variant, series, steps, metrics)
+
+
+def run_running_scenario(
+    scenario: RunningScenario, progress: Callable[[float], None] | None = None
+) -> RunningResult:
+    """Simulate every variant of the scenario on the point-mass runner."""
+    runs = []
+    for i, variant in enumerate(scenario.variants):
+        share = None
+        if progress is not None:
+
+            def share(f: float, i: int = i) -> None:
+                progress((i + f) / len(scenario.variants))
+
+        runs.append(_run_variant(scenario, variant, share))
+    return RunningResult(scenario, tuple(runs))
