@@ -115,6 +115,48 @@ def _push_envelope(args: argparse.Namespace) -> int:
     return 0
 
 
+def _max_down_force(args: argparse.Namespace) -> int:
+    from footfall.report import write_metrics
+    from footfall.scenarios.max_down_force import max_down_force
+    from footfall.scenarios.running import load_running_scenario
+
+    scenario = load_running_scenario(args.scenario)
+    if args.stance_time is not None:
+        from dataclasses import replace
+
+        first = scenario.variants[0]
+        parameters = replace(first.parameters, stance_time=args.stance_time)
+        scenario = replace(scenario, variants=(replace(first, parameters=parameters),))
+    mass = scenario.variants[0].parameters.mass
+    print(
+        f"footfall max-down-force {scenario.name}: bisecting a permanent downward force "
+        f"up to {args.upper:g} N ({args.iterations} steps), T_s = "
+        f"{scenario.variants[0].parameters.stance_time:g} s",
+        flush=True,
+    )
+
+    def report(force: float, survived: bool) -> None:
+        print(f"  {force:8.1f} N  {'survived' if survived else 'fell'}", flush=True)
+
+    result = max_down_force(scenario, args.upper, args.iterations, progress=report)
+    weight = mass * 9.81
+    print(
+        f"  largest force survived: {result.survived:.1f} N = {result.survived / weight:.2f} × "
+        f"weight (thesis: 750 N = 1.5 × weight for 50 kg)"
+    )
+    out_dir = Path(args.out or f"out/{scenario.name}-max-down-force")
+    path = write_metrics(
+        {
+            "max_down_force_n": result.survived,
+            "first_failed_n": result.failed,
+            "weight_ratio": result.survived / weight,
+        },
+        out_dir,
+    )
+    print(f"  wrote {path}")
+    return 0
+
+
 def _orientation(args: argparse.Namespace) -> int:
     from footfall.report import plot_orientation, write_metrics, write_orientation_log
     from footfall.scenarios import OrientationScenario, run_orientation_tracking
@@ -170,6 +212,15 @@ def build_parser() -> argparse.ArgumentParser:
     envelope.add_argument("--phases", help="comma-separated subset of early,mid,late")
     envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
     envelope.set_defaults(handler=_push_envelope)
+    down = commands.add_parser(
+        "max-down-force", help="largest permanent downward force a runner withstands"
+    )
+    down.add_argument("scenario", nargs="?", default="run-perturbed", help="running scenario")
+    down.add_argument("--upper", type=float, default=2000.0, help="bisection bound [N]")
+    down.add_argument("--iterations", type=int, default=8, help="bisection steps")
+    down.add_argument("--stance-time", type=float, help="override T_s [s]")
+    down.add_argument("--out", help="output folder")
+    down.set_defaults(handler=_max_down_force)
     listing = commands.add_parser("scenarios", help="list the built-in scenarios")
     listing.set_defaults(handler=_list)
     orientation = commands.add_parser(

@@ -259,6 +259,7 @@ class RunningController:
         if self.phase is RunningPhase.STANCE and time - self._stance_start >= self._stance_time():
             self.phase = RunningPhase.FLIGHT
             self.stance_index += 1
+            self._touchdown_height = -math.inf  # no touch-down before this flight's preview
             if self._next_plan is not None:
                 self.target = self._next_plan.feet[0]
         if self.phase is RunningPhase.FLIGHT and x[2] < self._touchdown_height and v[2] < 0.0:
@@ -287,6 +288,7 @@ class RunningController:
             phase=self.stance_index,
             diagnostics={
                 "in_stance": np.array([1.0 if in_stance else 0.0]),
+                "stance_index": np.array([float(self.stance_index)]),
                 "target": upcoming[0].copy(),
                 "touchdown_height": np.array([self._touchdown_height]),
             },

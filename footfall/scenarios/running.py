@@ -285,6 +285,14 @@ def _intersection_spread(log: Mapping[str, FloatArray]) -> tuple[list[float], Fl
     return spreads, np.concatenate(deviations) if deviations else np.zeros((0, 3))
 
 
+def _touchdown_times(log: Mapping[str, FloatArray]) -> FloatArray:
+    """Return the time [s] of the first stance sample of each stance index."""
+    in_stance = log["in_stance"][:, 0] > 0.5
+    index = log["stance_index"][:, 0]
+    first = in_stance & np.concatenate(([True], (index[1:] != index[:-1]) | ~in_stance[:-1]))
+    return log["time"][first]
+
+
 def _lateral_clearance(
     reference: FootholdReference, feet: FloatArray, touchdowns: FloatArray
 ) -> float | None:
@@ -315,14 +323,15 @@ def _run_variant(
         variant.perturbations,
         scenario.dt,
         scenario.project,
-        FallCriteria(min_height=0.35 * p.touchdown_height, max_leg_length=1.6 * p.touchdown_height),
+        # As in the thesis, a runner falls when its CoM hits the ground (here: comes within
+        # 5 cm of it); a leg stretched beyond 1.6 Δz_TD or an infeasible plan also counts.
+        FallCriteria(min_height=0.05, max_leg_length=1.6 * p.touchdown_height),
         progress,
     )
     series = log.arrays()
     feet = log.footholds
     steps = _step_table(series, feet)
-    in_stance = series["in_stance"][:, 0] > 0.5
-    touchdowns = series["time"][np.nonzero(in_stance[1:] & ~in_stance[:-1])[0] + 1]
+    touchdowns = _touchdown_times(series)
     desired = np.array(
         [scenario.reference.foothold(k, float(touchdowns[k])).position for k in range(len(feet))]
     ).reshape(-1, 3)
