@@ -176,3 +176,22 @@ def test_bad_running_parameters_raise_named_errors() -> None:
     controller = RunningController(FootholdList(DESIRED), PARAMETERS)
     with pytest.raises(InvalidInputError):
         controller.update(0.0, ComState(np.array([0, np.inf, 1.0]), np.zeros(3)))
+
+
+def test_active_leg_length_control_6_53_shortens_touchdown_legs() -> None:
+    joystick = Joystick([0.0, 1.0], [1.0, 3.0], lateral_offset=0.1)
+
+    def longest_leg(limit: float | None) -> float:
+        parameters = RunningParameters(MASS, 0.25, 0.95, 1.03, preview=4, max_touchdown_leg=limit)
+        log, _ = run(joystick, parameters, 3.0)
+        assert not log.fell
+        series = log.arrays()
+        stance = series["in_stance"][:, 0] > 0.5
+        starts = np.nonzero(stance[1:] & ~stance[:-1])[0] + 1
+        legs = np.linalg.norm(series["com"][starts] - series["stance_foot"][starts], axis=1)
+        return float(legs[3:].max())  # after the start-up steps
+
+    free, limited = longest_leg(None), longest_leg(1.0)
+    assert free > 1.0  # at 3 m/s the nominal touch-down leg exceeds 1 m
+    assert limited < free
+    assert limited <= 1.0 + 0.02  # [m]; the preview's leg, realised within 2 cm

@@ -209,34 +209,55 @@ class RunningController:
 
     def _plan(
         self,
-        touchdown_time: float,
+        t: float,
         position: FloatArray,
         velocity: FloatArray,
         first: int,
-        fixed_first: FloatArray | None = None,
-    ) -> _Plan:
-        """Solve the preview, with active leg length control (6.53) when asked for."""
+        floor: float,
+        touchdown: FloatArray | None = None,
+    ) -> tuple[_Plan, float]:
+        """Solve the preview from a flight state, or at touch-down on the foot ``touchdown``.
+
+        In flight, the first touch-down happens at z_floor + Δz_TD,1 with Δz_TD,1 limited by
+        the guard (6.8); the first foothold is the control variable. With active leg length
+        control, (6.53) lowers every touch-down height, the first included, until the
+        previewed touch-down legs fit. Returns the plan and the first touch-down height [m].
+        """
         p = self.parameters
-        desired = self.gait(touchdown_time).touchdown_height
-        offsets = np.full(p.preview, desired)  # offsets[0]: the touch-down given by `position`
-        plan = self._solve(touchdown_time, position, velocity, first, fixed_first, offsets)
-        if p.max_touchdown_leg is None:
-            return plan
-        for _ in range(p.leg_length_iterations):
-            legs = self._touchdown_legs(plan, position, velocity)
-            new = offsets.copy()
-            for j in range(1, p.preview):
-                new[j] = adjusted_touchdown_height(
-                    offsets[j], desired, legs[j], p.max_touchdown_leg
-                )
+        desired = self.gait(t).touchdown_height
+        offsets = np.full(p.preview, desired)
+        if touchdown is None:
+            guard = relative_touchdown_height(
+                position[2], velocity[2], floor, desired, p.min_apex_clearance
+            )  # (6.8)
+            offsets[0] = guard
+        for iteration in range(p.leg_length_iterations + 1):
+            if touchdown is None:
+                td, dt = touchdown_state(position, velocity, floor + offsets[0])  # (6.7)
+                start = (t + dt, td.position, td.velocity)
+            else:
+                start = (t, position, velocity)
+            plan = self._solve(*start, first, touchdown, offsets)
+            if p.max_touchdown_leg is None or iteration == p.leg_length_iterations:
+                break
+            legs = self._touchdown_legs(plan, start[1])
+            new = np.array(
+                [
+                    adjusted_touchdown_height(offsets[j], desired, legs[j], p.max_touchdown_leg)
+                    for j in range(p.preview)
+                ]
+            )
+            if touchdown is not None:
+                new[0] = offsets[0]  # the touch-down has happened
+            else:
+                new[0] = min(new[0], guard)
             if np.allclose(new, offsets):
                 break
             offsets = new
-            plan = self._solve(touchdown_time, position, velocity, first, fixed_first, offsets)
-        return plan
+        return plan, floor + offsets[0]
 
     @staticmethod
-    def _touchdown_legs(plan: _Plan, position: FloatArray, velocity: FloatArray) -> FloatArray:
+    def _touchdown_legs(plan: _Plan, position: FloatArray) -> FloatArray:
         """Return the previewed touch-down leg lengths |x_TD,i − foot_i| [m]."""
         legs = np.empty(len(plan.stances))
         td = np.array(position, dtype=float)
@@ -255,7 +276,6 @@ class RunningController:
         """Return the command at time ``t`` [s] for the measured CoM state."""
         time = as_scalar(t, "t")
         x, v = com.position, com.velocity
-        p = self.parameters
         if self.phase is RunningPhase.STANCE and time - self._stance_start >= self._stance_time():
             self.phase = RunningPhase.FLIGHT
             self.stance_index += 1
@@ -266,14 +286,9 @@ class RunningController:
             self._touch_down(time, x, v)
         if self.phase is RunningPhase.FLIGHT:
             force = np.zeros(3)
-            floor = float(self.target[2])
-            gait = self.gait(time)
-            dz = relative_touchdown_height(
-                x[2], v[2], floor, gait.touchdown_height, p.min_apex_clearance
+            plan, self._touchdown_height = self._plan(
+                time, x, v, self.stance_index, float(self.target[2])
             )
-            self._touchdown_height = floor + dz  # (6.8)
-            td, dt = touchdown_state(x, v, self._touchdown_height)  # (6.7)
-            plan = self._plan(time + dt, td.position, td.velocity, self.stance_index)
             self.target = plan.feet[0]
             upcoming = plan.feet
         else:
@@ -302,7 +317,7 @@ class RunningController:
         """Place the foot at its target and freeze the stance plan from the actual state."""
         foot = self.target.copy()
         self.placed.append(foot)
-        self._stance_plan = self._plan(t, x, v, self.stance_index, fixed_first=foot)
+        self._stance_plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
         self._stance_start = t
         self.phase = RunningPhase.STANCE
 
@@ -345,16 +360,7 @@ class RunningController:
                 v[2] + vertical.evaluate(T, 1) - vertical.evaluate(t_s, 1),
             ]
         )
-        nxt = self.stance_index + 1
-        floor = float(plan.feet[1, 2])
-        gait = self.gait(t)
-        dz = relative_touchdown_height(
-            takeoff_x[2],
-            takeoff_v[2],
-            floor,
-            gait.touchdown_height,
-            self.parameters.min_apex_clearance,
-        )
-        td, dt = touchdown_state(takeoff_x, takeoff_v, floor + dz)
-        self._next_plan = self._plan(t + (T - t_s) + dt, td.position, td.velocity, nxt)
+        self._next_plan = self._plan(
+            t + (T - t_s), takeoff_x, takeoff_v, self.stance_index + 1, float(plan.feet[1, 2])
+        )[0]
         return self._next_plan.feet
