@@ -35,9 +35,16 @@ def _print_metrics(metrics: dict[str, object], indent: str = "  ") -> None:
 def _simulate(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from footfall.report import plot_running, plot_walking, write_log, write_metrics
+    from footfall.report import (
+        plot_running,
+        plot_transition,
+        plot_walking,
+        write_log,
+        write_metrics,
+    )
     from footfall.scenarios.catalog import load_scenario
     from footfall.scenarios.running import RunningScenario, run_running_scenario
+    from footfall.scenarios.transition import TransitionScenario, run_transition_scenario
     from footfall.scenarios.walking import run_walking_scenario
 
     scenario = load_scenario(args.scenario)
@@ -46,7 +53,11 @@ def _simulate(args: argparse.Namespace) -> int:
     print(f"footfall simulate {scenario.name}: {scenario.description}")
     progress = None if args.quiet else _progress
     out_dir = Path(args.out or f"out/{scenario.name}")
-    if isinstance(scenario, RunningScenario):
+    if isinstance(scenario, TransitionScenario):
+        print(f"  walk, run, walk: {scenario.duration:g} s at 1000 Hz", flush=True)
+        series, metrics = run_transition_scenario(scenario, progress)
+        plots = [] if args.no_plots else [plot_transition(series, scenario.name, out_dir)]
+    elif isinstance(scenario, RunningScenario):
         print(
             f"  {len(scenario.variants)} run(s) of {scenario.duration:g} s at "
             f"{1.0 / scenario.dt:g} Hz",

@@ -103,7 +103,12 @@ def run(reference, parameters: RunningParameters, duration: float, project: bool
     controller = RunningController(reference, parameters)
     start = ComState(np.array([0.0, 0.0, parameters.apex_height]), np.zeros(3))
     log = simulate_point_mass_running(
-        lambda t, s: controller.update(t, s), start, MASS, FlatTerrain(), duration, project=project
+        lambda t, s, _: controller.update(t, s),
+        start,
+        MASS,
+        FlatTerrain(),
+        duration,
+        project=project,
     )
     return log, controller
 

@@ -13,6 +13,7 @@ from footfall.scenarios.running import load_running_scenario, run_running_scenar
 
 DATA = Path(__file__).resolve().parents[1] / "footfall/scenarios/data"
 RUNNING = ("run-perturbed", "stepping-stones", "force-focus", "sharp-turn", "speed-ramp")
+# and the walk-to-run transition of walk-run-walk
 
 
 def test_running_scenarios_are_built_in() -> None:
@@ -104,6 +105,20 @@ def test_malformed_running_scenarios_name_the_problem(
 def test_walking_loader_refuses_running_files() -> None:
     from footfall.scenarios.walking import load_walking_scenario
 
-    with pytest.raises(ScenarioError, match="running scenario"):
+    with pytest.raises(ScenarioError, match="not a walking scenario"):
         load_walking_scenario("run-perturbed")
     assert np.isfinite(load_running_scenario("speed-ramp").duration)
+
+
+def test_walk_run_walk_transitions_without_a_fall() -> None:
+    from footfall.scenarios.transition import load_transition_scenario, run_transition_scenario
+
+    log, metrics = run_transition_scenario(load_transition_scenario("walk-run-walk"))
+    assert metrics["fell"] is False
+    assert len(metrics["switch_times_s"]) == 2  # walk → run → walk
+    assert metrics["max_run_speed_mps"] > 2.0
+    assert metrics["final_speed_mps"] < 0.05  # at rest at the end
+    assert metrics["min_lateral_margin_m"] > 0.05  # left and right keep alternating
+    assert metrics["max_step_m"] < 1.5
+    modes = log["mode"][:, 0]
+    assert set(np.unique(modes)) == {0.0, 1.0, 2.0}

@@ -131,6 +131,11 @@ class RunningController:
         self._stance_plan: _Plan | None = None
         self._next_plan: _Plan | None = None
 
+    @property
+    def touchdown_height(self) -> float:
+        """The CoM height [m] below which the coming touch-down happens (−inf before a preview)."""
+        return self._touchdown_height
+
     def gait(self, t: float) -> GaitParameters:
         """Return the gait parameters for a touch-down at ``t`` [s]."""
         p = self.parameters
@@ -308,6 +313,16 @@ class RunningController:
                 "touchdown_height": np.array([self._touchdown_height]),
             },
         )
+
+    def begin_stance(self, t: float, com: ComState, foot: FloatArray) -> None:
+        """Take over a robot that stands on ``foot`` [m] at ``t`` [s]: stance 0 starts now.
+
+        Used to switch from walking to running at a touch-down of the walker.
+        """
+        self.stance_index = 0
+        self.placed = []
+        self.target = np.array(foot, dtype=np.float64)
+        self._touch_down(as_scalar(t, "t"), com.position, com.velocity)
 
     def _stance_time(self) -> float:
         assert self._stance_plan is not None

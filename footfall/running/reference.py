@@ -61,7 +61,8 @@ class Joystick(FootholdReference):
     lateral_offset
         Distance of each foothold from the path [m] (half the step width).
     start
-        Path start (x [m], y [m], heading [rad]).
+        Path pose (x [m], y [m], heading [rad]) at the first knot time; the path is held
+        there before it.
     first_side
         Foot of stance 0.
     terrain
@@ -77,7 +78,7 @@ class Joystick(FootholdReference):
         start: tuple[float, float, float] = (0.0, 0.0, 0.0),
         first_side: Side = Side.LEFT,
         terrain: Terrain | None = None,
-        horizon: float = 120.0,
+        horizon: float = 120.0,  # [s] after the first knot
         resolution: float = 1e-3,
     ) -> None:
         knots = (
@@ -90,7 +91,7 @@ class Joystick(FootholdReference):
         self.lateral_offset = float(lateral_offset)
         self.first_side = first_side
         self.terrain = terrain or FlatTerrain()
-        self._grid = np.arange(0.0, horizon, resolution)
+        self._grid = np.arange(float(knots[0]), float(knots[0]) + horizon, resolution)
         self._speed = np.interp(self._grid, knots, v)
         yaw_rate = np.interp(self._grid, knots, w)
         heading = start[2] + np.concatenate(([0.0], np.cumsum(yaw_rate[:-1]) * resolution))

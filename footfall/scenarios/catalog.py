@@ -7,17 +7,24 @@ from pathlib import Path
 from footfall.scenarios.common import read_scenario_file
 from footfall.scenarios.config import Table
 from footfall.scenarios.running import RunningScenario, load_running_scenario
+from footfall.scenarios.transition import TransitionScenario, load_transition_scenario
 from footfall.scenarios.walking import WalkingScenario, load_walking_scenario
+
+KINDS = ("walking", "running", "transition")
+"""The values of a scenario file's ``kind`` key (default walking)."""
 
 
 def scenario_kind(source: str | Path) -> str:
-    """Return ``"walking"`` or ``"running"`` for a built-in name or file path."""
+    """Return the ``kind`` of a built-in name or file path."""
     data, _ = read_scenario_file(source)
-    return Table(data, "").choice("kind", ("walking", "running"), "walking")
+    return Table(data, "").choice("kind", KINDS, "walking")
 
 
-def load_scenario(source: str | Path) -> WalkingScenario | RunningScenario:
-    """Read a walking or running scenario by built-in name or file path."""
-    if scenario_kind(source) == "running":
+def load_scenario(source: str | Path) -> WalkingScenario | RunningScenario | TransitionScenario:
+    """Read a walking, running or transition scenario by built-in name or file path."""
+    kind = scenario_kind(source)
+    if kind == "running":
         return load_running_scenario(source)
+    if kind == "transition":
+        return load_transition_scenario(source)
     return load_walking_scenario(source)

@@ -167,7 +167,7 @@ def load_running_scenario(source: str | Path) -> RunningScenario:
     """
     data, folder = read_scenario_file(source)
     root = Table(data, "")
-    if root.choice("kind", ("walking", "running"), "walking") != "running":
+    if root.choice("kind", ("walking", "running", "transition"), "walking") != "running":
         raise ScenarioError(f'{source} is not a running scenario (kind = "running")')
     try:
         terrain = terrain_from(root.table("terrain"), folder)
@@ -315,7 +315,7 @@ def _run_variant(
     controller = RunningController(scenario.reference, variant.parameters)
     p = variant.parameters
     log = simulate_point_mass_running(
-        lambda t, com: controller.update(t, com),
+        lambda t, com, _: controller.update(t, com),
         scenario.initial,
         p.mass,
         scenario.terrain,

@@ -133,8 +133,10 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
     """
     data, folder = read_scenario_file(source)
     root = Table(data, "")
-    if root.choice("kind", ("walking", "running"), "walking") != "walking":
-        raise ScenarioError(f"{source} is a running scenario: use load_running_scenario")
+    if root.choice("kind", ("walking", "running", "transition"), "walking") != "walking":
+        raise ScenarioError(
+            f"{source} is not a walking scenario (it is a running or transition one)"
+        )
     try:
         terrain = terrain_from(root.table("terrain"), folder)
         footsteps = _footsteps(root.table("plan"), terrain)

@@ -20,8 +20,8 @@ from footfall.footsteps import Terrain
 from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
 from footfall.sim.point_mass import FallCriteria, SimulationLog
 
-RunningControl = Callable[[float, ComState], CentroidalCommand]
-"""update(t [s], CoM state) → command."""
+RunningControl = Callable[[float, ComState, FloatArray], CentroidalCommand]
+"""update(t [s], CoM state, external force applied over the last step [N]) → command."""
 
 
 def project_to_leg(force: FloatArray, com: FloatArray, foot: FloatArray) -> FloatArray:
@@ -62,10 +62,11 @@ def simulate_point_mass_running(
     log = SimulationLog()
     feet: dict[int, FloatArray] = {}
     command: CentroidalCommand | None = None
+    force = np.zeros(3)
     for k in range(steps + 1):
         t = k * step
         try:
-            command = controller(t, ComState(x, xd))
+            command = controller(t, ComState(x, xd), force)
         except InfeasibleGaitError as error:
             log.fell, log.fall_reason = True, f"no feasible plan: {error}"
             break
