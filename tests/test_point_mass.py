@@ -4,7 +4,7 @@ import pytest
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError, NonFiniteValueError
 from footfall.footsteps import FlatTerrain, PointFootGait, straight_walk
-from footfall.sim import Push, simulate_point_mass_walking
+from footfall.sim import Push, simulate_point_mass
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
 from tests.walking_helpers import DZ_VRP, MASS
 
@@ -16,14 +16,8 @@ def walk(adjustment: StepAdjustment, perturbations=()):  # type: ignore[no-untyp
     parameters = WalkingParameters(MASS, DZ_VRP, step_adjustment=adjustment, max_adjustment=1.0)
     controller = WalkingController(FOOTSTEPS, GAIT, parameters, FlatTerrain())
     start = controller.planner.reference(controller.sequence(), 0.0).dcm
-    log = simulate_point_mass_walking(
-        lambda t, com, force: controller.update(t, com, force),
-        ComState(start, np.zeros(3)),
-        MASS,
-        DZ_VRP,
-        FlatTerrain(),
-        5.5,
-        perturbations,
+    log = simulate_point_mass(
+        controller.update, ComState(start, np.zeros(3)), MASS, FlatTerrain(), 5.5, perturbations
     )
     return log.arrays(), log
 

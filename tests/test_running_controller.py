@@ -19,7 +19,7 @@ from footfall.running import (
     touchdown_state,
     vertical_preview,
 )
-from footfall.sim.point_mass_running import simulate_point_mass_running
+from footfall.sim.point_mass import simulate_point_mass
 
 MASS = 50.0  # [kg]
 G = 9.81
@@ -102,7 +102,7 @@ def test_deadbeat_after_one_stance() -> None:
 def run(reference, parameters: RunningParameters, duration: float, project: bool = True):  # type: ignore[no-untyped-def]
     controller = RunningController(reference, parameters)
     start = ComState(np.array([0.0, 0.0, parameters.apex_height]), np.zeros(3))
-    log = simulate_point_mass_running(
+    log = simulate_point_mass(
         lambda t, s, _: controller.update(t, s),
         start,
         MASS,

@@ -105,7 +105,7 @@ def test_malformed_running_scenarios_name_the_problem(
 def test_walking_loader_refuses_running_files() -> None:
     from footfall.scenarios.walking import load_walking_scenario
 
-    with pytest.raises(ScenarioError, match="not a walking scenario"):
+    with pytest.raises(ScenarioError, match="is a running scenario, not a walking one"):
         load_walking_scenario("run-perturbed")
     assert np.isfinite(load_running_scenario("speed-ramp").duration)
 

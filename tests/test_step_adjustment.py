@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+from footfall.centroidal import point_foot_leg_force
 from footfall.errors import RankDeficientError
 from footfall.footsteps import (
     FiniteFootGait,
@@ -13,7 +14,6 @@ from footfall.walking import (
     DcmPlanner,
     adjustment_gains,
     constant_vrp_between,
-    point_foot_feasible_ecmp,
     point_foot_target,
     step_adjustment,
     time_constant,
@@ -99,13 +99,19 @@ def test_point_foot_target_lies_on_the_ground_and_the_ideal_force_line() -> None
 
 def test_point_foot_leg_only_pushes_along_itself() -> None:
     com, foot = np.array([0.0, 0.0, 0.8]), np.array([0.1, -0.1, 0.0])
-    desired = np.array([0.3, 0.2, -0.1])
-    ecmp = point_foot_feasible_ecmp(com, desired, foot)
+    desired = np.array([30.0, -20.0, 700.0])
+    force = point_foot_leg_force(desired, com, foot)
     leg = (foot - com) / np.linalg.norm(foot - com)
-    np.testing.assert_allclose(np.cross(ecmp - com, leg), 0.0, atol=1e-12)  # on the leg line
-    assert (ecmp - com) @ leg > 0  # on the foot side: the force pushes the CoM away
-    above = point_foot_feasible_ecmp(com, com + np.array([0.0, 0.0, 0.5]), foot)
-    np.testing.assert_array_equal(above, com)  # would pull: no force instead
+    np.testing.assert_allclose(np.cross(force, leg), 0.0, atol=1e-12)  # along the leg
+    assert force @ leg < 0  # pushes the CoM away from the foot
+    np.testing.assert_allclose(force, leg * (leg @ desired))  # (6.46)
+    # (5.87) in eCMP form gives the same: r_feas = x + u uᵀ(r_des − x), F = (m/b²)(x − r)
+    c = B**2 / 60.0
+    ecmp_des = com - c * desired
+    ecmp_feas = com + leg * (leg @ (ecmp_des - com))
+    np.testing.assert_allclose(force, (com - ecmp_feas) / c)
+    pulling = point_foot_leg_force(np.array([0.0, 0.0, -100.0]), com, foot)
+    np.testing.assert_array_equal(pulling, np.zeros(3))  # would pull: no force instead
 
 
 def test_alpha_zero_raises() -> None:

@@ -4,14 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from footfall.scenarios.common import read_scenario_file
+from footfall.scenarios.common import KINDS, read_scenario_file
 from footfall.scenarios.config import Table
 from footfall.scenarios.running import RunningScenario, load_running_scenario
 from footfall.scenarios.transition import TransitionScenario, load_transition_scenario
 from footfall.scenarios.walking import WalkingScenario, load_walking_scenario
-
-KINDS = ("walking", "running", "transition")
-"""The values of a scenario file's ``kind`` key (default walking)."""
 
 
 def scenario_kind(source: str | Path) -> str:

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
 
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.errors import ScenarioError
+from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import (
     CraterTerrain,
     FlatTerrain,
@@ -25,6 +27,9 @@ if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
+
+KINDS = ("walking", "running", "transition")
+"""The values of a scenario file's ``kind`` key (default walking)."""
 
 RECOVERY_TOLERANCE = 0.02
 """Foothold distance from the plan [m] below which a step counts as back on the plan."""
@@ -125,3 +130,30 @@ def recovery_steps(
     if outside[-1] == after.size - 1:
         return None  # still off the plan at the end
     return int(outside[-1]) + 1
+
+
+def open_scenario(source: str | Path, kind: str) -> tuple[Table, Path | None]:
+    """Return the root table of a scenario of ``kind``, and the file's folder.
+
+    Raises
+    ------
+    ScenarioError
+        The file is missing, malformed or of another kind.
+    """
+    data, folder = read_scenario_file(source)
+    root = Table(data, "")
+    found = root.choice("kind", KINDS, "walking")
+    if found != kind:
+        raise ScenarioError(f"{source} is a {found} scenario, not a {kind} one")
+    return root, folder
+
+
+@contextmanager
+def scenario_errors(source: str | Path) -> Iterator[None]:
+    """Report bad values found while building a scenario as a ScenarioError naming it."""
+    try:
+        yield
+    except ScenarioError:
+        raise
+    except FootfallError as error:
+        raise ScenarioError(f"scenario {source}: {error}") from error

@@ -20,7 +20,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.centroidal import ComState
-from footfall.errors import FootfallError, ScenarioError
+from footfall.errors import ScenarioError
 from footfall.footsteps import Footstep, Side, SteppingStonesTerrain, Terrain
 from footfall.running import (
     FootholdList,
@@ -31,15 +31,16 @@ from footfall.running import (
     RunningParameters,
 )
 from footfall.scenarios.common import (
+    open_scenario,
     perturbation_from,
-    read_scenario_file,
     recovery_steps,
+    scenario_errors,
     terrain_from,
 )
 from footfall.scenarios.config import Table
 from footfall.sim import FallCriteria, Perturbation
 from footfall.sim.perturbations import last_perturbation_time
-from footfall.sim.point_mass_running import simulate_point_mass_running
+from footfall.sim.point_mass import simulate_point_mass
 
 
 @dataclass(frozen=True)
@@ -165,11 +166,8 @@ def load_running_scenario(source: str | Path) -> RunningScenario:
     ScenarioError
         The file is missing or malformed; the message names the offending key.
     """
-    data, folder = read_scenario_file(source)
-    root = Table(data, "")
-    if root.choice("kind", ("walking", "running", "transition"), "walking") != "running":
-        raise ScenarioError(f'{source} is not a running scenario (kind = "running")')
-    try:
+    root, folder = open_scenario(source, "running")
+    with scenario_errors(source):
         terrain = terrain_from(root.table("terrain"), folder)
         reference = _reference(root.table("reference"), terrain)
         control = root.table("control")
@@ -223,10 +221,6 @@ def load_running_scenario(source: str | Path) -> RunningScenario:
             dt=root.get("dt", float, 1e-3),
         )
         root.finish()
-    except ScenarioError:
-        raise
-    except FootfallError as error:
-        raise ScenarioError(f"scenario {source}: {error}") from error
     return scenario
 
 
@@ -314,7 +308,7 @@ def _run_variant(
 ) -> RunningRun:
     controller = RunningController(scenario.reference, variant.parameters)
     p = variant.parameters
-    log = simulate_point_mass_running(
+    log = simulate_point_mass(
         lambda t, com, _: controller.update(t, com),
         scenario.initial,
         p.mass,

@@ -21,13 +21,11 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
-from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import FlatTerrain, Footstep, PointFootGait, Side, straight_walk
 from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
-from footfall.scenarios.common import read_scenario_file
-from footfall.scenarios.config import Table
+from footfall.scenarios.common import open_scenario, scenario_errors
 from footfall.sim import FallCriteria
-from footfall.sim.point_mass_running import simulate_point_mass_running
+from footfall.sim.point_mass import simulate_point_mass
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
 
 
@@ -77,11 +75,8 @@ class TransitionScenario:
 
 def load_transition_scenario(source: str | Path) -> TransitionScenario:
     """Read a ``kind = "transition"`` scenario by built-in name or path."""
-    data, _ = read_scenario_file(source)
-    root = Table(data, "")
-    if root.choice("kind", ("walking", "running", "transition"), "walking") != "transition":
-        raise ScenarioError(f"{source} is not a transition scenario")
-    try:
+    root, _ = open_scenario(source, "transition")
+    with scenario_errors(source):
         model, walk, run = root.table("model"), root.table("walk"), root.table("run")
         mass = model.get("mass", float)
         scenario = TransitionScenario(
@@ -108,10 +103,6 @@ def load_transition_scenario(source: str | Path) -> TransitionScenario:
         )
         for table in (model, walk, run, root):
             table.finish()
-    except ScenarioError:
-        raise
-    except FootfallError as error:
-        raise ScenarioError(f"scenario {source}: {error}") from error
     return scenario
 
 
@@ -241,7 +232,7 @@ def run_transition_scenario(
 ) -> tuple[dict[str, FloatArray], dict[str, Any]]:
     """Simulate walk → run → walk; return the log and the metrics."""
     controller = GaitTransitionController(scenario)
-    log = simulate_point_mass_running(
+    log = simulate_point_mass(
         controller.update,
         controller.initial_state(),
         scenario.mass,

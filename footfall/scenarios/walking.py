@@ -18,7 +18,6 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.centroidal import ComState
-from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import (
     FiniteFootGait,
     Footstep,
@@ -28,15 +27,16 @@ from footfall.footsteps import (
     turning_walk,
 )
 from footfall.scenarios.common import (
+    open_scenario,
     perturbation_from,
-    read_scenario_file,
     recovery_steps,
+    scenario_errors,
     terrain_from,
 )
 from footfall.scenarios.config import Table
 from footfall.sim import FallCriteria, Perturbation
 from footfall.sim.perturbations import last_perturbation_time
-from footfall.sim.point_mass import simulate_point_mass_walking
+from footfall.sim.point_mass import simulate_point_mass
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
 
 
@@ -131,13 +131,8 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
     ScenarioError
         The file is missing or malformed; the message names the offending key.
     """
-    data, folder = read_scenario_file(source)
-    root = Table(data, "")
-    if root.choice("kind", ("walking", "running", "transition"), "walking") != "walking":
-        raise ScenarioError(
-            f"{source} is not a walking scenario (it is a running or transition one)"
-        )
-    try:
+    root, folder = open_scenario(source, "walking")
+    with scenario_errors(source):
         terrain = terrain_from(root.table("terrain"), folder)
         footsteps = _footsteps(root.table("plan"), terrain)
         gait = _gait(root.table("gait"))
@@ -159,10 +154,6 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
             dt=root.get("dt", float, 1e-3),
         )
         root.finish()
-    except ScenarioError:
-        raise
-    except FootfallError as error:
-        raise ScenarioError(f"scenario {source}: {error}") from error
     return scenario
 
 
@@ -174,25 +165,26 @@ def run_walking_scenario(
     controller = WalkingController(scenario.footsteps, scenario.gait, p, scenario.terrain)
     start = controller.planner.reference(controller.sequence(), 0.0)
     initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
-    log = simulate_point_mass_walking(
-        lambda t, com, force: controller.update(t, com, force),
+    log = simulate_point_mass(
+        controller.update,
         initial,
         p.mass,
-        p.dz_vrp,
         scenario.terrain,
         scenario.duration,
         scenario.perturbations,
         scenario.dt,
-        FallCriteria(min_height=0.35 * p.dz_vrp, max_leg_length=2.0 * p.dz_vrp),
-        progress,
+        falls=FallCriteria(min_height=0.35 * p.dz_vrp, max_leg_length=2.0 * p.dz_vrp),
+        progress=progress,
     )
     series = log.arrays()
+    b = controller.planner.b
+    series["ecmp_realised"] = series["com"] - b**2 / p.mass * series["applied_force"]  # (5.27)
     # Against the reference the robot should track: shifted by (5.79) when leaning.
     error = np.linalg.norm(series["dcm"] - series["dcm_target"], axis=1)
     planned = np.array([f.position for f in scenario.footsteps])
     touchdowns = np.array([f.touchdown_time for f in scenario.footsteps])
-    placed = touchdowns <= series["time"][-1] + 1e-9
-    foothold_error = np.linalg.norm(series["footholds"] - planned, axis=1)[placed]
+    placed = series["footholds"].shape[0]
+    foothold_error = np.linalg.norm(series["footholds"] - planned[:placed], axis=1)
     series["planned_footholds"] = planned
     series["touchdown_times"] = touchdowns
     metrics: dict[str, float | int | bool | None] = {
@@ -203,9 +195,9 @@ def run_walking_scenario(
         "foothold_error_max_m": float(foothold_error.max()),
         "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
         "recovery_steps": recovery_steps(
-            touchdowns[placed], foothold_error, last_perturbation_time(scenario.perturbations)
+            touchdowns[:placed], foothold_error, last_perturbation_time(scenario.perturbations)
         ),
-        "steps_taken": int(placed.sum()) - 1,
+        "steps_taken": placed - 1,
         "force_estimate_final_n": [float(v) for v in series["force_estimate"][-1]],  # type: ignore[dict-item]
     }
     return WalkingResult(scenario, series, metrics)

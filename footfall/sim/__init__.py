@@ -1,9 +1,9 @@
-"""Simulators: point-mass walking (and, later, running and MuJoCo whole-body)."""
+"""Simulators: the point-mass walker and runner (and, later, MuJoCo whole-body)."""
 
 from __future__ import annotations
 
 from footfall.sim.perturbations import ForceRamp, ForceWindow, Perturbation, Push
-from footfall.sim.point_mass import FallCriteria, SimulationLog, simulate_point_mass_walking
+from footfall.sim.point_mass import FallCriteria, SimulationLog, simulate_point_mass
 
 __all__ = [
     "FallCriteria",
@@ -12,5 +12,5 @@ __all__ = [
     "Perturbation",
     "Push",
     "SimulationLog",
-    "simulate_point_mass_walking",
+    "simulate_point_mass",
 ]

@@ -16,8 +16,8 @@ from footfall.errors import InvalidDurationError
 
 
 @dataclass(frozen=True)
-class ForceWindow:
-    """A constant force [N] on the CoM for ``start`` ≤ t < ``end`` [s]."""
+class _TimedForce:
+    """A force [N] on the CoM that starts at ``start`` and changes at ``end`` [s]."""
 
     start: float
     end: float
@@ -26,21 +26,17 @@ class ForceWindow:
     def __post_init__(self) -> None:
         object.__setattr__(self, "force", as_array(self.force, "force", (3,)))
         if not as_scalar(self.end, "end") > as_scalar(self.start, "start"):
-            raise InvalidDurationError(f"force window must end after it starts: {self}")
+            raise InvalidDurationError(f"{type(self).__name__} must end after it starts: {self}")
 
 
 @dataclass(frozen=True)
-class ForceRamp:
+class ForceWindow(_TimedForce):
+    """A constant force [N] on the CoM for ``start`` ≤ t < ``end`` [s]."""
+
+
+@dataclass(frozen=True)
+class ForceRamp(_TimedForce):
     """A force rising linearly from zero at ``start`` to ``force`` [N] at ``end`` [s], then held."""
-
-    start: float
-    end: float
-    force: FloatArray
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "force", as_array(self.force, "force", (3,)))
-        if not as_scalar(self.end, "end") > as_scalar(self.start, "start"):
-            raise InvalidDurationError(f"force ramp must end after it starts: {self}")
 
 
 @dataclass(frozen=True)

@@ -1,10 +1,10 @@
-"""Prismatic inverted pendulum with two massless point feet (thesis Sec. 5.4.1).
+"""Point mass with two massless point feet, walking or running (thesis Sec. 5.4.1, 6.8.1).
 
-The robot is a point mass. The stance leg pushes only along the line from the foot to the
-CoM, with the desired eCMP projected onto that line by (5.87), and never pulls. At each
-planned touchdown the stance switches to the next foothold, placed where the controller
-targets it at that instant, on the terrain. Perturbation forces and pushes are unknown to
-the controller.
+The robot is a point mass. While the command names a support foot, the leg through that
+foot pushes only along itself: the desired contact force is projected onto the leg
+(5.87)/(6.46) and a pull becomes zero; with no support (running flight) no force acts. A
+foot lands at the first tick it supports, where the controller's footholds put it, on the
+terrain there. Perturbation forces and pushes are unknown to the controller.
 
 Integration: fixed step Δt (1 ms by default). The controller's force is held over each
 step (zero-order hold), so the CoM acceleration is constant within a step and the update
@@ -20,11 +20,10 @@ import numpy as np
 
 from footfall._checks import as_positive_duration
 from footfall._typing import FloatArray
-from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState
+from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState, point_foot_leg_force
+from footfall.errors import InfeasibleGaitError
 from footfall.footsteps import Terrain
 from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
-from footfall.walking.dcm import external_force_from_ecmp, time_constant
-from footfall.walking.step_adjustment import point_foot_feasible_ecmp
 
 Controller = Callable[[float, ComState, FloatArray], CentroidalCommand]
 """update(t [s], CoM state, external force applied over the last step [N]) → command."""
@@ -32,7 +31,7 @@ Controller = Callable[[float, ComState, FloatArray], CentroidalCommand]
 
 @dataclass(frozen=True)
 class FallCriteria:
-    """When the point-mass walker counts as fallen.
+    """When the point-mass robot counts as fallen.
 
     Attributes
     ----------
@@ -55,7 +54,6 @@ class SimulationLog:
     com_velocity: list[FloatArray] = field(default_factory=list)
     stance_foot: list[FloatArray] = field(default_factory=list)
     applied_force: list[FloatArray] = field(default_factory=list)
-    ecmp_realised: list[FloatArray] = field(default_factory=list)
     perturbation: list[FloatArray] = field(default_factory=list)
     diagnostics: dict[str, list[FloatArray]] = field(default_factory=dict)
     footholds: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
@@ -70,7 +68,6 @@ class SimulationLog:
             "com_velocity": np.array(self.com_velocity),
             "stance_foot": np.array(self.stance_foot),
             "applied_force": np.array(self.applied_force),
-            "ecmp_realised": np.array(self.ecmp_realised),
             "perturbation": np.array(self.perturbation),
             "footholds": self.footholds,
         }
@@ -78,75 +75,79 @@ class SimulationLog:
         return series
 
 
-def simulate_point_mass_walking(
+def simulate_point_mass(
     controller: Controller,
     initial: ComState,
     mass: float,
-    dz_vrp: float,
     terrain: Terrain,
     duration: float,
     perturbations: Sequence[Perturbation] = (),
     dt: float = 1e-3,
+    project: bool = True,
     falls: FallCriteria | None = None,
     progress: Callable[[float], None] | None = None,
 ) -> SimulationLog:
-    """Run the closed loop for ``duration`` [s] or until the walker falls.
+    """Run the closed loop for ``duration`` [s] or until the robot falls.
 
     Parameters
     ----------
     controller
-        Called once per step with the time, the true CoM state and the external force
-        the leg applied over the previous step.
+        Called once per step with the time, the true CoM state and the external force the
+        leg applied over the previous step.
     initial
         CoM state at t = 0.
-    mass, dz_vrp
-        m [kg] and Δz_vrp [m], to turn the desired force into an eCMP and back.
+    mass
+        m [kg].
+    project
+        Project the desired force onto the leg; False applies it as commanded (the
+        force-focus experiment of Fig. 6.12).
     progress
         Called now and then with the fraction done.
     """
     step = as_positive_duration(dt, "dt")
     steps = round(as_positive_duration(duration, "duration") / step)
     falls = falls or FallCriteria()
-    b = time_constant(dz_vrp)
     x, xd = initial.position.copy(), initial.velocity.copy()
-    applied = -mass * GRAVITY_VECTOR
-    stance_index: int | None = None
-    stance = np.zeros(3)
     log = SimulationLog()
-    command: CentroidalCommand | None = None
+    feet: dict[int, FloatArray] = {}
+    force = np.zeros(3)
     for k in range(steps + 1):
         t = k * step
-        command = controller(t, ComState(x, xd), applied)
-        support = command.support[0]
-        if support != stance_index:
-            target = command.footholds[support]
-            stance = np.array([target[0], target[1], terrain.height_at(target[0], target[1])])
-            stance_index = support
-        ground = terrain.height_at(x[0], x[1])
-        if x[2] - ground < falls.min_height:
-            log.fell, log.fall_reason = True, f"CoM {x[2] - ground:.2f} m above the ground"
-        elif np.linalg.norm(x - stance) > falls.max_leg_length:
-            log.fell, log.fall_reason = True, "leg overstretched"
-        ecmp_des = x - b**2 / mass * command.external_force
-        ecmp = point_foot_feasible_ecmp(x, ecmp_des, stance)  # (5.87)
-        applied = external_force_from_ecmp(x, ecmp, mass, b)
+        try:
+            command = controller(t, ComState(x, xd), force)
+        except InfeasibleGaitError as error:
+            log.fell, log.fall_reason = True, f"no feasible plan: {error}"
+            break
+        force, foot = np.zeros(3), np.full(3, np.nan)
+        if command.support:
+            index = command.support[0]
+            if index not in feet:  # touch-down: the foot lands on the terrain
+                target = command.footholds[index]
+                feet[index] = np.array(
+                    [target[0], target[1], terrain.height_at(target[0], target[1])]
+                )
+            foot = feet[index]
+            desired = command.external_force
+            force = point_foot_leg_force(desired, x, foot) if project else desired.copy()
+            if np.linalg.norm(x - foot) > falls.max_leg_length:
+                log.fell, log.fall_reason = True, "leg overstretched"
+        if x[2] - terrain.height_at(x[0], x[1]) < falls.min_height:
+            log.fell, log.fall_reason = True, "CoM too close to the ground"
         disturbance = perturbation_force(perturbations, t)
         log.time.append(t)
         log.com.append(x.copy())
         log.com_velocity.append(xd.copy())
-        log.stance_foot.append(stance.copy())
-        log.applied_force.append(applied)
-        log.ecmp_realised.append(ecmp)
+        log.stance_foot.append(foot)
+        log.applied_force.append(force)
         log.perturbation.append(disturbance)
         for name, value in command.diagnostics.items():
             log.diagnostics.setdefault(name, []).append(value)
         if log.fell or k == steps:
             break
-        acceleration = (applied + disturbance) / mass + GRAVITY_VECTOR
+        acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
         x = x + step * xd + 0.5 * step**2 * acceleration
         xd = xd + step * acceleration + pushes_between(perturbations, t, t + step)
         if progress is not None and k % 1000 == 0:
             progress(k / steps)
-    if command is not None:
-        log.footholds = command.footholds
+    log.footholds = np.array([feet[i] for i in sorted(feet)]).reshape(-1, 3)
     return log

@@ -26,7 +26,6 @@ from footfall.walking.planner import DcmPlanner, DcmReference, phase_shape
 from footfall.walking.step_adjustment import (
     adjustment_gains,
     constant_vrp_between,
-    point_foot_feasible_ecmp,
     point_foot_target,
     step_adjustment,
 )
@@ -57,7 +56,6 @@ __all__ = [
     "gravity_force",
     "lip_frequency",
     "phase_shape",
-    "point_foot_feasible_ecmp",
     "point_foot_target",
     "step_adjustment",
     "time_constant",

@@ -21,7 +21,7 @@ import numpy.typing as npt
 
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
-from footfall.centroidal import CentroidalCommand, ComState
+from footfall.centroidal import CentroidalCommand, ComState, point_foot_leg_force
 from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Gait, Terrain
 from footfall.walking.dcm import gravity_force, time_constant
@@ -29,7 +29,6 @@ from footfall.walking.observer import DisturbanceObserver
 from footfall.walking.planner import DcmPlanner, DcmReference
 from footfall.walking.step_adjustment import (
     adjustment_gains,
-    point_foot_feasible_ecmp,
     point_foot_target,
     step_adjustment,
 )
@@ -331,8 +330,8 @@ class WalkingController:
             h = min(p.prediction_step, touchdown - tau)
             reference = self.planner.reference(sequence, tau)
             command = self.tracker.command(x, xd, reference, force_estimate if p.leaning else None)
-            ecmp = point_foot_feasible_ecmp(x, command.ecmp, stance)
-            acceleration = (m / b**2 * (x - ecmp) + force_estimate) / m + gravity_force(1.0)
+            leg = point_foot_leg_force(command.external_force, x, stance)  # (5.87)
+            acceleration = (leg + force_estimate) / m + gravity_force(1.0)
             x = x + h * xd + 0.5 * h**2 * acceleration
             xd = xd + h * acceleration
             tau += h

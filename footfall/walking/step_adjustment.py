@@ -28,7 +28,7 @@ import numpy.typing as npt
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError, RankDeficientError
+from footfall.errors import RankDeficientError
 from footfall.footsteps import Terrain, TransitionPhase
 from footfall.walking.planner import phase_shape
 
@@ -73,25 +73,6 @@ def step_adjustment(dcm_error: npt.ArrayLike, alpha_first_affected: float) -> Fl
     if abs(alpha_first_affected) < 1e-12:
         raise RankDeficientError("α_FA = 0: the adjustable contacts cannot move the DCM plan")
     return as_array(dcm_error, "dcm_error", (3,)) / alpha_first_affected
-
-
-def point_foot_feasible_ecmp(
-    com: npt.ArrayLike, desired_ecmp: npt.ArrayLike, foot: npt.ArrayLike
-) -> FloatArray:
-    """Return the eCMP a massless point-foot leg can realise (5.87) [m].
-
-    r_ecmp,feas = x + u uᵀ (r_ecmp,des − x), u the unit vector from the CoM x to the foot.
-    A leg only pushes, so an eCMP on the far side of the CoM (uᵀ(r_des − x) < 0) becomes
-    the CoM itself: zero leg force.
-    """
-    x = np.asarray(com, dtype=np.float64)
-    leg = np.asarray(foot, dtype=np.float64) - x
-    length = math.sqrt(float(leg @ leg))
-    if not length > 0.0:
-        raise InvalidInputError("the leg direction is undefined: CoM at the foot, or NaN")
-    u = leg / length
-    along = max(float(u @ (np.asarray(desired_ecmp, dtype=np.float64) - x)), 0.0)
-    return x + along * u
 
 
 def constant_vrp_between(
