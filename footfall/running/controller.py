@@ -178,32 +178,30 @@ class RunningController:
         """Solve the preview from a touch-down state; the first foothold is free unless fixed."""
         gait = self.gait(touchdown_time)
         n = self.parameters.preview
-        flights = [gait.flight_time] * (n - 1)
-        feet = self._desired(first, touchdown_time, gait, flights)
-        if fixed_first is not None:
-            feet[0] = fixed_first
-        stances = vertical_preview(
-            position[2],
-            velocity[2],
-            feet[:, 2],
-            [gait.stance_time] * n,
-            offsets[1:],
-            gait.apex_height,
-        )
-        if isinstance(self.reference, Joystick):  # footholds depend on the previewed times
-            floors = feet[:, 2].copy()
-            feet = self._desired(first, touchdown_time, gait, [s.flight_time for s in stances[:-1]])
+
+        def footholds(flights: list[float]) -> FloatArray:
+            feet = self._desired(first, touchdown_time, gait, flights)
             if fixed_first is not None:
                 feet[0] = fixed_first
+            return feet
+
+        def vertical(feet: FloatArray) -> tuple[PreviewedStance, ...]:
+            return vertical_preview(
+                position[2],
+                velocity[2],
+                feet[:, 2],
+                [gait.stance_time] * n,
+                offsets[1:],
+                gait.apex_height,
+            )
+
+        feet = footholds([gait.flight_time] * (n - 1))
+        stances = vertical(feet)
+        if isinstance(self.reference, Joystick):  # footholds depend on the previewed times
+            floors = feet[:, 2].copy()
+            feet = footholds([s.flight_time for s in stances[:-1]])
             if not np.array_equal(feet[:, 2], floors):  # other floors, other vertical plans
-                stances = vertical_preview(
-                    position[2],
-                    velocity[2],
-                    feet[:, 2],
-                    [gait.stance_time] * n,
-                    offsets[1:],
-                    gait.apex_height,
-                )
+                stances = vertical(feet)
         parameters = np.empty((2, n, ORDER + 1))
         for axis in range(2):
             tau = np.array([position[axis], velocity[axis]])
