@@ -22,18 +22,33 @@ from footfall.errors import InvalidInputError, RankDeficientError, ShapeMismatch
 _RANK_TOLERANCE = 1e-10
 
 
-def _as_weight(weight: npt.ArrayLike | None, size: int, name: str, *, default: float) -> FloatArray:
-    """Return a scalar, diagonal (as a vector) or full weight as a (size, size) matrix."""
+def _as_weight(
+    weight: npt.ArrayLike | None, size: int, name: str, *, default: float, definite: bool
+) -> FloatArray:
+    """Return a scalar, diagonal (vector) or full weight as a checked (size, size) matrix.
+
+    The weight must be symmetric and positive semi-definite, or with ``definite``
+    positive definite. Scalars and diagonals are checked entry by entry; full matrices
+    by their smallest eigenvalue.
+    """
     if weight is None:
         return default * np.eye(size)
     w = as_array(weight, name)
-    if w.ndim == 0:
-        return float(w) * np.eye(size)
-    if w.shape == (size,):
-        return np.diag(w)
-    if w.shape == (size, size):
-        return w
-    raise ShapeMismatchError(f"{name} must be a scalar, shape ({size},) or ({size}, {size})")
+    kind = "positive definite" if definite else "positive semi-definite"
+    if w.ndim == 0 or w.shape == (size,):
+        diagonal = np.broadcast_to(w, (size,))
+        if np.any(diagonal <= 0.0 if definite else diagonal < 0.0):
+            raise InvalidInputError(f"{name} must be {kind}, got entries {diagonal}")
+        return np.diag(diagonal)
+    if w.shape != (size, size):
+        raise ShapeMismatchError(f"{name} must be a scalar, shape ({size},) or ({size}, {size})")
+    if not np.allclose(w, w.T, rtol=1e-12, atol=0.0):
+        raise InvalidInputError(f"{name} must be symmetric")
+    smallest = float(np.linalg.eigvalsh(w)[0]) if size else 1.0
+    tolerance = 1e-12 * max(1.0, float(np.abs(w).max()))
+    if smallest <= 0.0 if definite else smallest < -tolerance:
+        raise InvalidInputError(f"{name} must be {kind}; smallest eigenvalue {smallest:.3g}")
+    return w
 
 
 def damped_pseudo_inverse(
@@ -68,15 +83,8 @@ def damped_pseudo_inverse(
     """
     D_ = as_array(D, "D", shape=(None, None))
     m, n = D_.shape
-    W = _as_weight(task_weight, m, "task_weight", default=1.0)
-    Lambda = _as_weight(damping, n, "damping", default=1e-6)
-    for name, matrix in (("task_weight", W), ("damping", Lambda)):
-        if not np.allclose(matrix, matrix.T, rtol=1e-12, atol=0.0):
-            raise InvalidInputError(f"{name} must be symmetric")
-    if m and np.linalg.eigvalsh(W)[0] < -1e-12 * max(1.0, float(np.abs(W).max())):
-        raise InvalidInputError("task_weight must be positive semi-definite")
-    if n and np.linalg.eigvalsh(Lambda)[0] <= 0.0:
-        raise InvalidInputError("damping Λ must be positive definite (it keeps Θ invertible)")
+    W = _as_weight(task_weight, m, "task_weight", default=1.0, definite=False)
+    Lambda = _as_weight(damping, n, "damping", default=1e-6, definite=True)  # Θ invertible
     DtW = D_.T @ W
     Theta = DtW @ D_ + Lambda  # Θ of (3.49), positive definite since Λ is
     return np.asarray(scipy.linalg.solve(Theta, DtW, assume_a="pos"), dtype=np.float64)
