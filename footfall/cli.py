@@ -17,6 +17,8 @@ def _progress(fraction: float) -> None:
 
 def _print_metrics(metrics: dict[str, object], indent: str = "  ") -> None:
     for key, value in metrics.items():
+        if key == "per_step":
+            continue  # a table: in metrics.json and the gait plot
         if isinstance(value, dict):
             print(f"{indent}{key}:")
             _print_metrics(value, indent + "  ")
@@ -30,6 +32,26 @@ def _print_metrics(metrics: dict[str, object], indent: str = "  ") -> None:
         else:
             shown = str(value)
         print(f"{indent}{key:40s} {shown}")
+
+
+def _print_steps(steps: dict[str, list[float]]) -> None:
+    print("  step  t_TD [s]  T_s [s]  T_f [s]  apex [m]  Δz_TD [m]  leg [m]")
+    rows = zip(
+        *(
+            steps[k]
+            for k in (
+                "touchdown_time_s",
+                "stance_time_s",
+                "flight_time_s",
+                "apex_height_m",
+                "touchdown_height_m",
+                "touchdown_leg_m",
+            )
+        ),
+        strict=True,
+    )
+    for i, (t, ts, tf, apex, td, leg) in enumerate(rows):
+        print(f"  {i:4d}  {t:8.3f}  {ts:7.3f}  {tf:7.3f}  {apex:8.3f}  {td:9.3f}  {leg:7.3f}")
 
 
 def _simulate(args: argparse.Namespace) -> int:
@@ -80,6 +102,8 @@ def _simulate(args: argparse.Namespace) -> int:
         print("\r  simulating ... done  ")
     written = [write_metrics(metrics, out_dir), write_log(series, out_dir), *plots]
     _print_metrics(metrics)
+    if isinstance(metrics.get("per_step"), dict):
+        _print_steps(metrics["per_step"])
     for path in written:
         print(f"  wrote {path}")
     return 0

@@ -344,6 +344,7 @@ def _run_variant(
         ),
         "steps_taken": len(feet),
         "min_lateral_clearance_m": _lateral_clearance(scenario.reference, feet, touchdowns),
+        "per_step": steps,  # stance and flight time, apex, touch-down height and leg
     }
     if not scenario.project:
         spreads, deviations = _intersection_spread(series)
