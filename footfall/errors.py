@@ -58,3 +58,11 @@ class ScenarioError(InvalidInputError):
 
 class InfeasibleGaitError(FootfallError):
     """A running plan has no real solution, e.g. an apex the stance cannot reach (6.17)."""
+
+
+class UnknownRobotError(InvalidInputError):
+    """No robot description of that name exists."""
+
+
+class RobotModelError(FootfallError):
+    """A robot's files are missing or do not match its description (e.g. a foot frame)."""

@@ -1,0 +1,238 @@
+"""The controller's rigid-body model: Pinocchio with a free-flyer base, always current.
+
+:class:`RobotModel` owns a Pinocchio model and data. One :meth:`RobotModel.update` runs, for
+a configuration q and velocity v, everything a control tick needs; the accessors only read
+the results. Conventions (Pinocchio's): q = [base position (world) [m], base quaternion
+xyzw, joint angles [rad]]; v = [base linear and angular velocity in the *base* frame, joint
+rates]. Frame Jacobians and drifts are *hybrid* (LOCAL_WORLD_ALIGNED): velocities of the
+frame origin expressed in world axes, linear rows first.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import pinocchio as pin
+
+from footfall._checks import as_array
+from footfall._typing import FloatArray
+from footfall.errors import RobotModelError
+from footfall.robot.description import FootDescription, RobotDescription, robots_directory
+
+HYBRID = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def dynamics_urdf(description: RobotDescription) -> str:
+    """Return the robot's URDF text without visual and collision elements.
+
+    The dynamics need only the links' inertias; dropping the meshes makes loading fast and
+    independent of mesh files.
+
+    Raises
+    ------
+    RobotModelError
+        The URDF is missing or not valid XML.
+    """
+    path = robots_directory() / description.urdf
+    try:
+        root = ET.fromstring(path.read_text())
+    except (OSError, ET.ParseError) as error:
+        raise RobotModelError(
+            f"cannot read the URDF of {description.name} at {path}: {error}"
+        ) from error
+    for link in root.findall("link"):
+        for tag in ("visual", "collision"):
+            for element in link.findall(tag):
+                link.remove(element)
+    return ET.tostring(root, encoding="unicode")
+
+
+def sole_frame_name(description: RobotDescription, side: str) -> str:
+    """Return the name footfall gives the sole frame of foot ``side`` ("left"/"right")."""
+    return f"footfall_{side}_sole"
+
+
+class RobotModel:
+    """Pinocchio model and data of one robot, with sole frames added.
+
+    Parameters
+    ----------
+    description
+        The robot.
+
+    Raises
+    ------
+    RobotModelError
+        The URDF lacks a frame the description names.
+    """
+
+    def __init__(self, description: RobotDescription) -> None:
+        self.description = description
+        self.model = pin.buildModelFromXML(dynamics_urdf(description), pin.JointModelFreeFlyer())
+        for side, foot in (("left", description.left_foot), ("right", description.right_foot)):
+            self._add_sole(sole_frame_name(description, side), foot)
+        self.data = self.model.createData()
+        self.total_mass = float(pin.computeTotalMass(self.model))
+        self.reference_configuration = self._reference_configuration()
+        self.torque_limits: FloatArray = np.array(self.model.effortLimit[6:], dtype=np.float64)
+        self.joint_names: tuple[str, ...] = tuple(self.model.names[2:])
+        self._q = self.reference_configuration.copy()
+        self._v = np.zeros(self.model.nv)
+        self.update(self._q, self._v)
+
+    def _add_sole(self, name: str, foot: FootDescription) -> None:
+        if not self.model.existFrame(foot.parent_frame):
+            raise RobotModelError(
+                f"the URDF of {self.description.name} has no frame {foot.parent_frame!r} for a foot"
+            )
+        parent_id = self.model.getFrameId(foot.parent_frame)
+        parent = self.model.frames[parent_id]
+        offset = pin.SE3(np.eye(3), np.array(foot.sole_offset, dtype=np.float64))
+        frame = pin.Frame(
+            name, parent.parentJoint, parent_id, parent.placement * offset, pin.FrameType.OP_FRAME
+        )
+        self.model.addFrame(frame)
+
+    def _reference_configuration(self) -> FloatArray:
+        """Return the reference posture: the SRDF's, overridden by the description's angles."""
+        q = pin.neutral(self.model)
+        d = self.description
+        if d.srdf is not None and d.posture_name is not None:
+            srdf = Path(robots_directory() / d.srdf)
+            pin.loadReferenceConfigurations(self.model, str(srdf))
+            if d.posture_name not in self.model.referenceConfigurations:
+                raise RobotModelError(f"{srdf} has no configuration {d.posture_name!r}")
+            q = np.array(self.model.referenceConfigurations[d.posture_name])
+        for joint, angle in d.posture.items():
+            if not self.model.existJointName(joint):
+                raise RobotModelError(f"{d.name} has no joint {joint!r} for its posture")
+            q[self.model.idx_qs[self.model.getJointId(joint)]] = angle
+        # Stand the lower sole on the ground (z = 0).
+        data = self.model.createData()
+        pin.framesForwardKinematics(self.model, data, q)
+        heights = [
+            data.oMf[self.model.getFrameId(sole_frame_name(d, s))].translation[2]
+            for s in ("left", "right")
+        ]
+        q[2] -= min(heights)
+        return np.asarray(q, dtype=np.float64)
+
+    @property
+    def nq(self) -> int:
+        """Configuration size."""
+        return int(self.model.nq)
+
+    @property
+    def nv(self) -> int:
+        """Velocity size (6 + joints)."""
+        return int(self.model.nv)
+
+    def frame_id(self, name: str) -> int:
+        """Return the id of frame ``name``.
+
+        Raises
+        ------
+        RobotModelError
+            No such frame.
+        """
+        if not self.model.existFrame(name):
+            raise RobotModelError(f"{self.description.name} has no frame {name!r}")
+        return int(self.model.getFrameId(name))
+
+    def update(self, q: npt.ArrayLike, v: npt.ArrayLike) -> None:
+        """Compute, for q and v, all that the accessors return.
+
+        Kinematics with zero acceleration (so frame accelerations are the drifts J̇v),
+        joint Jacobians, frame placements, the mass matrix M (CRBA, symmetrised), the
+        nonlinear effects h = C v + g, the CoM with its velocity and Jacobian, and the
+        centroidal momentum matrix with its drift.
+
+        Raises
+        ------
+        ShapeMismatchError, NonFiniteValueError
+            Bad q or v.
+        """
+        m, d = self.model, self.data
+        self._q = as_array(q, "q", (m.nq,))
+        self._v = as_array(v, "v", (m.nv,))
+        zero = np.zeros(m.nv)
+        pin.forwardKinematics(m, d, self._q, self._v, zero)
+        pin.computeJointJacobians(m, d, self._q)
+        pin.updateFramePlacements(m, d)
+        M = pin.crba(m, d, self._q)
+        self._mass_matrix = np.triu(M) + np.triu(M, 1).T
+        self._nonlinear = np.array(pin.nonLinearEffects(m, d, self._q, self._v))
+        pin.centerOfMass(m, d, self._q, self._v, False)
+        self._com = np.array(d.com[0])
+        self._com_velocity = np.array(d.vcom[0])
+        self._com_jacobian = np.array(pin.jacobianCenterOfMass(m, d, self._q, False))
+        self._centroidal = np.array(pin.ccrba(m, d, self._q, self._v))
+        pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, zero)
+        self._centroidal_drift = np.array(d.dhg.vector)
+        pin.forwardKinematics(m, d, self._q, self._v, zero)  # frame drifts read data.a
+
+    @property
+    def q(self) -> FloatArray:
+        """The configuration of the last update."""
+        return self._q.copy()
+
+    @property
+    def v(self) -> FloatArray:
+        """The velocity of the last update."""
+        return self._v.copy()
+
+    @property
+    def mass_matrix(self) -> FloatArray:
+        """M(q), shape (nv, nv) [kg, kg m, kg m²]."""
+        return self._mass_matrix
+
+    @property
+    def nonlinear_effects(self) -> FloatArray:
+        """h(q, v) = C(q, v) v + g(q), shape (nv,) [N, N m]."""
+        return self._nonlinear
+
+    @property
+    def com(self) -> FloatArray:
+        """CoM position in the world [m]."""
+        return self._com
+
+    @property
+    def com_velocity(self) -> FloatArray:
+        """CoM velocity in the world [m/s]."""
+        return self._com_velocity
+
+    @property
+    def com_jacobian(self) -> FloatArray:
+        """J_com with ċ = J_com v, shape (3, nv)."""
+        return self._com_jacobian
+
+    @property
+    def centroidal_matrix(self) -> FloatArray:
+        """A_g: [linear; angular] momentum about the CoM = A_g v, shape (6, nv)."""
+        return self._centroidal
+
+    @property
+    def centroidal_drift(self) -> FloatArray:
+        """Ȧ_g v [N, N m], shape (6,): the momentum rate at zero acceleration."""
+        return self._centroidal_drift
+
+    def frame_placement(self, name: str) -> pin.SE3:
+        """Return the world placement of frame ``name``."""
+        return self.data.oMf[self.frame_id(name)]
+
+    def frame_jacobian(self, name: str) -> FloatArray:
+        """Return the hybrid Jacobian of frame ``name``, shape (6, nv), linear rows first."""
+        return np.array(pin.getFrameJacobian(self.model, self.data, self.frame_id(name), HYBRID))
+
+    def frame_drift(self, name: str) -> FloatArray:
+        """Return J̇v of frame ``name`` [m/s², rad/s²]: its classical acceleration at q̈ = 0.
+
+        Hybrid frame, linear first; the linear part includes the centripetal term ω × ṗ.
+        """
+        acceleration = pin.getFrameClassicalAcceleration(
+            self.model, self.data, self.frame_id(name), HYBRID
+        )
+        return np.array(acceleration.vector)

@@ -1,0 +1,108 @@
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from footfall.robot.description import G1, TALOS
+from footfall.robot.model import RobotModel
+
+FRAMES = {
+    "talos": ("footfall_left_sole", "torso_2_link"),
+    "g1": ("footfall_right_sole", "torso_link"),
+}
+
+
+@pytest.fixture(scope="module", params=["talos", "g1"])
+def robot(request: pytest.FixtureRequest) -> RobotModel:
+    return RobotModel(TALOS if request.param == "talos" else G1)
+
+
+def state(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(5)
+    q = robot.reference_configuration.copy()
+    q[7:] += rng.uniform(-0.2, 0.2, robot.nq - 7)
+    q[3:7] = pin.Quaternion(np.array([0.1, -0.2, 0.3, 0.9])).normalized().coeffs()
+    return q, rng.normal(size=robot.nv)
+
+
+def hybrid_velocity(
+    robot: RobotModel, q: np.ndarray, dq: np.ndarray, name: str, h: float
+) -> np.ndarray:
+    """Finite difference of the frame pose along q ⊕ dq·t: [ṗ world, ω world]."""
+    before = robot.model.createData()
+    after = robot.model.createData()
+    frame = robot.frame_id(name)
+    pin.framesForwardKinematics(robot.model, before, pin.integrate(robot.model, q, -h * dq))
+    pin.framesForwardKinematics(robot.model, after, pin.integrate(robot.model, q, h * dq))
+    p0, p1 = before.oMf[frame], after.oMf[frame]
+    linear = (p1.translation - p0.translation) / (2 * h)
+    angular = pin.log3(p1.rotation @ p0.rotation.T) / (2 * h)  # world-frame rotation vector
+    return np.concatenate((linear, angular))
+
+
+def test_frame_jacobians_match_finite_differences_on_the_manifold(robot: RobotModel) -> None:
+    q, v = state(robot)
+    robot.update(q, v)
+    for name in FRAMES[robot.description.name]:
+        J = robot.frame_jacobian(name)
+        for k in (0, 3, 5, 6, robot.nv - 1):  # base and joint directions
+            direction = np.zeros(robot.nv)
+            direction[k] = 1.0
+            np.testing.assert_allclose(
+                J[:, k], hybrid_velocity(robot, q, direction, name, 1e-6), atol=1e-6
+            )
+
+
+def test_frame_drift_is_the_time_derivative_of_J_v(robot: RobotModel) -> None:
+    # Along q(t) = q ⊕ v t (constant v, so q̈ = 0) the frame velocity J(q(t)) v changes at J̇v.
+    q, v = state(robot)
+    h = 1e-6
+    name = FRAMES[robot.description.name][0]
+    velocities = []
+    for t in (-h, h):
+        robot.update(pin.integrate(robot.model, q, t * v), v)
+        velocities.append(robot.frame_jacobian(name) @ v)
+    robot.update(q, v)
+    np.testing.assert_allclose(
+        robot.frame_drift(name), (velocities[1] - velocities[0]) / (2 * h), atol=1e-5
+    )
+
+
+def test_com_jacobian_and_centroidal_momentum(robot: RobotModel) -> None:
+    q, v = state(robot)
+    h = 1e-6
+    coms = []
+    for t in (-h, h):
+        robot.update(pin.integrate(robot.model, q, t * v), v)
+        coms.append(robot.com.copy())
+    robot.update(q, v)
+    np.testing.assert_allclose(robot.com_jacobian @ v, (coms[1] - coms[0]) / (2 * h), atol=1e-7)
+    np.testing.assert_allclose(robot.com_velocity, robot.com_jacobian @ v, atol=1e-12)
+    # The linear centroidal momentum is m ċ.
+    np.testing.assert_allclose(
+        (robot.centroidal_matrix @ v)[:3], robot.total_mass * robot.com_velocity, atol=1e-9
+    )
+    # Its drift is the momentum rate at q̈ = 0: m × (CoM acceleration at q̈ = 0).
+    accelerations = []
+    for t in (-h, h):
+        robot.update(pin.integrate(robot.model, q, t * v), v)
+        accelerations.append(robot.centroidal_matrix @ v)
+    robot.update(q, v)
+    np.testing.assert_allclose(
+        robot.centroidal_drift, (accelerations[1] - accelerations[0]) / (2 * h), atol=1e-4
+    )
+
+
+def test_mass_matrix_is_symmetric_positive_definite_and_h_is_gravity_at_rest(
+    robot: RobotModel,
+) -> None:
+    q, _ = state(robot)
+    robot.update(q, np.zeros(robot.nv))
+    M = robot.mass_matrix
+    np.testing.assert_array_equal(M, M.T)
+    assert np.linalg.eigvalsh(M)[0] > 0
+    assert M[0, 0] == pytest.approx(robot.total_mass)
+    # At rest h is gravity: its base-force part is m g expressed in the base frame.
+    R = pin.Quaternion(q[3:7]).toRotationMatrix()
+    np.testing.assert_allclose(
+        R @ robot.nonlinear_effects[:3], [0, 0, robot.total_mass * 9.81], rtol=1e-12, atol=1e-9
+    )
