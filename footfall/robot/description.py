@@ -62,13 +62,13 @@ class RobotDescription:
         The soles.
     sole
         The sole rectangle, shared by both feet.
+    torso_frame
+        The frame whose orientation the torso task controls.
     srdf, posture_name
         SRDF below ``robots`` and the name of its reference configuration, if any.
     posture
         Joint angles [rad] of the reference posture (bent knees), overriding the SRDF;
         joints not named stay at zero (or at the SRDF value).
-    unactuated
-        Joints that get no motor (e.g. grippers): locked out of the model.
     """
 
     name: str
@@ -76,10 +76,10 @@ class RobotDescription:
     left_foot: FootDescription
     right_foot: FootDescription
     sole: SoleRectangle
+    torso_frame: str
     srdf: str | None = None
     posture_name: str | None = None
     posture: dict[str, float] = field(default_factory=dict)
-    unactuated: tuple[str, ...] = ()
 
 
 TALOS = RobotDescription(
@@ -88,9 +88,9 @@ TALOS = RobotDescription(
     left_foot=FootDescription("left_sole_link"),
     right_foot=FootDescription("right_sole_link"),
     sole=SoleRectangle(front=0.10, back=0.11, half_width=0.069),
+    torso_frame="torso_2_link",
     srdf="talos_data/srdf/talos.srdf",
     posture_name="half_sitting",
-    unactuated=("gripper_left_joint", "gripper_right_joint"),
 )
 
 G1 = RobotDescription(
@@ -101,6 +101,7 @@ G1 = RobotDescription(
     left_foot=FootDescription("left_ankle_roll_link", (0.035, 0.0, -0.035)),
     right_foot=FootDescription("right_ankle_roll_link", (0.035, 0.0, -0.035)),
     sole=SoleRectangle(front=0.085, back=0.085, half_width=0.0275),
+    torso_frame="torso_link",
     posture={
         **{f"{side}_hip_pitch_joint": -0.3 for side in ("left", "right")},
         **{f"{side}_knee_joint": 0.6 for side in ("left", "right")},

@@ -220,8 +220,8 @@ class RobotModel:
         return self._centroidal_drift
 
     def frame_placement(self, name: str) -> pin.SE3:
-        """Return the world placement of frame ``name``."""
-        return self.data.oMf[self.frame_id(name)]
+        """Return the world placement of frame ``name`` (a copy: later updates leave it)."""
+        return self.data.oMf[self.frame_id(name)].copy()
 
     def frame_jacobian(self, name: str) -> FloatArray:
         """Return the hybrid Jacobian of frame ``name``, shape (6, nv), linear rows first."""

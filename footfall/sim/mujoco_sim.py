@@ -1,0 +1,53 @@
+"""The MuJoCo simulation of a robot description, driven by joint torques at 1 kHz."""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array
+from footfall._typing import FloatArray
+from footfall.robot.description import RobotDescription
+from footfall.robot.model import RobotModel
+from footfall.sim.bridge import StateBridge
+from footfall.sim.mujoco_world import build_mujoco_model
+
+
+class MujocoRobot:
+    """A simulated robot: state in the controller's convention, torques in, one step at a time.
+
+    The controller reads the simulator's ground-truth state through the bridge.
+    """
+
+    def __init__(self, description: RobotDescription, robot: RobotModel) -> None:
+        self.model = build_mujoco_model(description)
+        self.data = mujoco.MjData(self.model)
+        self.bridge = StateBridge(robot.model, self.model)
+        self.dt = float(self.model.opt.timestep)
+        self.reset(robot.reference_configuration, np.zeros(robot.nv))
+
+    @property
+    def time(self) -> float:
+        """Simulated time [s]."""
+        return float(self.data.time)
+
+    def reset(self, q: npt.ArrayLike, v: npt.ArrayLike) -> None:
+        """Set the state from Pinocchio (q, v) and zero time."""
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[:], self.data.qvel[:] = self.bridge.to_mujoco(q, v)
+        mujoco.mj_forward(self.model, self.data)
+
+    def state(self) -> tuple[FloatArray, FloatArray]:
+        """Return the current (q, v) in Pinocchio's convention."""
+        return self.bridge.to_pinocchio(self.data.qpos, self.data.qvel)
+
+    def push(self, body: str, force: npt.ArrayLike) -> None:
+        """Apply ``force`` [N] (world) at the body's CoM until changed; zeros to stop."""
+        index = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        self.data.xfrc_applied[index, :3] = as_array(force, "force", (3,))
+
+    def step(self, joint_torques: npt.ArrayLike) -> None:
+        """Hold ``joint_torques`` [N m] (model order) for one time step."""
+        self.data.ctrl[:] = self.bridge.torques_to_controls(joint_torques)
+        mujoco.mj_step(self.model, self.data)

@@ -1,0 +1,49 @@
+"""The map from control inputs to accelerations (thesis (4.5)–(4.7)).
+
+With u = [τ_act; ρ] (4.6), the equations of motion read M q̈ + h = τA_u u (4.5), with
+τA_u = [S_act, Σ J_ciᵀ u_i]. Hence q̈ = q̈_MB + Q u with q̈_MB = −M⁻¹ h and Q = M⁻¹ τA_u
+(4.7). Every acceleration task is linear in u through Q.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import scipy.linalg
+
+from footfall._typing import FloatArray
+from footfall.robot.model import RobotModel
+from footfall.wbc.contacts import ContactMaps
+
+
+class InputDynamics(NamedTuple):
+    """q̈ = q̈_MB + Q u.
+
+    Attributes
+    ----------
+    torque_map
+        τA_u, shape (nv, n_u).
+    Q
+        M⁻¹ τA_u, shape (nv, n_u).
+    multibody_acceleration
+        q̈_MB = −M⁻¹ h, shape (nv,).
+    n_act
+        Number of actuated joints (the first n_act entries of u).
+    """
+
+    torque_map: FloatArray
+    Q: FloatArray
+    multibody_acceleration: FloatArray
+    n_act: int
+
+
+def input_dynamics(robot: RobotModel, contacts: ContactMaps) -> InputDynamics:
+    """Return (4.5)–(4.7) for the robot's current state and contacts."""
+    nv = robot.nv
+    n_act = nv - 6
+    S_act = np.vstack((np.zeros((6, n_act)), np.eye(n_act)))
+    torque_map = np.hstack((S_act, contacts.generalized))  # τA_u of (4.5)
+    factor = scipy.linalg.cho_factor(robot.mass_matrix)
+    solved = scipy.linalg.cho_solve(factor, np.column_stack((torque_map, robot.nonlinear_effects)))
+    return InputDynamics(torque_map, solved[:, :-1], -solved[:, -1], n_act)

@@ -1,0 +1,81 @@
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
+from footfall.robot import G1, TALOS, RobotModel
+from footfall.wbc import WbcReferences, WholeBodyController, contact_maps
+
+
+@pytest.fixture(scope="module", params=["talos", "g1"])
+def robot(request: pytest.FixtureRequest) -> RobotModel:
+    return RobotModel(TALOS if request.param == "talos" else G1)
+
+
+def standing_references(robot: RobotModel, lateral_force: float = 0.0) -> WbcReferences:
+    torso = robot.frame_placement(robot.description.torso_frame).rotation
+    force = np.array([0.0, lateral_force, robot.total_mass * 9.81])
+    return WbcReferences(
+        force,
+        ("left", "right"),
+        {},
+        QuaternionPoint(from_rotation_matrix(torso), np.zeros(4), np.zeros(4)),
+    )
+
+
+def perturbed_state(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(4)
+    q = robot.reference_configuration.copy()
+    q[7:] += rng.uniform(-0.05, 0.05, robot.nq - 7)
+    return q, rng.normal(scale=0.1, size=robot.nv)
+
+
+def test_solution_accelerations_equal_forward_dynamics_with_the_contact_forces(
+    robot: RobotModel,
+) -> None:
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    controller = WholeBodyController(robot)
+    result = controller.solve(standing_references(robot, 30.0))
+    assert result.status == "optimal"
+    maps = contact_maps(robot, tuple(controller.contacts[s] for s in ("left", "right")))
+    tau = np.concatenate((np.zeros(6), result.torques)) + maps.generalized @ result.forces
+    data = robot.model.createData()
+    qdd = pin.aba(robot.model, data, q, v, tau)  # Pinocchio's forward dynamics
+    np.testing.assert_allclose(result.accelerations, qdd, atol=1e-8, rtol=1e-8)
+
+
+def test_friction_pyramids_and_torque_limits_hold(robot: RobotModel) -> None:
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    controller = WholeBodyController(robot)
+    result = controller.solve(standing_references(robot, 0.25 * robot.total_mass * 9.81))
+    assert np.all(np.abs(result.torques) <= robot.torque_limits + 1e-9)
+    assert np.all(result.forces >= -1e-9)
+    mu = controller.gains.friction
+    for side, wrench in result.wrenches.items():
+        normal = robot.frame_placement(controller.contacts[side].frame).rotation[:, 2]
+        f_n = wrench[:3] @ normal
+        f_t = np.linalg.norm(wrench[:3] - f_n * normal)
+        assert f_n >= -1e-9
+        assert f_t <= mu * f_n + 1e-6  # the pyramid lies inside the cone
+
+
+def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: RobotModel) -> None:
+    q = robot.reference_configuration
+    robot.update(q, np.zeros(robot.nv))
+    controller = WholeBodyController(robot)
+    references = standing_references(robot)
+    tasks = controller.build(references).tasks
+    result = controller.solve(references)
+    regularization = tasks[-1]
+    assert regularization.name == "regularization"
+    D = np.vstack([t.D for t in tasks[:-1]])
+    d = np.concatenate([t.d for t in tasks[:-1]])
+    W = np.concatenate([t.weights for t in tasks[:-1]])
+    u = damped_pseudo_inverse(D, W, regularization.weights) @ d  # (3.49)
+    n_act = robot.nv - 6
+    assert np.all(u[n_act:] > 0.0)  # standing: no contact force at its bound,
+    assert np.all(np.abs(u[:n_act]) < robot.torque_limits)  # no torque at its limit
+    solved = np.concatenate((result.torques, result.forces))
+    np.testing.assert_allclose(solved, u, rtol=1e-6, atol=1e-6 * np.abs(u).max())
