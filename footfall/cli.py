@@ -4,18 +4,19 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from footfall import __version__
-from footfall.errors import FootfallError
+from footfall.errors import FootfallError, ScenarioError
 
 
 def _progress(fraction: float) -> None:
     print(f"\r  simulating ... {100 * fraction:3.0f} %", end="", flush=True)
 
 
-def _print_metrics(metrics: dict[str, object], indent: str = "  ") -> None:
+def _print_metrics(metrics: Mapping[str, object], indent: str = "  ") -> None:
     for key, value in metrics.items():
         if key == "per_step":
             continue  # a table: in metrics.json and the gait plot
@@ -58,6 +59,7 @@ def _simulate(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from footfall.report import (
+        plot_balance,
         plot_running,
         plot_transition,
         plot_walking,
@@ -66,16 +68,29 @@ def _simulate(args: argparse.Namespace) -> int:
     )
     from footfall.scenarios.catalog import load_scenario
     from footfall.scenarios.running import RunningScenario, run_running_scenario
+    from footfall.scenarios.stand_push import BalanceScenario, run_balance_scenario
     from footfall.scenarios.transition import TransitionScenario, run_transition_scenario
     from footfall.scenarios.walking import run_walking_scenario
 
-    scenario = load_scenario(args.scenario)
+    metrics: dict[str, Any]
+    scenario = load_scenario(args.scenario, args.robot)
     if args.duration is not None:
         scenario = replace(scenario, duration=args.duration)
     print(f"footfall simulate {scenario.name}: {scenario.description}")
     progress = None if args.quiet else _progress
     out_dir = Path(args.out or f"out/{scenario.name}")
-    if isinstance(scenario, TransitionScenario):
+    if isinstance(scenario, BalanceScenario):
+        print(f"  {scenario.robot} in MuJoCo, {scenario.duration:g} s at 1000 Hz", flush=True)
+        balance = run_balance_scenario(scenario)
+        metrics = dict(balance.metrics)
+        series = {
+            "time": balance.time,
+            "com": balance.com,
+            "com_reference": balance.com_reference,
+            "sole_heights": balance.sole_heights,
+        }
+        plots = [] if args.no_plots else [plot_balance(balance, scenario.name, out_dir)]
+    elif isinstance(scenario, TransitionScenario):
         print(f"  walk, run, walk: {scenario.duration:g} s at 1000 Hz", flush=True)
         series, metrics = run_transition_scenario(scenario, progress)
         plots = [] if args.no_plots else [plot_transition(series, scenario.name, out_dir)]
@@ -109,10 +124,34 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _standing_envelope(args: argparse.Namespace) -> int:
+    from footfall.report import write_metrics
+    from footfall.robot import RobotModel, get_robot
+    from footfall.scenarios.stand_push import standing_push_envelope
+
+    description = get_robot(args.robot)
+    print(f"footfall push-envelope --robot {args.robot}: standing, 0.1 s pushes on the pelvis")
+    limits = standing_push_envelope(description, iterations=args.iterations)
+    mass = RobotModel(description).total_mass
+    for limit in limits:
+        more = "+" if limit.failed == float("inf") else ""
+        speed = limit.survived / mass
+        print(f"  {limit.direction:10s} {limit.survived:7.1f}{more} N·s  ({speed:.2f} m/s)")
+    out_dir = Path(args.out or f"out/{args.robot}-standing-push-envelope")
+    path = write_metrics({lim.direction: {"impulse_ns": lim.survived} for lim in limits}, out_dir)
+    print(f"  wrote {path}")
+    return 0
+
+
 def _push_envelope(args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
     from footfall.scenarios.push_envelope import push_envelope
     from footfall.scenarios.walking import load_walking_scenario
+
+    if args.robot is not None:
+        return _standing_envelope(args)
+    if args.scenario is None:
+        raise ScenarioError("push-envelope needs a walking scenario or --robot")
 
     scenario = load_walking_scenario(args.scenario)
     directions = tuple(args.directions.split(",")) if args.directions else None
@@ -228,6 +267,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--duration", type=float, help="simulated time [s] (default: the plan's)")
         sub.add_argument("--no-plots", action="store_true", help="skip the figures")
         sub.add_argument("--quiet", action="store_true", help="no progress output")
+        sub.add_argument("--robot", help="robot of a whole-body scenario (talos, g1)")
         sub.set_defaults(handler=_simulate)
         return sub
 
@@ -238,7 +278,8 @@ def build_parser() -> argparse.ArgumentParser:
     envelope = commands.add_parser(
         "push-envelope", help="largest push survived per direction and step phase"
     )
-    envelope.add_argument("scenario", help="built-in name or path to a .toml file")
+    envelope.add_argument("scenario", nargs="?", help="walking scenario: name or .toml file")
+    envelope.add_argument("--robot", help="instead: whole-body standing envelope of this robot")
     envelope.add_argument("--out", help="output folder")
     envelope.add_argument("--step", type=int, help="footstep whose stance is pushed")
     envelope.add_argument("--max-speed", type=float, default=3.0, help="bisection bound [m/s]")

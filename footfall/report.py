@@ -10,6 +10,7 @@ import numpy as np
 
 from footfall.footsteps import SteppingStonesTerrain
 from footfall.running import Joystick
+from footfall.scenarios.balance import BalanceResult
 from footfall.scenarios.orientation import OrientationTrackingResult
 from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
 from footfall.scenarios.running import RunningResult
@@ -347,6 +348,37 @@ def plot_transition(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> 
     speed.set_title(f"{name}: DCM walking → BID running → DCM walking")
     fig.tight_layout()
     path = out_dir / "transition.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_balance(result: BalanceResult, name: str, out_dir: Path) -> Path:
+    """Plot the CoM against its reference and the sole heights of a balance run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    fig, (com, feet) = plt.subplots(2, 1, figsize=(10.0, 6.0), sharex=True)
+    for i, axis in enumerate("xyz"):
+        (line,) = com.plot(result.time, result.com[:, i] - result.com[0, i], label=f"c_{axis}")
+        com.plot(
+            result.time, result.com_reference[:, i] - result.com[0, i], "--", color=line.get_color()
+        )
+    com.set_ylabel("CoM − start [m]\n(dashed: reference)")
+    com.legend(ncol=3)
+    com.set_title(f"{name}: whole-body balance in MuJoCo")
+    for i, side in enumerate(("left", "right")):
+        feet.plot(result.time, result.sole_heights[:, i], label=f"{side} sole")
+    feet.set_ylabel("sole height [m]")
+    feet.set_xlabel("time [s]")
+    feet.legend()
+    for ax in (com, feet):
+        ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    path = out_dir / "balance.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path

@@ -103,6 +103,18 @@ def foot_lifts(robot: RobotModel, height: float = 0.10, hold: float = 2.0) -> tu
 
 
 @dataclass(frozen=True)
+class ForcePulse:
+    """A force [N] (world) on the robot's root body for ``duration`` [s] from ``time`` [s].
+
+    Its impulse is force × duration [N s].
+    """
+
+    time: float
+    duration: float
+    force: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
 class BalanceResult:
     """Metrics and the CoM log of a balance run."""
 
@@ -119,8 +131,12 @@ def run_balance(
     script: Script | None = None,
     com_poles: tuple[float, float] = (-8.0, -8.0),
     setup: Callable[[RobotModel], Script] | None = None,
+    pushes: tuple[ForcePulse, ...] = (),
 ) -> BalanceResult:
-    """Simulate balance under ``script`` (default: stand still) for ``duration`` [s]."""
+    """Simulate balance under ``script`` (default: stand still) for ``duration`` [s].
+
+    ``pushes`` act on the root body, unknown to the controller.
+    """
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
     controller = WholeBodyController(robot)
@@ -142,6 +158,8 @@ def run_balance(
         t = sim.time
         begin = time.perf_counter()
         robot.update(*sim.state())
+        active = [p.force for p in pushes if p.time <= t < p.time + p.duration]
+        sim.push(sim.root_body, np.sum(active, axis=0) if active else np.zeros(3))
         command = script(t, robot)
         c_ref, v_ref, a_ref = command.com
         acceleration = a_ref + k_p * (robot.com - c_ref) + k_d * (robot.com_velocity - v_ref)

@@ -7,6 +7,7 @@ from pathlib import Path
 from footfall.scenarios.common import KINDS, read_scenario_file
 from footfall.scenarios.config import Table
 from footfall.scenarios.running import RunningScenario, load_running_scenario
+from footfall.scenarios.stand_push import BalanceScenario, load_balance_scenario
 from footfall.scenarios.transition import TransitionScenario, load_transition_scenario
 from footfall.scenarios.walking import WalkingScenario, load_walking_scenario
 
@@ -17,9 +18,18 @@ def scenario_kind(source: str | Path) -> str:
     return Table(data, "").choice("kind", KINDS, "walking")
 
 
-def load_scenario(source: str | Path) -> WalkingScenario | RunningScenario | TransitionScenario:
-    """Read a walking, running or transition scenario by built-in name or file path."""
+Scenario = WalkingScenario | RunningScenario | TransitionScenario | BalanceScenario
+"""Any scenario footfall can simulate."""
+
+
+def load_scenario(source: str | Path, robot: str | None = None) -> Scenario:
+    """Read a scenario of any kind by built-in name or file path.
+
+    ``robot`` overrides the robot of a balance scenario.
+    """
     kind = scenario_kind(source)
+    if kind == "balance":
+        return load_balance_scenario(source, robot)
     if kind == "running":
         return load_running_scenario(source)
     if kind == "transition":

@@ -28,7 +28,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-KINDS = ("walking", "running", "transition")
+KINDS = ("walking", "running", "transition", "balance")
 """The values of a scenario file's ``kind`` key (default walking)."""
 
 RECOVERY_TOLERANCE = 0.02

@@ -25,6 +25,7 @@ class MujocoRobot:
         self.data = mujoco.MjData(self.model)
         self.bridge = StateBridge(robot.model, self.model)
         self.dt = float(self.model.opt.timestep)
+        self.root_body = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, 1)
         self.reset(robot.reference_configuration, np.zeros(robot.nv))
 
     @property

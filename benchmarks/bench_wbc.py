@@ -1,0 +1,72 @@
+"""Whole-body control tick of Talos and G1, split into its parts, per QP backend.
+
+Prints, for each robot, the median and 99th percentile [ms] of one control tick: the model
+update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
+(contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
+The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from footfall.math import QuaternionPoint, from_rotation_matrix
+from footfall.robot import G1, TALOS, RobotDescription, RobotModel
+from footfall.sim.mujoco_sim import MujocoRobot
+from footfall.wbc import QpSolver, WbcReferences, WholeBodyController
+
+TICKS = 300
+
+
+def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray]:
+    robot = RobotModel(description)
+    sim = MujocoRobot(description, robot)
+    controller = WholeBodyController(robot, backend=backend)
+    solver = QpSolver(backend)
+    robot.update(*sim.state())
+    torso = QuaternionPoint(
+        from_rotation_matrix(robot.frame_placement(description.torso_frame).rotation),
+        np.zeros(4),
+        np.zeros(4),
+    )
+    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
+    references = WbcReferences(force, ("left", "right"), {}, torso)
+    parts: dict[str, list[float]] = {"update": [], "assembly": [], "qp": [], "tick": []}
+    for _ in range(TICKS):
+        q, v = sim.state()
+        t0 = time.perf_counter()
+        robot.update(q, v)
+        t1 = time.perf_counter()
+        problem = controller.build(references).problem
+        t2 = time.perf_counter()
+        solution = solver.solve(problem)
+        t3 = time.perf_counter()
+        parts["update"].append(t1 - t0)
+        parts["assembly"].append(t2 - t1)
+        parts["qp"].append(t3 - t2)
+        parts["tick"].append(t3 - t0)
+        assert solution.u is not None
+        sim.step(solution.u[: robot.nv - 6])
+    return {name: 1e3 * np.array(values) for name, values in parts.items()}
+
+
+def main() -> None:
+    """Print the table."""
+    print(
+        f"{'robot':6s} {'backend':8s} "
+        + " ".join(f"{p:>17s}" for p in ("update", "assembly", "qp", "tick"))
+    )
+    print(f"{'':15s} " + " ".join(f"{'median / p99 ms':>17s}" for _ in range(4)))
+    for description in (TALOS, G1):
+        for backend in ("daqp", "proxqp"):
+            parts = measure(description, backend)
+            cells = " ".join(
+                f"{np.median(v):7.3f} / {np.percentile(v, 99):6.3f}" for v in parts.values()
+            )
+            print(f"{description.name:6s} {backend:8s} {cells}")
+
+
+if __name__ == "__main__":
+    main()
