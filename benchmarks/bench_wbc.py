@@ -6,7 +6,13 @@ update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task as
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
 """
 
+# ruff: noqa: E402 (the BLAS thread count must be set before numpy loads)
 from __future__ import annotations
+
+import os
+
+for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):  # one core, set before numpy
+    os.environ.setdefault(_variable, "1")
 
 import time
 

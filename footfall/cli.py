@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -320,6 +321,11 @@ def _list(args: argparse.Namespace) -> int:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the ``footfall`` command; return its exit status."""
+    # One BLAS thread unless the user says otherwise: the controllers' matrices are at most
+    # ~100 × 100, where a second thread costs more than it gains (10× slower ticks seen on
+    # two cores). Set before numpy loads; the handlers import it lazily.
+    for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(variable, "1")
     args = build_parser().parse_args(argv)
     try:
         status: int = args.handler(args)

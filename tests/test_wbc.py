@@ -79,3 +79,62 @@ def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: 
     assert np.all(np.abs(u[:n_act]) < robot.torque_limits)  # no torque at its limit
     solved = np.concatenate((result.torques, result.forces))
     np.testing.assert_allclose(solved, u, rtol=1e-6, atol=1e-6 * np.abs(u).max())
+
+
+def test_contact_maps_equal_corner_jacobians_by_finite_differences(robot: RobotModel) -> None:
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    contact = WholeBodyController(robot).contacts["left"]
+    maps = contact_maps(robot, (contact,))
+    frame = robot.frame_id(contact.frame)
+    data = robot.model.createData()
+
+    def corners(qq: np.ndarray) -> np.ndarray:
+        pin.framesForwardKinematics(robot.model, data, qq)
+        placement = data.oMf[frame]
+        return np.array([placement.act(c) for c in contact.corners])
+
+    step = 1e-7
+    base = corners(q)
+    # Columns of the corners' translational Jacobians, by differences along the manifold.
+    J = np.stack(
+        [
+            (corners(pin.integrate(robot.model, q, step * np.eye(robot.nv)[k])) - base) / step
+            for k in range(robot.nv)
+        ],
+        axis=-1,
+    )  # (corners, 3, nv)
+    rho = np.random.default_rng(1).uniform(0.0, 50.0, contact.size)
+    forces = maps.directions * rho[:, None]  # (n_rho, 3), corner by corner, edge by edge
+    expected = sum(J[k // 4].T @ forces[k] for k in range(contact.size))
+    np.testing.assert_allclose(maps.generalized @ rho, expected, atol=1e-4 * np.abs(expected).max())
+    np.testing.assert_allclose(maps.points[::4], base, atol=1e-12)
+
+
+def test_com_wrench_map_is_the_centroidal_momentum_rate_less_gravity(robot: RobotModel) -> None:
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    controller = WholeBodyController(robot)
+    maps = contact_maps(robot, tuple(controller.contacts[s] for s in ("left", "right")))
+    rng = np.random.default_rng(2)
+    rho = rng.uniform(0.0, 40.0, maps.generalized.shape[1])
+    tau = np.concatenate((np.zeros(6), rng.normal(scale=5.0, size=robot.nv - 6)))
+    data = robot.model.createData()
+    qdd = pin.aba(robot.model, data, q, v, tau + maps.generalized @ rho)
+    pin.computeCentroidalMomentumTimeVariation(robot.model, data, q, v, qdd)
+    momentum_rate = np.array(data.dhg.vector)  # Pinocchio: [linear; angular] about the CoM
+    gravity = np.concatenate((robot.total_mass * robot.model.gravity.linear, np.zeros(3)))
+    np.testing.assert_allclose(maps.com_wrench @ rho, momentum_rate - gravity, atol=1e-8)
+
+
+def test_proxqp_warm_started_agrees_with_daqp(robot: RobotModel) -> None:
+    daqp, proxqp = WholeBodyController(robot), WholeBodyController(robot, backend="proxqp")
+    q, v = perturbed_state(robot)
+    for k in range(3):  # the second and third solves are warm-started
+        robot.update(q, v * (1.0 + 0.1 * k))
+        references = standing_references(robot, 20.0 * k)
+        a, b = daqp.solve(references), proxqp.solve(references)
+        assert a.status == b.status == "optimal"
+        scale = np.abs(a.torques).max()
+        np.testing.assert_allclose(b.torques, a.torques, atol=1e-5 * scale)
+        np.testing.assert_allclose(b.accelerations, a.accelerations, atol=1e-4)

@@ -75,6 +75,7 @@ class RobotModel:
         for side, foot in (("left", description.left_foot), ("right", description.right_foot)):
             self._add_sole(sole_frame_name(description, side), foot)
         self.data = self.model.createData()
+        self._frame_ids: dict[str, int] = {}
         self.total_mass = float(pin.computeTotalMass(self.model))
         self.reference_configuration = self._reference_configuration()
         self.torque_limits: FloatArray = np.array(self.model.effortLimit[6:], dtype=np.float64)
@@ -138,9 +139,12 @@ class RobotModel:
         RobotModelError
             No such frame.
         """
-        if not self.model.existFrame(name):
-            raise RobotModelError(f"{self.description.name} has no frame {name!r}")
-        return int(self.model.getFrameId(name))
+        frame = self._frame_ids.get(name)
+        if frame is None:
+            if not self.model.existFrame(name):
+                raise RobotModelError(f"{self.description.name} has no frame {name!r}")
+            frame = self._frame_ids[name] = int(self.model.getFrameId(name))
+        return frame
 
     def update(self, q: npt.ArrayLike, v: npt.ArrayLike) -> None:
         """Compute, for q and v, all that the accessors return.

@@ -5,12 +5,19 @@ edges of a friction pyramid inside the friction cone of coefficient μ (Fig. 4.1
 force is f_i = u_i ρ_i with ρ_i ≥ 0 (4.1). This module returns, for the stacked ρ of all
 contacts, the generalized-force map Σ J_ciᵀ u_i of (4.5) and the CoM-wrench map of
 (4.11)–(4.12), whose columns are [u_i; (x_ci − x_com) × u_i] (4.4) taken about the CoM.
+
+In the sole frame the edges and corners are constant, so each contact keeps its wrench
+basis B (6 × n_ρ): columns [u_i; c_i × u_i] about the sole origin. With the sole's
+rotation R, origin p and hybrid Jacobian J (linear rows first), the world basis is
+B_w = diag(R, R) B, the generalized forces are Jᵀ B_w (a force u at p + R c does the
+virtual work of the wrench [u; R c × u] at p), and the CoM wrench is B_w shifted from p to
+the CoM: moment rows plus (p − x_com) × u.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -20,37 +27,6 @@ from footfall.errors import InvalidGainError
 from footfall.robot.model import RobotModel
 
 EDGES_PER_CORNER = 4
-
-
-@dataclass(frozen=True)
-class SoleContact:
-    """A flat sole contact.
-
-    Attributes
-    ----------
-    frame
-        The sole frame (origin at the sole centre, z along the contact normal).
-    corners
-        Corner positions in the sole frame [m], shape (4, 3).
-    friction
-        μ, the friction coefficient.
-    """
-
-    frame: str
-    corners: FloatArray
-    friction: float = 0.7
-
-    def __post_init__(self) -> None:
-        if not (math.isfinite(self.friction) and self.friction > 0.0):
-            raise InvalidGainError(f"friction must be positive, got {self.friction}")
-        object.__setattr__(
-            self, "corners", np.asarray(self.corners, dtype=np.float64).reshape(-1, 3)
-        )
-
-    @property
-    def size(self) -> int:
-        """Number of force magnitudes ρ of this contact."""
-        return EDGES_PER_CORNER * len(self.corners)
 
 
 def pyramid_edges(normal: FloatArray, tangent: FloatArray, friction: float) -> FloatArray:
@@ -71,6 +47,50 @@ def pyramid_edges(normal: FloatArray, tangent: FloatArray, friction: float) -> F
     return edges / np.linalg.norm(edges, axis=1, keepdims=True)
 
 
+def skew(vector: FloatArray) -> FloatArray:
+    """Return [v×], the matrix with [v×] w = v × w."""
+    x, y, z = vector
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+@dataclass(frozen=True)
+class SoleContact:
+    """A flat sole contact.
+
+    Attributes
+    ----------
+    frame
+        The sole frame (origin at the sole centre, z along the contact normal).
+    corners
+        Corner positions in the sole frame [m], shape (4, 3).
+    friction
+        μ, the friction coefficient.
+    basis
+        The wrench basis B about the sole origin in the sole frame, shape (6, n_ρ):
+        column i is [u_i; c_i × u_i], corner by corner, edge by edge (derived).
+    """
+
+    frame: str
+    corners: FloatArray
+    friction: float = 0.7
+    basis: FloatArray = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        if not (math.isfinite(self.friction) and self.friction > 0.0):
+            raise InvalidGainError(f"friction must be positive, got {self.friction}")
+        corners = np.asarray(self.corners, dtype=np.float64).reshape(-1, 3)
+        edges = pyramid_edges(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), self.friction)
+        u = np.tile(edges, (len(corners), 1))
+        c = np.repeat(corners, EDGES_PER_CORNER, axis=0)
+        object.__setattr__(self, "corners", corners)
+        object.__setattr__(self, "basis", np.vstack((u.T, np.cross(c, u).T)))
+
+    @property
+    def size(self) -> int:
+        """Number of force magnitudes ρ of this contact."""
+        return EDGES_PER_CORNER * len(self.corners)
+
+
 class ContactMaps(NamedTuple):
     """Maps from the stacked force magnitudes ρ (n_ρ).
 
@@ -80,12 +100,16 @@ class ContactMaps(NamedTuple):
         Σ J_ciᵀ u_i, shape (nv, n_ρ): generalized forces of (4.5).
     com_wrench
         ^comA_ρ, shape (6, n_ρ): [force; moment about the CoM] (4.12).
+    sole_wrenches
+        Per contact, its world wrench basis B_w, shape (6, contact.size): the contact's
+        [force; moment about the sole origin] in world axes is B_w ρ_contact.
     directions, points
         u_i and the contact points x_ci in the world [m], each shape (n_ρ, 3).
     """
 
     generalized: FloatArray
     com_wrench: FloatArray
+    sole_wrenches: tuple[FloatArray, ...]
     directions: FloatArray
     points: FloatArray
 
@@ -95,25 +119,25 @@ def contact_maps(robot: RobotModel, contacts: tuple[SoleContact, ...]) -> Contac
 
     Order of ρ: contact by contact, corner by corner, edge by edge.
     """
-    generalized, wrench, directions, points = [], [], [], []
+    if not contacts:
+        empty = np.zeros((0, 3))
+        return ContactMaps(np.zeros((robot.nv, 0)), np.zeros((6, 0)), (), empty, empty)
+    generalized, wrench, sole_wrenches, directions, points = [], [], [], [], []
     for contact in contacts:
         placement = robot.frame_placement(contact.frame)
         R, origin = placement.rotation, placement.translation
+        basis = np.vstack((R @ contact.basis[:3], R @ contact.basis[3:]))  # B_w
         J = robot.frame_jacobian(contact.frame)  # hybrid: velocity of the sole origin
-        edges = pyramid_edges(R[:, 2], R[:, 0], contact.friction)  # (4, 3)
-        offsets = contact.corners @ R.T  # corner positions relative to the origin, world axes
-        # Corner point Jacobians transposed, (corners, nv, 3): J_lin − [offset×] J_ang.
-        J_points = J[:3].T[None] - np.cross(offsets[:, None, :], J[3:].T[None])
-        generalized.append(np.einsum("knc,ec->nke", J_points, edges).reshape(robot.nv, -1))
-        u = np.tile(edges, (len(offsets), 1))  # (corners · edges, 3)
-        x = np.repeat(origin + offsets, len(edges), axis=0)
-        wrench.append(np.vstack((u.T, np.cross(x - robot.com, u).T)))  # (4.4) about the CoM
-        directions.append(u)
-        points.append(x)
-    if not contacts:
-        return ContactMaps(
-            np.zeros((robot.nv, 0)), np.zeros((6, 0)), np.zeros((0, 3)), np.zeros((0, 3))
-        )
+        generalized.append(J.T @ basis)
+        shift = skew(origin - robot.com) @ basis[:3]
+        wrench.append(np.vstack((basis[:3], basis[3:] + shift)))  # (4.4) about the CoM
+        sole_wrenches.append(basis)
+        directions.append(basis[:3].T)
+        points.append(np.repeat(origin + contact.corners @ R.T, EDGES_PER_CORNER, axis=0))
     return ContactMaps(
-        np.hstack(generalized), np.hstack(wrench), np.vstack(directions), np.vstack(points)
+        np.hstack(generalized),
+        np.hstack(wrench),
+        tuple(sole_wrenches),
+        np.vstack(directions),
+        np.vstack(points),
     )

@@ -153,6 +153,13 @@ class WholeBodyController:
             m.lowerPositionLimit[7:], m.upperPositionLimit[7:], m.velocityLimit[6:]
         )
         self.posture = robot.reference_configuration[7:].copy()
+        g = self.gains
+        self._foot_pd = pole_placement_gains(g.foot_poles)  # negative gains, (4.16)
+        self._foot_quaternion = QuaternionGains.from_poles(*g.foot_poles)
+        self._torso_quaternion = QuaternionGains.from_poles(*g.torso_poles)
+        self._posture_pd = pole_placement_gains(g.posture_poles)  # (4.26)
+        n_act = robot.nv - 6
+        self._posture_selection = np.hstack((np.zeros((n_act, 6)), np.eye(n_act)))  # S_post
         self._last_torques = np.zeros(robot.nv - 6)
 
     def build(self, references: WbcReferences) -> WbcProblem:
@@ -189,17 +196,18 @@ class WholeBodyController:
         J_torso = robot.frame_jacobian(torso)[3:]
         zeta = from_rotation_matrix(robot.frame_placement(torso).rotation)
         omega = J_torso @ robot.v
-        gains = QuaternionGains.from_poles(*g.torso_poles)
-        omega_dot = angular_acceleration_command(zeta, omega, references.torso, gains)  # (4.25)
+        omega_dot = angular_acceleration_command(
+            zeta, omega, references.torso, self._torso_quaternion
+        )  # (4.25)
         tasks.append(
             acceleration_task(
                 "torso", J_torso, robot.frame_drift(torso)[3:], omega_dot, dynamics, g.torso_weight
             )
         )
-        k_p, k_d = pole_placement_gains(g.posture_poles)  # (4.26), negative gains
+        k_p, k_d = self._posture_pd
         q_act, v_act = robot.q[7:], robot.v[6:]
         posture_acceleration = k_p * (q_act - self.posture) + k_d * v_act
-        S_post = np.hstack((np.zeros((n_act, 6)), np.eye(n_act)))
+        S_post = self._posture_selection
         tasks.append(
             acceleration_task(
                 "posture", S_post, np.zeros(n_act), posture_acceleration, dynamics, g.posture_weight
@@ -240,30 +248,26 @@ class WholeBodyController:
             )
         u = solution.u
         self._last_torques = u[:n_act].copy()
-        wrenches = {}
-        for k, side in enumerate(references.stance):
-            rho = u[n_act + 16 * k : n_act + 16 * (k + 1)]
-            forces = maps.directions[16 * k : 16 * (k + 1)] * rho[:, None]
-            origin = robot.frame_placement(self.contacts[side].frame).translation
-            moment = np.cross(maps.points[16 * k : 16 * (k + 1)] - origin, forces).sum(axis=0)
-            wrenches[side] = np.concatenate((forces.sum(axis=0), moment))
+        wrenches, start = {}, n_act
+        for side, basis in zip(references.stance, maps.sole_wrenches, strict=True):
+            wrenches[side] = basis @ u[start : start + basis.shape[1]]
+            start += basis.shape[1]
         qdd = dynamics.multibody_acceleration + dynamics.Q @ u
         return WbcResult(u[:n_act], u[n_act:], wrenches, qdd, solution.solve_time, solution.status)
 
     def _foot_acceleration(self, frame: str, target: FootTarget, J: FloatArray) -> FloatArray:
         """Return the desired hybrid foot acceleration (4.16)–(4.17), (4.20)."""
-        robot, g = self.robot, self.gains
+        robot = self.robot
         placement = robot.frame_placement(frame)
         velocity = J @ robot.v
-        k_p, k_d = pole_placement_gains(g.foot_poles)
+        k_p, k_d = self._foot_pd
         linear = (
             target.acceleration
             + k_p * (placement.translation - target.position)
             + k_d * (velocity[:3] - target.velocity)
         )  # (4.16)
         zeta = from_rotation_matrix(placement.rotation)
-        gains = QuaternionGains.from_poles(*g.foot_poles)
         angular = angular_acceleration_command(
-            zeta, velocity[3:], target.orientation, gains
+            zeta, velocity[3:], target.orientation, self._foot_quaternion
         )  # (4.17)
         return np.concatenate((linear, angular))

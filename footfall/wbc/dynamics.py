@@ -13,6 +13,7 @@ import numpy as np
 import scipy.linalg
 
 from footfall._typing import FloatArray
+from footfall.errors import RobotModelError
 from footfall.robot.model import RobotModel
 from footfall.wbc.contacts import ContactMaps
 
@@ -44,6 +45,12 @@ def input_dynamics(robot: RobotModel, contacts: ContactMaps) -> InputDynamics:
     n_act = nv - 6
     S_act = np.vstack((np.zeros((6, n_act)), np.eye(n_act)))
     torque_map = np.hstack((S_act, contacts.generalized))  # τA_u of (4.5)
-    factor = scipy.linalg.cho_factor(robot.mass_matrix)
-    solved = scipy.linalg.cho_solve(factor, np.column_stack((torque_map, robot.nonlinear_effects)))
+    # M is finite and positive definite by construction (RobotModel.update checks q, v);
+    # LAPACK's Cholesky directly, without scipy's per-call checks (a third of the time).
+    factor, info = scipy.linalg.lapack.dpotrf(robot.mass_matrix, lower=False, clean=False)
+    if info != 0:
+        raise RobotModelError(f"the mass matrix is not positive definite (dpotrf info {info})")
+    solved, _ = scipy.linalg.lapack.dpotrs(
+        factor, np.column_stack((torque_map, robot.nonlinear_effects)), lower=False
+    )
     return InputDynamics(torque_map, solved[:, :-1], -solved[:, -1], n_act)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -60,33 +60,43 @@ def assemble(
     a_upper: FloatArray | None = None,
 ) -> QpProblem:
     """Return the QP of (4.30)–(4.31) for the tasks and bounds."""
+    if not tasks:
+        raise InvalidInputError("a QP needs at least one task")
     n = lower.size
-    H = np.zeros((n, n))
-    f = np.zeros(n)
-    for task in tasks:
-        WD = task.weights[:, None] * task.D
-        H += task.D.T @ WD
-        f += WD.T @ task.d
+    D = np.vstack([task.D for task in tasks])  # all tasks stacked: H = Dᵀ W D, f = Dᵀ W d
+    WD = np.concatenate([task.weights for task in tasks])[:, None] * D
+    H = D.T @ WD
+    f = WD.T @ np.concatenate([task.d for task in tasks])
     if A is None or a_lower is None or a_upper is None:
         return QpProblem(H, f, lower, upper, np.zeros((0, n)), np.zeros(0), np.zeros(0))
     return QpProblem(H, f, lower, upper, A, a_lower, a_upper)
 
 
 class QpSolver:
-    """A QP backend: ``"daqp"`` or ``"proxqp"``."""
+    """A QP backend: ``"daqp"`` (default) or ``"proxqp"``.
 
-    def __init__(self, backend: str = "daqp") -> None:
+    ProxQP is warm-started from the previous tick's primal and dual solution while the
+    problem's dimensions stay the same (a contact switch changes them and starts it cold).
+    DAQP is called cold: its active-set warm start goes through the ``sense`` array it
+    writes into, which corrupted memory here (daqp 0.11 from Python); cold it takes
+    0.05–0.15 ms for Talos and G1 (``make bench``), a tenth of the tick.
+    """
+
+    def __init__(self, backend: str = "daqp", eps_abs: float = 1e-8) -> None:
         if backend not in ("daqp", "proxqp"):
             raise InvalidInputError(f"unknown QP backend {backend!r}; use 'daqp' or 'proxqp'")
         self.backend = backend
+        self.eps_abs = eps_abs
+        self._proxqp_solver: Any = None
 
     def solve(self, problem: QpProblem) -> QpSolution:
         """Solve the problem; never raises for a numerical failure (see ``status``)."""
         start = time.perf_counter()
         try:
             u, status = self._daqp(problem) if self.backend == "daqp" else self._proxqp(problem)
-        except (ValueError, ArithmeticError) as error:  # backend-level failure
+        except (ValueError, ArithmeticError, RuntimeError) as error:  # backend-level failure
             u, status = None, f"solver error: {error}"
+            self._proxqp_solver = None
         elapsed = time.perf_counter() - start
         if u is not None and not np.all(np.isfinite(u)):
             u, status = None, "solver returned non-finite values"
@@ -97,7 +107,7 @@ class QpSolver:
 
         upper = np.ascontiguousarray(np.concatenate((p.upper, p.a_upper)))
         lower = np.ascontiguousarray(np.concatenate((p.lower, p.a_lower)))
-        sense = np.zeros(upper.size, dtype=np.intc)  # DAQP may write into it: a fresh one
+        sense = np.zeros(upper.size, dtype=np.intc)  # DAQP writes into it: a fresh one
         x, _, exitflag, _ = daqp.solve(
             np.ascontiguousarray(p.H),
             np.ascontiguousarray(-p.f),
@@ -111,19 +121,22 @@ class QpSolver:
         return np.array(x, dtype=np.float64), "optimal"
 
     def _proxqp(self, p: QpProblem) -> tuple[FloatArray | None, str]:
-        import qpsolvers
+        from proxsuite import proxqp
 
-        solution = qpsolvers.solve_problem(
-            qpsolvers.Problem(
-                P=p.H,
-                q=-p.f,
-                G=np.vstack((p.A, -p.A)) if p.A.size else None,
-                h=np.concatenate((p.a_upper, -p.a_lower)) if p.A.size else None,
-                lb=p.lower,
-                ub=p.upper,
-            ),
-            solver="proxqp",
-        )
-        if not solution.found:
-            return None, "ProxQP found no solution"
-        return np.asarray(solution.x, dtype=np.float64), "optimal"
+        n, n_in = p.H.shape[0], p.A.shape[0]
+        qp = self._proxqp_solver
+        if qp is None or (qp.model.dim, qp.model.n_in) != (n, n_in):
+            qp = proxqp.dense.QP(n, 0, n_in, True)
+            qp.settings.eps_abs = self.eps_abs
+            qp.settings.eps_rel = 0.0
+            qp.init(p.H, -p.f, None, None, p.A, p.a_lower, p.a_upper, p.lower, p.upper)
+            qp.solve()  # cold: a warm start before any result crashes ProxQP 0.8
+            qp.settings.initial_guess = proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+            self._proxqp_solver = qp
+        else:
+            qp.update(p.H, -p.f, None, None, p.A, p.a_lower, p.a_upper, p.lower, p.upper)
+            qp.solve()
+        if qp.results.info.status != proxqp.QPSolverOutput.PROXQP_SOLVED:
+            self._proxqp_solver = None
+            return None, f"ProxQP status {qp.results.info.status.name}"
+        return np.array(qp.results.x, dtype=np.float64), "optimal"

@@ -48,7 +48,11 @@ class Task(NamedTuple):
 
 
 def _weights(weight: npt.ArrayLike, size: int) -> FloatArray:
-    return np.broadcast_to(as_array(weight, "weight"), (size,)).astype(np.float64)
+    """Return the diagonal of W: a scalar is repeated, a vector must have ``size`` entries."""
+    array = as_array(weight, "weight")
+    if array.ndim == 0:
+        return np.full(size, float(array))
+    return as_array(array, "weight", (size,))
 
 
 def acceleration_task(
