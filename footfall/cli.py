@@ -89,6 +89,7 @@ def _simulate(args: argparse.Namespace) -> int:
             "com": balance.com,
             "com_reference": balance.com_reference,
             "sole_heights": balance.sole_heights,
+            "joint_positions": balance.joint_positions,
         }
         plots = [] if args.no_plots else [plot_balance(balance, scenario.name, out_dir)]
     elif isinstance(scenario, TransitionScenario):
@@ -128,16 +129,28 @@ def _simulate(args: argparse.Namespace) -> int:
 def _standing_envelope(args: argparse.Namespace) -> int:
     from footfall.report import write_metrics
     from footfall.robot import RobotModel, get_robot
-    from footfall.scenarios.stand_push import standing_push_envelope
+    from footfall.scenarios.stand_push import DIRECTIONS, standing_push_envelope
 
     description = get_robot(args.robot)
-    print(f"footfall push-envelope --robot {args.robot}: standing, 0.1 s pushes on the pelvis")
-    limits = standing_push_envelope(description, iterations=args.iterations)
     mass = RobotModel(description).total_mass
-    for limit in limits:
+    directions = args.directions.split(",") if args.directions else list(DIRECTIONS)
+    print(
+        f"footfall push-envelope --robot {args.robot}: standing, impulses on the pelvis, "
+        f"{args.iterations} bisection steps per direction"
+    )
+    limits = []
+    for direction in directions:  # one at a time, printed as it is found
+        (limit,) = standing_push_envelope(
+            description, iterations=args.iterations, directions=(direction,)
+        )
+        limits.append(limit)
         more = "+" if limit.failed == float("inf") else ""
         speed = limit.survived / mass
-        print(f"  {limit.direction:10s} {limit.survived:7.1f}{more} N·s  ({speed:.2f} m/s)")
+        print(
+            f"  {limit.direction:10s} {limit.survived:7.1f}{more} N·s  ({speed:.2f} m/s), "
+            f"falls at {limit.failed:.1f} N·s",
+            flush=True,
+        )
     out_dir = Path(args.out or f"out/{args.robot}-standing-push-envelope")
     path = write_metrics({lim.direction: {"impulse_ns": lim.survived} for lim in limits}, out_dir)
     print(f"  wrote {path}")

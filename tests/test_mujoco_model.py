@@ -128,3 +128,23 @@ def test_bad_robot_input_raises_named_errors() -> None:
     robot = RobotModel(G1)
     with pytest.raises(NonFiniteValueError):
         robot.update(np.full(robot.nq, np.nan), np.zeros(robot.nv))
+
+
+@pytest.mark.parametrize("name", sorted(ROBOTS))
+def test_an_impulse_changes_the_linear_momentum_by_itself(name: str) -> None:
+    from footfall.sim.mujoco_sim import MujocoRobot
+
+    robot = RobotModel(ROBOTS[name])
+    sim = MujocoRobot(ROBOTS[name], robot)
+    q, v = random_state(robot, np.random.default_rng(5))
+    q[2] = 5.0  # in the air: no contact takes part
+    sim.reset(q, v)
+
+    def momentum() -> np.ndarray:  # Pinocchio's centroidal linear momentum [N s]
+        qq, vv = sim.state()
+        return np.array(pin.computeCentroidalMomentum(robot.model, robot.data, qq, vv).linear)
+
+    before = momentum()
+    impulse = np.array([12.0, -7.0, 3.0])
+    sim.impulse(sim.root_body, impulse)
+    np.testing.assert_allclose(momentum() - before, impulse, atol=1e-9)

@@ -18,7 +18,7 @@ def test_stand_push_loads_for_both_robots_and_refuses_unknown_ones() -> None:
         scenario = load_scenario("stand-push", robot)
         assert isinstance(scenario, BalanceScenario)
         assert scenario.robot == robot
-        assert len(scenario.pushes) == 4
+        assert len(scenario.perturbations) == 4
     with pytest.raises(ScenarioError, match="unknown robot 'asimo'"):
         load_scenario("stand-push", "asimo")
 

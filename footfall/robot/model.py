@@ -146,6 +146,18 @@ class RobotModel:
             frame = self._frame_ids[name] = int(self.model.getFrameId(name))
         return frame
 
+    def joint_index(self, name: str) -> int:
+        """Return the index of joint ``name`` among the actuated joints (τ, q[7:], v[6:]).
+
+        Raises
+        ------
+        RobotModelError
+            No such joint.
+        """
+        if name not in self.joint_names:
+            raise RobotModelError(f"{self.description.name} has no joint {name!r}")
+        return self.joint_names.index(name)
+
     def update(self, q: npt.ArrayLike, v: npt.ArrayLike) -> None:
         """Compute, for q and v, all that the accessors return.
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +25,7 @@ from footfall.math import (
 )
 from footfall.robot import RobotDescription, RobotModel
 from footfall.sim.mujoco_sim import MujocoRobot
+from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
 from footfall.wbc import FootTarget, WbcReferences, WholeBodyController
 
 
@@ -103,18 +104,6 @@ def foot_lifts(robot: RobotModel, height: float = 0.10, hold: float = 2.0) -> tu
 
 
 @dataclass(frozen=True)
-class ForcePulse:
-    """A force [N] (world) on the robot's root body for ``duration`` [s] from ``time`` [s].
-
-    Its impulse is force × duration [N s].
-    """
-
-    time: float
-    duration: float
-    force: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
 class BalanceResult:
     """Metrics and the CoM log of a balance run."""
 
@@ -123,6 +112,7 @@ class BalanceResult:
     com: FloatArray
     com_reference: FloatArray
     sole_heights: FloatArray  # (k, 2): left and right sole heights [m]
+    joint_positions: FloatArray  # (k, n_act) [rad], the model's joint order
 
 
 def run_balance(
@@ -131,15 +121,27 @@ def run_balance(
     script: Script | None = None,
     com_poles: tuple[float, float] = (-8.0, -8.0),
     setup: Callable[[RobotModel], Script] | None = None,
-    pushes: tuple[ForcePulse, ...] = (),
+    perturbations: Sequence[Perturbation] = (),
+    posture: Mapping[str, float] | None = None,
 ) -> BalanceResult:
     """Simulate balance under ``script`` (default: stand still) for ``duration`` [s].
 
-    ``pushes`` act on the root body, unknown to the controller.
+    ``perturbations`` act on the root body (pelvis/base), unknown to the controller: forces
+    at its CoM, and pushes as impulses m Δv (m the robot's mass), which change the CoM
+    velocity by Δv. ``posture`` replaces joint
+    angles [rad] of the posture task's reference (say, beyond a limit, which the QP's joint
+    limit bounds must then hold).
+
+    Raises
+    ------
+    RobotModelError
+        ``posture`` names a joint the robot lacks.
     """
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
     controller = WholeBodyController(robot)
+    for joint, angle in (posture or {}).items():
+        controller.posture[robot.joint_index(joint)] = angle
     robot.update(*sim.state())
     if setup is not None:
         script = setup(robot)
@@ -152,14 +154,16 @@ def run_balance(
     )
     k_p, k_d = pole_placement_gains(com_poles)  # negative: ë = k_p e + k_d ė
     m = robot.total_mass
-    times, coms, refs, ticks, soles = [], [], [], [], []
+    times, coms, refs, ticks, soles, joints = [], [], [], [], [], []
     failures, torque_ratio, fell = 0, 0.0, False
     for _ in range(round(duration / sim.dt)):
         t = sim.time
         begin = time.perf_counter()
+        velocity_change = pushes_between(perturbations, t, t + sim.dt)
+        if velocity_change.any():
+            sim.impulse(sim.root_body, m * velocity_change)
+        sim.push(sim.root_body, perturbation_force(perturbations, t))
         robot.update(*sim.state())
-        active = [p.force for p in pushes if p.time <= t < p.time + p.duration]
-        sim.push(sim.root_body, np.sum(active, axis=0) if active else np.zeros(3))
         command = script(t, robot)
         c_ref, v_ref, a_ref = command.com
         acceleration = a_ref + k_p * (robot.com - c_ref) + k_d * (robot.com_velocity - v_ref)
@@ -177,6 +181,7 @@ def run_balance(
         soles.append(
             [robot.frame_placement(f"footfall_{s}_sole").translation[2] for s in ("left", "right")]
         )
+        joints.append(robot.q[7:])
         if robot.com[2] < 0.6 * start[2]:
             fell = True
             break
@@ -192,4 +197,4 @@ def run_balance(
         "tick_ms_median": 1e3 * float(np.median(ticks)),
         "tick_ms_p99": 1e3 * float(np.percentile(ticks, 99)),
     }
-    return BalanceResult(metrics, np.array(times), com, ref, np.array(soles))
+    return BalanceResult(metrics, np.array(times), com, ref, np.array(soles), np.array(joints))

@@ -1,8 +1,8 @@
 """Standing balance under pushes, and the largest push survived (Talos, G1 in MuJoCo).
 
-A push is a force pulse on the root body (pelvis/base) of 0.1 s; its impulse [N s] is the
-force times the duration. The envelope bisects the impulse per direction; a push counts
-as survived when the robot still stands (CoM above 60 % of its start height) 3 s later.
+A push is an impulse on the root body (pelvis/base), instantaneous: the CoM velocity jumps
+by ι / m. The envelope bisects the impulse ι [N s] per direction; a push counts as
+survived when the robot still stands (CoM above 60 % of its start height) 3 s later.
 """
 
 from __future__ import annotations
@@ -11,13 +11,14 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from footfall.robot import RobotDescription, get_robot
-from footfall.scenarios.balance import BalanceResult, ForcePulse, run_balance
-from footfall.scenarios.common import open_scenario, scenario_errors
-from footfall.scenarios.config import Table
+import numpy as np
 
-PULSE = 0.1
-"""Duration of a push [s]."""
+from footfall.errors import InvalidInputError
+from footfall.robot import RobotDescription, RobotModel, get_robot
+from footfall.scenarios.balance import BalanceResult, run_balance
+from footfall.scenarios.common import open_scenario, perturbation_from, scenario_errors
+from footfall.scenarios.config import Table
+from footfall.sim.perturbations import Perturbation, Push
 
 DIRECTIONS = {
     "forward": (1.0, 0.0),
@@ -39,9 +40,9 @@ class PushLimit:
 
 def _survives(description: RobotDescription, direction: str, impulse: float) -> bool:
     dx, dy = DIRECTIONS[direction]
-    force = impulse / PULSE
-    pulse = ForcePulse(0.5, PULSE, (force * dx, force * dy, 0.0))
-    return not run_balance(description, 3.5, pushes=(pulse,)).metrics["fell"]
+    speed = impulse / RobotModel(description).total_mass
+    push = Push(0.5, np.array([speed * dx, speed * dy, 0.0]))
+    return not run_balance(description, 3.5, perturbations=(push,)).metrics["fell"]
 
 
 def standing_push_envelope(
@@ -50,7 +51,16 @@ def standing_push_envelope(
     iterations: int = 5,
     directions: tuple[str, ...] = tuple(DIRECTIONS),
 ) -> list[PushLimit]:
-    """Bisect the largest impulse [N s] survived standing, per direction."""
+    """Bisect the largest impulse [N s] survived standing, per direction.
+
+    Raises
+    ------
+    InvalidInputError
+        A direction other than those of ``DIRECTIONS``.
+    """
+    unknown = sorted(set(directions) - set(DIRECTIONS))
+    if unknown:
+        raise InvalidInputError(f"unknown push directions {unknown}; use {sorted(DIRECTIONS)}")
     limits = []
     for direction in directions:
         low, high = 0.0, upper
@@ -66,13 +76,13 @@ def standing_push_envelope(
 
 @dataclass(frozen=True)
 class BalanceScenario:
-    """A ``kind = "balance"`` scenario file: a robot standing in MuJoCo under pushes."""
+    """A ``kind = "balance"`` scenario file: a robot standing in MuJoCo, perturbed."""
 
     name: str
     description: str
     robot: str
     duration: float
-    pushes: tuple[ForcePulse, ...]
+    perturbations: tuple[Perturbation, ...]
 
 
 def load_balance_scenario(source: str | Path, robot: str | None = None) -> BalanceScenario:
@@ -80,22 +90,16 @@ def load_balance_scenario(source: str | Path, robot: str | None = None) -> Balan
     root, _ = open_scenario(source, "balance")
     with scenario_errors(source):
         file_robot = root.get("robot", str, "talos")
-        pushes = []
-        for i, item in enumerate(root.get("push", list, [])):
-            table = Table(item, f"push[{i}]")
-            fx, fy, fz = table.vector("force", 3)
-            pushes.append(
-                ForcePulse(
-                    table.get("time", float), table.get("duration", float, PULSE), (fx, fy, fz)
-                )
-            )
-            table.finish()
+        perturbations = tuple(
+            perturbation_from(Table(item, f"perturbation[{i}]"))
+            for i, item in enumerate(root.get("perturbation", list, []))
+        )
         scenario = BalanceScenario(
             name=root.get("name", str, Path(str(source)).stem),
             description=root.get("description", str, ""),
             robot=robot or file_robot,
             duration=root.get("duration", float),
-            pushes=tuple(pushes),
+            perturbations=perturbations,
         )
         get_robot(scenario.robot)  # an unknown robot fails here, by name
         root.finish()
@@ -104,4 +108,6 @@ def load_balance_scenario(source: str | Path, robot: str | None = None) -> Balan
 
 def run_balance_scenario(scenario: BalanceScenario) -> BalanceResult:
     """Simulate the scenario."""
-    return run_balance(get_robot(scenario.robot), scenario.duration, pushes=scenario.pushes)
+    return run_balance(
+        get_robot(scenario.robot), scenario.duration, perturbations=scenario.perturbations
+    )

@@ -48,6 +48,22 @@ class MujocoRobot:
         index = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
         self.data.xfrc_applied[index, :3] = as_array(force, "force", (3,))
 
+    def impulse(self, body: str, impulse: npt.ArrayLike) -> None:
+        """Push: apply ``impulse`` ι [N s] (world) at the body's CoM, instantaneously.
+
+        The generalized velocity jumps by Δv = M⁻¹ J_bᵀ ι (J_b: the translational Jacobian
+        of the body's CoM), so a free robot's linear momentum changes by exactly ι. Contact
+        reactions to the jump follow in the next steps.
+        """
+        index = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
+        mujoco.mj_forward(self.model, self.data)  # M and its factor at the current state
+        jacobian = np.zeros((3, self.model.nv))
+        mujoco.mj_jacBodyCom(self.model, self.data, jacobian, None, index)
+        generalized = (jacobian.T @ as_array(impulse, "impulse", (3,)))[None]
+        change = np.zeros((1, self.model.nv))
+        mujoco.mj_solveM(self.model, self.data, change, generalized)
+        self.data.qvel[:] += change[0]
+
     def step(self, joint_torques: npt.ArrayLike) -> None:
         """Hold ``joint_torques`` [N m] (model order) for one time step."""
         self.data.ctrl[:] = self.bridge.torques_to_controls(joint_torques)
