@@ -1,0 +1,198 @@
+"""Swing-foot trajectories (thesis (4.14)–(4.17)).
+
+Horizontally a quintic from the lift-off position to the target, vertically a sextic whose
+seventh condition lifts the foot to a clearance above the higher of both ends at mid-swing
+(4.14); both with zero velocity and acceleration at lift-off and touchdown and evaluated by
+(4.15). The sole's orientation follows a quaternion polynomial of the same kind from the
+lift-off to the target yaw (Sec. 3.4.2), tracked by (3.34)/(3.38) and (4.17) in the
+whole-body controller.
+
+Step adjustment moves the target during swing; :meth:`SwingTrajectory.retarget` then
+re-plans from the reference's current position, velocity and acceleration, so the
+reference stays C2, to the new target at the same touchdown time (with the mid-swing
+condition while mid-swing is ahead).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array, as_positive_duration, as_scalar
+from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError
+from footfall.math import (
+    BoundaryCondition,
+    Polynomial,
+    QuaternionPoint,
+    QuaternionSpline,
+    from_axis_angle,
+)
+
+FROZEN_BEFORE_TOUCHDOWN = 0.04
+"""Targets are not moved in the last 40 ms of a swing [s]: the re-planned polynomial would
+need accelerations far beyond what the leg can give."""
+
+
+def yaw_quaternion(yaw: float) -> FloatArray:
+    """Return the unit quaternion [η, ε] of a rotation by ``yaw`` [rad] about world z."""
+    return from_axis_angle(np.array([0.0, 0.0, 1.0]), yaw)
+
+
+@dataclass(frozen=True)
+class SwingReference:
+    """The sole's reference at one instant: position [m], velocity [m/s], acceleration
+    [m/s²] of the sole origin (world), and orientation with its rates."""
+
+    position: FloatArray
+    velocity: FloatArray
+    acceleration: FloatArray
+    orientation: QuaternionPoint
+
+
+@dataclass(frozen=True)
+class SwingTrajectory:
+    """One swing from lift-off to touchdown.
+
+    Build with :meth:`plan`. Before lift-off and after touchdown the reference rests at the
+    end points.
+
+    Attributes
+    ----------
+    start_time, end_time
+        Lift-off and touchdown [s].
+    target
+        Touchdown position of the sole origin [m].
+    clearance
+        Height of the mid-swing point above the higher end [m].
+    horizontal
+        x, y polynomial (4.14), 5th order (or lower after a late re-plan).
+    vertical
+        z polynomial (4.14), 6th order with the mid-swing condition.
+    orientation
+        Quaternion polynomial from the lift-off to the touchdown yaw.
+    """
+
+    start_time: float
+    end_time: float
+    target: FloatArray
+    clearance: float
+    apex_height: float
+    horizontal: Polynomial
+    vertical: Polynomial
+    orientation: QuaternionSpline
+
+    @classmethod
+    def plan(
+        cls,
+        start: npt.ArrayLike,
+        start_yaw: float,
+        target: npt.ArrayLike,
+        target_yaw: float,
+        start_time: float,
+        duration: float,
+        clearance: float,
+    ) -> SwingTrajectory:
+        """Return the swing from ``start`` to ``target`` [m] over ``duration`` [s] (4.14).
+
+        Raises
+        ------
+        InvalidInputError
+            Negative clearance.
+        """
+        begin = as_array(start, "start", (3,))
+        end = as_array(target, "target", (3,))
+        t0 = as_scalar(start_time, "start_time")
+        t1 = t0 + as_positive_duration(duration, "duration")
+        if not as_scalar(clearance, "clearance") >= 0.0:
+            raise InvalidInputError(f"clearance must be >= 0, got {clearance}")
+        apex = max(begin[2], end[2]) + clearance
+        rest = np.zeros(2)
+        horizontal = Polynomial.from_boundary_conditions(
+            [
+                BoundaryCondition(t0, 0, begin[:2]),
+                BoundaryCondition(t0, 1, rest),
+                BoundaryCondition(t0, 2, rest),
+                BoundaryCondition(t1, 0, end[:2]),
+                BoundaryCondition(t1, 1, rest),
+                BoundaryCondition(t1, 2, rest),
+            ]
+        )
+        vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], 0.5 * (t0 + t1), apex)
+        orientation = QuaternionSpline(
+            [t0, t1], [yaw_quaternion(start_yaw), yaw_quaternion(target_yaw)]
+        )
+        return cls(t0, t1, end, float(clearance), apex, horizontal, vertical, orientation)
+
+    def retarget(self, t: float, target: npt.ArrayLike) -> SwingTrajectory:
+        """Return the swing re-planned at time ``t`` [s] to a new ``target`` [m].
+
+        The new reference continues the current one's position, velocity and acceleration
+        at ``t`` and touches down at the same time; in the last
+        ``FROZEN_BEFORE_TOUCHDOWN`` seconds, and outside the swing, the trajectory is kept.
+        """
+        time = as_scalar(t, "t")
+        end = as_array(target, "target", (3,))
+        if not self.start_time < time < self.end_time - FROZEN_BEFORE_TOUCHDOWN:
+            return self
+        now_xy = [self.horizontal.evaluate(time, d) for d in range(3)]
+        now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
+        rest = np.zeros(2)
+        horizontal = Polynomial.from_boundary_conditions(
+            [BoundaryCondition(time, d, now_xy[d]) for d in range(3)]
+            + [
+                BoundaryCondition(self.end_time, 0, end[:2]),
+                BoundaryCondition(self.end_time, 1, rest),
+                BoundaryCondition(self.end_time, 2, rest),
+            ]
+        )
+        apex = max(self.apex_height, end[2] + self.clearance)
+        middle = 0.5 * (self.start_time + self.end_time)
+        vertical = _vertical(
+            time, now_z, self.end_time, end[2], middle if time < middle - 0.02 else None, apex
+        )
+        return SwingTrajectory(
+            self.start_time,
+            self.end_time,
+            end,
+            self.clearance,
+            apex,
+            horizontal,
+            vertical,
+            self.orientation,
+        )
+
+    def reference(self, t: float) -> SwingReference:
+        """Return the sole reference at time ``t`` [s] (4.15)."""
+        tc = min(max(as_scalar(t, "t"), self.start_time), self.end_time)
+        xy = [self.horizontal.evaluate(tc, d) for d in range(3)]
+        z = [self.vertical.evaluate(tc, d) for d in range(3)]
+        if not self.start_time <= t <= self.end_time:  # at rest outside the swing
+            xy[1:], z[1:] = [np.zeros(2)] * 2, [np.zeros(())] * 2
+        position, velocity, acceleration = (
+            np.concatenate((xy[d], np.atleast_1d(z[d]))) for d in range(3)
+        )
+        return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tc))
+
+
+def _vertical(
+    t0: float,
+    start: tuple[float, float, float],
+    t1: float,
+    end: float,
+    middle: float | None,
+    apex: float,
+) -> Polynomial:
+    """Return z(t) from ``start`` (z, ż, z̈) at t0 to rest at ``end`` at t1, through
+    ``apex`` at ``middle`` when given (4.14)."""
+    conditions = [BoundaryCondition(t0, d, start[d]) for d in range(3)]
+    if middle is not None:
+        conditions.append(BoundaryCondition(middle, 0, apex))
+    conditions += [
+        BoundaryCondition(t1, 0, end),
+        BoundaryCondition(t1, 1, 0.0),
+        BoundaryCondition(t1, 2, 0.0),
+    ]
+    return Polynomial.from_boundary_conditions(conditions)
