@@ -43,8 +43,11 @@ def yaw_quaternion(yaw: float) -> FloatArray:
 
 @dataclass(frozen=True)
 class SwingReference:
-    """The sole's reference at one instant: position [m], velocity [m/s], acceleration
-    [m/s²] of the sole origin (world), and orientation with its rates."""
+    """The sole's reference at one instant.
+
+    Position [m], velocity [m/s] and acceleration [m/s²] of the sole origin (world), and
+    the sole's orientation with its rates.
+    """
 
     position: FloatArray
     velocity: FloatArray
@@ -67,6 +70,8 @@ class SwingTrajectory:
         Touchdown position of the sole origin [m].
     clearance
         Height of the mid-swing point above the higher end [m].
+    apex_height
+        Height of the mid-swing point [m] (world z).
     horizontal
         x, y polynomial (4.14), 5th order (or lower after a late re-plan).
     vertical
@@ -185,8 +190,11 @@ def _vertical(
     middle: float | None,
     apex: float,
 ) -> Polynomial:
-    """Return z(t) from ``start`` (z, ż, z̈) at t0 to rest at ``end`` at t1, through
-    ``apex`` at ``middle`` when given (4.14)."""
+    """Return the vertical polynomial z(t) of (4.14).
+
+    From ``start`` = (z, ż, z̈) at t0 to rest at ``end`` at t1, through ``apex`` at
+    ``middle`` when given.
+    """
     conditions = [BoundaryCondition(t0, d, start[d]) for d in range(3)]
     if middle is not None:
         conditions.append(BoundaryCondition(middle, 0, apex))
