@@ -114,9 +114,7 @@ class WholeBodyWalker:
                     reference.orientation,
                 )
         stance = tuple(side.value for side in SIDES if side in in_support)
-        references = WbcReferences(
-            command.external_force, stance, swing, self._torso.evaluate(t)
-        )
+        references = WbcReferences(command.external_force, stance, swing, self._torso.evaluate(t))
         result = self.wbc.solve(references)
         self._applied_force = (
             np.sum([w[:3] for w in result.wrenches.values()], axis=0)
@@ -167,4 +165,3 @@ class WholeBodyWalker:
 
     def _torso_quaternion(self, yaw: float) -> FloatArray:
         return multiply(yaw_quaternion(yaw), self._torso_upright)
-
