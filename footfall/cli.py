@@ -72,6 +72,7 @@ def _simulate(args: argparse.Namespace) -> int:
     from footfall.scenarios.stand_push import BalanceScenario, run_balance_scenario
     from footfall.scenarios.transition import TransitionScenario, run_transition_scenario
     from footfall.scenarios.walking import run_walking_scenario
+    from footfall.scenarios.whole_body import WholeBodyWalkScenario, run_whole_body_walk
 
     metrics: dict[str, Any]
     scenario = load_scenario(args.scenario, args.robot)
@@ -92,6 +93,16 @@ def _simulate(args: argparse.Namespace) -> int:
             "joint_positions": balance.joint_positions,
         }
         plots = [] if args.no_plots else [plot_balance(balance, scenario.name, out_dir)]
+    elif isinstance(scenario, WholeBodyWalkScenario):
+        print(
+            f"  {scenario.robot} in MuJoCo: {len(scenario.footsteps) - 2} steps, "
+            f"{scenario.duration:g} s at 1000 Hz, {len(scenario.perturbations)} perturbation(s)",
+            flush=True,
+        )
+        video = None if args.no_video else out_dir / "walk.mp4"
+        walk = run_whole_body_walk(scenario, progress, args.viewer, video)
+        metrics, series = dict(walk.metrics), walk.log
+        plots = [] if args.no_plots else plot_walking(walk, out_dir)
     elif isinstance(scenario, TransitionScenario):
         print(f"  walk, run, walk: {scenario.duration:g} s at 1000 Hz", flush=True)
         series, metrics = run_transition_scenario(scenario, progress)
@@ -282,6 +293,10 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--no-plots", action="store_true", help="skip the figures")
         sub.add_argument("--quiet", action="store_true", help="no progress output")
         sub.add_argument("--robot", help="robot of a whole-body scenario (talos, g1)")
+        sub.add_argument(
+            "--viewer", action="store_true", help="whole-body: MuJoCo's interactive viewer"
+        )
+        sub.add_argument("--no-video", action="store_true", help="whole-body: no video")
         sub.set_defaults(handler=_simulate)
         return sub
 
@@ -339,6 +354,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     # two cores). Set before numpy loads; the handlers import it lazily.
     for variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ.setdefault(variable, "1")
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        os.environ.setdefault("MUJOCO_GL", "egl")  # offscreen video without a screen
     args = build_parser().parse_args(argv)
     try:
         status: int = args.handler(args)

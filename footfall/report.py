@@ -15,6 +15,7 @@ from footfall.scenarios.orientation import OrientationTrackingResult
 from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
 from footfall.scenarios.running import RunningResult
 from footfall.scenarios.walking import WalkingResult
+from footfall.scenarios.whole_body import WholeBodyWalkResult
 
 
 def write_metrics(metrics: Mapping[str, object], out_dir: Path) -> Path:
@@ -86,8 +87,12 @@ def write_log(series: Mapping[str, np.ndarray], out_dir: Path) -> Path:
     return path
 
 
-def plot_walking(result: WalkingResult, out_dir: Path) -> list[Path]:
-    """Plot a point-mass walking run like Fig. 5.9, 5.11 and 5.16; return the PNG paths."""
+def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> list[Path]:
+    """Plot a walking run like Fig. 5.9, 5.11/5.13 and 5.16; return the PNG paths.
+
+    Point-mass and whole-body runs log the same series (the whole-body log adds the
+    landed footholds, drawn in the top view).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -139,6 +144,9 @@ def plot_walking(result: WalkingResult, out_dir: Path) -> list[Path]:
         ax.plot(
             placed[:n_placed, 0], placed[:n_placed, j], "rx", markersize=6, label="placed footholds"
         )
+        if "landed_footholds" in log:  # where the soles actually landed (whole body)
+            landed = log["landed_footholds"]
+            ax.plot(landed[:, 0], landed[:, j], "g+", markersize=8, label="landed soles")
         ax.grid(True, alpha=0.3)
     side.set_ylabel("z [m]")
     side.set_title(f"{result.scenario.name}: side and top view (cf. Fig. 5.9)")

@@ -15,6 +15,7 @@ condition while mid-swing is ahead).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -184,7 +185,7 @@ class SwingTrajectory:
 
 def _vertical(
     t0: float,
-    start: tuple[float, float, float],
+    start: Sequence[float],
     t1: float,
     end: float,
     middle: float | None,

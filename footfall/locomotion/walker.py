@@ -93,6 +93,11 @@ class WholeBodyWalker:
         self._torso = QuaternionSpline([-2.0, -1.0], [self._torso_quaternion(yaw)] * 2)
         self._applied_force: FloatArray | None = None
 
+    @property
+    def applied_force(self) -> FloatArray:
+        """The total contact force [N] of the last QP solution (zeros before the first)."""
+        return np.zeros(3) if self._applied_force is None else self._applied_force.copy()
+
     def update(self, t: float) -> WalkerTick:
         """Return the torques and everything that led to them for time ``t`` [s]."""
         robot = self.robot

@@ -1,7 +1,8 @@
-"""What walking and running scenario files share: reading, terrain, perturbations, metrics."""
+"""What scenario files share: reading, terrain, plans, gaits, perturbations, metrics."""
 
 from __future__ import annotations
 
+import math
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -14,11 +15,16 @@ from footfall._typing import FloatArray
 from footfall.errors import FootfallError, ScenarioError
 from footfall.footsteps import (
     CraterTerrain,
+    FiniteFootGait,
     FlatTerrain,
+    Footstep,
+    Gait,
     HeightMapTerrain,
+    PointFootGait,
     StairsTerrain,
     SteppingStonesTerrain,
     Terrain,
+    turning_walk,
 )
 from footfall.scenarios.config import Table
 from footfall.sim import ForceRamp, ForceWindow, Perturbation, Push
@@ -28,7 +34,7 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
-KINDS = ("walking", "running", "transition", "balance")
+KINDS = ("walking", "running", "transition", "balance", "whole-body-walk")
 """The values of a scenario file's ``kind`` key (default walking)."""
 
 RECOVERY_TOLERANCE = 0.02
@@ -115,6 +121,55 @@ def perturbation_from(table: Table) -> Perturbation:
         )
     table.finish()
     return perturbation
+
+
+def plan_from(
+    table: Table,
+    terrain: Terrain,
+    step_width: float | None = None,
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> tuple[Footstep, ...]:
+    """Return the footsteps of a ``[plan]`` table (straight or turning, on the terrain).
+
+    ``step_width`` [m] and ``start`` (x [m], y [m], heading [rad]) are the defaults of the
+    keys of the same names (a robot's stance width and where it stands).
+    """
+    kind = table.choice("type", ("straight", "turn"))
+    footsteps = turning_walk(
+        steps=table.get("steps", int),
+        step_length=table.get("step_length", float),
+        step_width=(
+            table.get("step_width", float)
+            if step_width is None
+            else table.get("step_width", float, step_width)
+        ),
+        step_duration=table.get("step_duration", float),
+        turn_per_step=math.radians(table.get("turn_per_step_deg", float, 0.0))
+        if kind == "turn"
+        else 0.0,
+        terrain=terrain,
+        start=table.vector("start", 3, start),  # type: ignore[arg-type]
+    )
+    table.finish()
+    return footsteps
+
+
+def gait_from(table: Table) -> Gait:
+    """Return the gait of a ``[gait]`` table: point feet or finite feet."""
+    kind = table.choice("type", ("point_foot", "finite_foot"))
+    gait: Gait
+    if kind == "point_foot":
+        gait = PointFootGait(table.get("final_duration", float, 0.5))
+    else:
+        default = FiniteFootGait()
+        gait = FiniteFootGait(
+            table.get("double_support_duration", float, default.double_support_duration),
+            table.get("heel_offset", float, default.heel_offset),
+            table.get("toe_offset", float, default.toe_offset),
+            table.get("final_duration", float, default.final_duration),
+        )
+    table.finish()
+    return gait
 
 
 def recovery_steps(

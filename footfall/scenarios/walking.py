@@ -19,16 +19,15 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.footsteps import (
-    FiniteFootGait,
     Footstep,
     Gait,
-    PointFootGait,
     Terrain,
-    turning_walk,
 )
 from footfall.scenarios.common import (
+    gait_from,
     open_scenario,
     perturbation_from,
+    plan_from,
     recovery_steps,
     scenario_errors,
     terrain_from,
@@ -62,40 +61,6 @@ class WalkingResult:
     scenario: WalkingScenario
     log: dict[str, FloatArray]
     metrics: dict[str, float | int | bool | None]
-
-
-def _footsteps(table: Table, terrain: Terrain) -> tuple[Footstep, ...]:
-    kind = table.choice("type", ("straight", "turn"))
-    footsteps = turning_walk(
-        steps=table.get("steps", int),
-        step_length=table.get("step_length", float),
-        step_width=table.get("step_width", float),
-        step_duration=table.get("step_duration", float),
-        turn_per_step=math.radians(table.get("turn_per_step_deg", float, 0.0))
-        if kind == "turn"
-        else 0.0,
-        terrain=terrain,
-        start=table.vector("start", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
-    )
-    table.finish()
-    return footsteps
-
-
-def _gait(table: Table) -> Gait:
-    kind = table.choice("type", ("point_foot", "finite_foot"))
-    gait: Gait
-    if kind == "point_foot":
-        gait = PointFootGait(table.get("final_duration", float, 0.5))
-    else:
-        default = FiniteFootGait()
-        gait = FiniteFootGait(
-            table.get("double_support_duration", float, default.double_support_duration),
-            table.get("heel_offset", float, default.heel_offset),
-            table.get("toe_offset", float, default.toe_offset),
-            table.get("final_duration", float, default.final_duration),
-        )
-    table.finish()
-    return gait
 
 
 def _parameters(control: Table, model: Table) -> WalkingParameters:
@@ -134,8 +99,8 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
     root, folder = open_scenario(source, "walking")
     with scenario_errors(source):
         terrain = terrain_from(root.table("terrain"), folder)
-        footsteps = _footsteps(root.table("plan"), terrain)
-        gait = _gait(root.table("gait"))
+        footsteps = plan_from(root.table("plan"), terrain)
+        gait = gait_from(root.table("gait"))
         parameters = _parameters(root.table("control"), root.table("model"))
         raw = root.get("perturbation", list, [])
         perturbations = tuple(

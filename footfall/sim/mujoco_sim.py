@@ -8,6 +8,7 @@ import numpy.typing as npt
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
+from footfall.footsteps import Terrain
 from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
@@ -17,11 +18,14 @@ from footfall.sim.mujoco_world import build_mujoco_model
 class MujocoRobot:
     """A simulated robot: state in the controller's convention, torques in, one step at a time.
 
-    The controller reads the simulator's ground-truth state through the bridge.
+    The controller reads the simulator's ground-truth state through the bridge. The robot
+    starts in its reference posture standing at z = 0: on stairs, put the first tread at 0.
     """
 
-    def __init__(self, description: RobotDescription, robot: RobotModel) -> None:
-        self.model = build_mujoco_model(description)
+    def __init__(
+        self, description: RobotDescription, robot: RobotModel, terrain: Terrain | None = None
+    ) -> None:
+        self.model = build_mujoco_model(description, terrain)
         self.data = mujoco.MjData(self.model)
         self.bridge = StateBridge(robot.model, self.model)
         self.dt = float(self.model.opt.timestep)
