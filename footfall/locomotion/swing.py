@@ -24,6 +24,7 @@ import numpy.typing as npt
 from footfall._checks import as_array, as_positive_duration, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
+from footfall.footsteps import Terrain
 from footfall.math import (
     BoundaryCondition,
     Polynomial,
@@ -31,6 +32,15 @@ from footfall.math import (
     QuaternionSpline,
     from_axis_angle,
 )
+
+MAX_EXTRA_APEX = 0.4
+"""Largest raise of the mid-swing point above the nominal clearance [m]."""
+
+CLEARANCE_SAMPLES = 1001
+"""Instants at which a planned swing is checked against the terrain."""
+
+GROUND_TOLERANCE = 1e-3
+"""How far a sole corner may dip below the terrain between samples [m]."""
 
 FROZEN_BEFORE_TOUCHDOWN = 0.04
 """Targets are not moved in the last 40 ms of a swing [s]: the re-planned polynomial would
@@ -100,13 +110,22 @@ class SwingTrajectory:
         start_time: float,
         duration: float,
         clearance: float,
+        terrain: Terrain | None = None,
+        sole_corners: npt.ArrayLike | None = None,
     ) -> SwingTrajectory:
         """Return the swing from ``start`` to ``target`` [m] over ``duration`` [s] (4.14).
+
+        The mid-swing point is ``clearance`` [m] above the higher end. With a ``terrain``
+        and the sole's ``sole_corners`` (sole frame, shape (k, 3)), it is raised to the
+        least height at which no corner, turned by the lift-off or the touchdown yaw, is
+        below the ground under it at any of ``CLEARANCE_SAMPLES`` instants: a 6th-order
+        profile with the apex only at mid-swing cuts a stair edge that a sole overhangs
+        early (step up) or late (step down) in the swing.
 
         Raises
         ------
         InvalidInputError
-            Negative clearance.
+            Negative clearance, or no apex within ``MAX_EXTRA_APEX`` clears the terrain.
         """
         begin = as_array(start, "start", (3,))
         end = as_array(target, "target", (3,))
@@ -114,7 +133,6 @@ class SwingTrajectory:
         t1 = t0 + as_positive_duration(duration, "duration")
         if not as_scalar(clearance, "clearance") >= 0.0:
             raise InvalidInputError(f"clearance must be >= 0, got {clearance}")
-        apex = max(begin[2], end[2]) + clearance
         rest = np.zeros(2)
         horizontal = Polynomial.from_boundary_conditions(
             [
@@ -126,10 +144,34 @@ class SwingTrajectory:
                 BoundaryCondition(t1, 2, rest),
             ]
         )
-        vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], 0.5 * (t0 + t1), apex)
         orientation = QuaternionSpline(
             [t0, t1], [yaw_quaternion(start_yaw), yaw_quaternion(target_yaw)]
         )
+        nominal = max(begin[2], end[2]) + clearance
+        middle = 0.5 * (t0 + t1)
+        apex = nominal
+        if terrain is not None and sole_corners is not None:
+            # z(t) is affine in the apex height h: z = z₀(t) + h B(t) with B ≥ 0 the
+            # polynomial of the mid-swing condition alone; the least h keeping the sole
+            # above the ground g(t) at every sample is max (g − z₀)/B where B > 0.
+            times = np.linspace(t0, t1, CLEARANCE_SAMPLES)
+            base = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, 0.0)
+            lift = _vertical(t0, (0.0, 0.0, 0.0), t1, 0.0, middle, 1.0)
+            z0, b = base.evaluate(times), lift.evaluate(times)
+            ground = _ground_under_sole(
+                horizontal.evaluate(times), (start_yaw, target_yaw), sole_corners, terrain
+            )
+            inside = b > 1e-3
+            if np.any(z0[~inside] < ground[~inside] - GROUND_TOLERANCE):
+                raise InvalidInputError(f"the sole at {begin} or {end} is below the terrain")
+            needed = float(np.max((ground[inside] - GROUND_TOLERANCE - z0[inside]) / b[inside]))
+            if needed > nominal + MAX_EXTRA_APEX:
+                raise InvalidInputError(
+                    f"no swing from {begin} to {end} clears the terrain with an apex up to "
+                    f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"
+                )
+            apex = max(nominal, needed)
+        vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
         return cls(t0, t1, end, float(clearance), apex, horizontal, vertical, orientation)
 
     def retarget(self, t: float, target: npt.ArrayLike) -> SwingTrajectory:
@@ -181,6 +223,20 @@ class SwingTrajectory:
             np.concatenate((xy[d], np.atleast_1d(z[d]))) for d in range(3)
         )
         return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tc))
+
+
+def _ground_under_sole(
+    xy: FloatArray, yaws: tuple[float, float], sole_corners: npt.ArrayLike, terrain: Terrain
+) -> FloatArray:
+    """Return the highest ground [m] under the sole corners at each sample of ``xy``."""
+    corners = as_array(sole_corners, "sole_corners", (None, 3))
+    ground = np.full(xy.shape[0], -np.inf)
+    for yaw in yaws:
+        c, s = np.cos(yaw), np.sin(yaw)
+        x = xy[:, :1] + c * corners[:, 0] - s * corners[:, 1]
+        y = xy[:, 1:] + s * corners[:, 0] + c * corners[:, 1]
+        ground = np.maximum(ground, terrain.height(x, y).max(axis=1))
+    return ground
 
 
 def _vertical(

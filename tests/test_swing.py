@@ -1,0 +1,103 @@
+import numpy as np
+import pytest
+
+from footfall.errors import InvalidInputError
+from footfall.footsteps import StairsTerrain
+from footfall.locomotion import SwingTrajectory
+from footfall.locomotion.swing import FROZEN_BEFORE_TOUCHDOWN
+from footfall.math import IDENTITY, rotation_angle
+
+START, TARGET = np.array([0.0, 0.1, 0.0]), np.array([0.6, 0.12, 0.12])
+
+
+def swing() -> SwingTrajectory:
+    return SwingTrajectory.plan(START, 0.0, TARGET, 0.4, 1.0, 0.5, 0.05)
+
+
+def test_meets_the_boundary_conditions_and_the_mid_swing_apex() -> None:
+    s = swing()
+    for t, position in ((1.0, START), (1.5, TARGET)):
+        ref = s.reference(t)
+        np.testing.assert_allclose(ref.position, position, rtol=0.0, atol=1e-12)
+        np.testing.assert_allclose(ref.velocity, 0.0, atol=1e-10)
+        np.testing.assert_allclose(ref.acceleration, 0.0, atol=1e-9)
+    assert s.reference(1.25).position[2] == pytest.approx(TARGET[2] + 0.05)
+    # At rest before lift-off and after touchdown.
+    np.testing.assert_allclose(s.reference(0.5).position, START, rtol=0.0, atol=1e-12)
+    np.testing.assert_allclose(s.reference(2.0).velocity, 0.0)
+
+
+def test_derivatives_match_finite_differences() -> None:
+    s, h = swing(), 1e-6
+    for t in np.linspace(1.05, 1.45, 7):
+        ref = s.reference(t)
+        ahead, behind = s.reference(t + h), s.reference(t - h)
+        np.testing.assert_allclose(
+            ref.velocity, (ahead.position - behind.position) / (2 * h), atol=1e-6
+        )
+        np.testing.assert_allclose(
+            ref.acceleration, (ahead.velocity - behind.velocity) / (2 * h), atol=1e-4
+        )
+
+
+def test_orientation_turns_from_the_start_to_the_target_yaw() -> None:
+    s = swing()
+    assert rotation_angle(IDENTITY, s.reference(1.0).orientation.zeta) == pytest.approx(
+        0.0, abs=1e-7
+    )
+    assert rotation_angle(IDENTITY, s.reference(1.5).orientation.zeta) == pytest.approx(0.4)
+
+
+def test_retarget_continues_the_reference_and_lands_on_the_new_target() -> None:
+    s = swing()
+    moved = TARGET + np.array([0.1, -0.05, 0.0])
+    r = s.retarget(1.2, moved)
+    before, after = s.reference(1.2), r.reference(1.2)
+    np.testing.assert_allclose(after.position, before.position, atol=1e-12)
+    np.testing.assert_allclose(after.velocity, before.velocity, atol=1e-10)
+    np.testing.assert_allclose(after.acceleration, before.acceleration, atol=1e-8)
+    end = r.reference(1.5)
+    np.testing.assert_allclose(end.position, moved, atol=1e-12)
+    np.testing.assert_allclose(end.velocity, 0.0, atol=1e-9)
+    assert r.reference(1.25).position[2] == pytest.approx(TARGET[2] + 0.05)
+    # Too close to touchdown: the target is kept.
+    assert s.retarget(1.5 - 0.5 * FROZEN_BEFORE_TOUCHDOWN, moved) is s
+
+
+CORNERS = np.array([[0.1, 0.07, 0.0], [0.1, -0.07, 0.0], [-0.11, -0.07, 0.0], [-0.11, 0.07, 0.0]])
+
+
+def lowest_clearance(s: SwingTrajectory, stairs: StairsTerrain) -> float:
+    """The least height of the sole above the ground under its ends, at 1 ms steps."""
+    margins = []
+    for t in np.arange(s.start_time, s.end_time, 1e-3):
+        x, _, z = s.reference(t).position
+        ground = stairs.height(np.array([x - 0.11, x + 0.1]), np.zeros(2)).max()
+        margins.append(z - ground)
+    return float(min(margins))
+
+
+@pytest.mark.parametrize("rise", [0.12, -0.12, -0.18, 0.03])
+def test_the_sole_clears_the_stair_edge(rise: float) -> None:
+    # Fig. 5.12's steps: a 30 cm tread, the foot from the middle of one to the next.
+    stairs = StairsTerrain.from_rises(0.15, 0.3, [rise])
+    start, target = np.array([0.0, 0.0, 0.0]), np.array([0.3, 0.0, rise])
+    naive = SwingTrajectory.plan(start, 0.0, target, 0.0, 0.0, 0.5, 0.05)
+    aware = SwingTrajectory.plan(start, 0.0, target, 0.0, 0.0, 0.5, 0.05, stairs, CORNERS)
+    if abs(rise) > 0.1:  # the thesis's profile cuts the edge of a high step ...
+        assert lowest_clearance(naive, stairs) < -0.01
+    assert lowest_clearance(aware, stairs) > -1e-3  # ... the raised apex does not
+    assert aware.apex_height >= naive.apex_height
+
+
+def test_impossible_terrain_is_refused() -> None:
+    wall = StairsTerrain.from_rises(0.15, 0.3, [3.0, -3.0])
+    with pytest.raises(InvalidInputError, match="clears the terrain"):
+        SwingTrajectory.plan([0, 0, 0], 0.0, [0.6, 0, 0], 0.0, 0.0, 0.5, 0.05, wall, CORNERS)
+
+
+def test_bad_input_raises() -> None:
+    with pytest.raises(InvalidInputError):
+        SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.5, -0.01)
+    with pytest.raises(InvalidInputError):
+        SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.0, 0.05)
