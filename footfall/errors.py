@@ -66,3 +66,7 @@ class UnknownRobotError(InvalidInputError):
 
 class RobotModelError(FootfallError):
     """A robot's files are missing or do not match its description (e.g. a foot frame)."""
+
+
+class SimulationDivergedError(FootfallError):
+    """The physics simulation became unstable (MuJoCo reported bad accelerations)."""

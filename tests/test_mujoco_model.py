@@ -148,3 +148,14 @@ def test_an_impulse_changes_the_linear_momentum_by_itself(name: str) -> None:
     impulse = np.array([12.0, -7.0, 3.0])
     sim.impulse(sim.root_body, impulse)
     np.testing.assert_allclose(momentum() - before, impulse, atol=1e-9)
+
+
+def test_a_diverged_simulation_raises_instead_of_resetting() -> None:
+    from footfall.errors import SimulationDivergedError
+    from footfall.sim.mujoco_sim import MujocoRobot
+
+    robot = RobotModel(G1)
+    sim = MujocoRobot(G1, robot)
+    sim.data.qvel[:] = np.nan  # what an exploding controller leaves behind
+    with pytest.raises(SimulationDivergedError):
+        sim.step(np.zeros(robot.nv - 6))

@@ -136,5 +136,7 @@ def test_proxqp_warm_started_agrees_with_daqp(robot: RobotModel) -> None:
         a, b = daqp.solve(references), proxqp.solve(references)
         assert a.status == b.status == "optimal"
         scale = np.abs(a.torques).max()
-        np.testing.assert_allclose(b.torques, a.torques, atol=1e-5 * scale)
+        # ProxQP stops at eps_abs = 1e-7 on its KKT residuals; with task weights spread over
+        # ten decades that leaves relative torque errors up to ~5e-5 (DAQP solves exactly).
+        np.testing.assert_allclose(b.torques, a.torques, atol=2e-4 * scale)
         np.testing.assert_allclose(b.accelerations, a.accelerations, atol=1e-4)

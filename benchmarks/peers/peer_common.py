@@ -169,16 +169,18 @@ def sole_frame(side: str) -> str:
 def robots_directory(override: Path | None = None) -> Path:
     """Return example-robot-data's ``robots`` folder (``override`` if given).
 
-    example-robot-data 6 ships data only, below ``cmeel.prefix/share`` of site-packages.
+    example-robot-data 6 ships data only, below ``cmeel.prefix/share`` of site-packages. It
+    is looked for on this interpreter's ``sys.path``, then in footfall's own ``.venv``.
     """
     if override is not None:
         if not (override / "talos_data").is_dir():
             sys.exit(f"error: {override} is not example-robot-data's robots folder")
         return override
-    for entry in sys.path:
-        if not entry:
-            continue
-        candidate = Path(entry) / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
+    repository = Path(__file__).resolve().parents[2]
+    site_packages = [Path(entry) for entry in sys.path if entry]
+    site_packages += sorted(repository.glob(".venv/lib/python3*/site-packages"))
+    for entry in site_packages:
+        candidate = entry / "cmeel.prefix" / "share" / "example-robot-data" / "robots"
         if candidate.is_dir():
             return candidate
     sys.exit("error: example-robot-data is not installed here; pass --robots-dir")
@@ -251,7 +253,9 @@ def parse_options(description: str, argv: Sequence[str] | None = None) -> Option
     return Options(ROBOTS[args.robot], args.ticks, args.warmup, robots_directory(args.robots_dir))
 
 
-def run_ticks(tick: Callable[[], bool], advance: Callable[[], None], options: Options) -> dict:
+def run_ticks(
+    tick: Callable[[], bool], advance: Callable[[], None], options: Options
+) -> dict[str, Any]:
     """Run warm-up then timed ticks; return the timing summary.
 
     Parameters

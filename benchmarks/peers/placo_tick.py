@@ -26,15 +26,16 @@ from __future__ import annotations
 import os
 
 # Single-threaded, set before NumPy or Pinocchio load a BLAS.
-for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_variable] = "1"
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
 
 import importlib.metadata
 import platform
 
 import numpy as np
 import pinocchio as pin
-import placo
+import placo  # type: ignore[import-not-found]  # only in .venv-placo
 from peer_common import (
     COM_GAINS,
     CONTACT_GAINS,
@@ -98,7 +99,7 @@ class PlacoTick:
             frame = sole_frame(side)
             foot = self.solver.add_frame_task(frame, self.robot.get_T_world_frame(frame))
             foot.configure(f"{side}-sole", "hard", 1.0, 1.0)
-            for part in (foot.position, foot.orientation):
+            for part in (foot.position(), foot.orientation()):
                 part.kp = CONTACT_GAINS.kp
                 part.kd = CONTACT_GAINS.kd
             contact = self.solver.add_planar_contact(foot)

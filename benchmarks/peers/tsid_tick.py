@@ -25,16 +25,16 @@ from __future__ import annotations
 import os
 
 # Single-threaded, set before NumPy or Pinocchio load a BLAS.
-for _variable in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
-    os.environ[_variable] = "1"
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
 
 import importlib.metadata
 import platform
 
 import numpy as np
 import pinocchio as pin
-import tsid
-
+import tsid  # type: ignore[import-not-found]  # only in .venv-tsid
 from peer_common import (
     ACCELERATION_LIMIT,
     COM_GAINS,
@@ -60,7 +60,9 @@ HARD = 0
 WEIGHTED = 1
 
 
-def standing_configuration(model: pin.Model, angles: dict[str, float], soles: list[int]) -> FloatArray:
+def standing_configuration(
+    model: pin.Model, angles: dict[str, float], soles: list[int]
+) -> FloatArray:
     """Return q: the reference angles, base upright, the lower sole on the ground (z = 0)."""
     q = pin.neutral(model)
     for name, angle in angles.items():
@@ -117,9 +119,7 @@ class TsidTick:
         self.com_task.setKp(COM_GAINS.kp * np.ones(3))
         self.com_task.setKd(COM_GAINS.kd * np.ones(3))
         self.formulation.addMotionTask(self.com_task, COM_GAINS.weight, WEIGHTED, 0.0)
-        self.com_trajectory = tsid.TrajectoryEuclidianConstant(
-            "traj-com", self.wrapper.com(data)
-        )
+        self.com_trajectory = tsid.TrajectoryEuclidianConstant("traj-com", self.wrapper.com(data))
         self.com_task.setReference(self.com_trajectory.computeNext())
         self.tasks.append("com_position")
 

@@ -26,7 +26,7 @@ from footfall.math import (
 from footfall.robot import RobotDescription, RobotModel
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
-from footfall.wbc import FootTarget, WbcReferences, WholeBodyController
+from footfall.wbc import FootTarget, WbcGains, WbcReferences, WholeBodyController
 
 
 @dataclass(frozen=True)
@@ -123,6 +123,7 @@ def run_balance(
     setup: Callable[[RobotModel], Script] | None = None,
     perturbations: Sequence[Perturbation] = (),
     posture: Mapping[str, float] | None = None,
+    gains: WbcGains | None = None,
 ) -> BalanceResult:
     """Simulate balance under ``script`` (default: stand still) for ``duration`` [s].
 
@@ -139,7 +140,7 @@ def run_balance(
     """
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
-    controller = WholeBodyController(robot)
+    controller = WholeBodyController(robot, gains)
     for joint, angle in (posture or {}).items():
         controller.posture[robot.joint_index(joint)] = angle
     robot.update(*sim.state())

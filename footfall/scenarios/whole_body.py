@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidInputError, SimulationDivergedError
 from footfall.footsteps import Footstep, Gait, Terrain
 from footfall.locomotion import WholeBodyWalker
 from footfall.robot import RobotDescription, RobotModel, get_robot
@@ -306,7 +306,11 @@ def _walk(
         robot.update(q, v)
         tick = walker.update(t)
         elapsed = time.perf_counter() - begin
-        sim.step(tick.result.torques)
+        try:
+            sim.step(tick.result.torques)
+        except SimulationDivergedError:
+            fell = True  # the robot was lost; the log ends here
+            break
         if viewer is not None:
             viewer.sync()
         if recorder is not None:

@@ -8,11 +8,19 @@ import numpy.typing as npt
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
+from footfall.errors import SimulationDivergedError
 from footfall.footsteps import Terrain
 from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
 from footfall.sim.mujoco_world import build_mujoco_model
+
+_DIVERGENCE_WARNINGS = (
+    mujoco.mjtWarning.mjWARN_BADQPOS,
+    mujoco.mjtWarning.mjWARN_BADQVEL,
+    mujoco.mjtWarning.mjWARN_BADQACC,
+)
+"""MuJoCo's warnings that it reset an unstable simulation."""
 
 
 class MujocoRobot:
@@ -69,6 +77,19 @@ class MujocoRobot:
         self.data.qvel[:] += change[0]
 
     def step(self, joint_torques: npt.ArrayLike) -> None:
-        """Hold ``joint_torques`` [N m] (model order) for one time step."""
+        """Hold ``joint_torques`` [N m] (model order) for one time step.
+
+        Raises
+        ------
+        SimulationDivergedError
+            MuJoCo found a non-finite or huge position, velocity or acceleration (and
+            reset the state).
+        """
         self.data.ctrl[:] = self.bridge.torques_to_controls(joint_torques)
+        before = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
         mujoco.mj_step(self.model, self.data)
+        after = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        if after != before:
+            raise SimulationDivergedError(
+                f"MuJoCo's state became non-finite or huge at t = {self.data.time:.3f} s"
+            )

@@ -45,14 +45,14 @@ class WbcGains:
     """
 
     com_force_weight: float = 1.0  # [1/N²]
-    com_torque_weight: float = 1.0  # [1/(N m)²]
+    com_torque_weight: float = 0.1  # [1/(N m)²]
     angular_momentum_gain: float = 5.0  # k_h,l [1/s] of (4.10)
     stance_weight: float = 1e5  # per unit input change (see tasks.acceleration_task)
     swing_weight: float = 1e3  # about 100 times lower (footnote 4)
     foot_poles: tuple[float, float] = (-25.0, -25.0)  # [1/s]
     torso_weight: float = 10.0
     torso_poles: tuple[float, float] = (-10.0, -10.0)
-    posture_weight: float = 1.0
+    posture_weight: float = 1e-2  # per (rad/s²)² of joint acceleration error
     posture_poles: tuple[float, float] = (-6.0, -6.0)
     # Regularization keeps H well conditioned (cond < 1e12) for the active-set solver.
     torque_regularization: float = 1e-4
@@ -210,7 +210,13 @@ class WholeBodyController:
         S_post = self._posture_selection
         tasks.append(
             acceleration_task(
-                "posture", S_post, np.zeros(n_act), posture_acceleration, dynamics, g.posture_weight
+                "posture",
+                S_post,
+                np.zeros(n_act),
+                posture_acceleration,
+                dynamics,
+                g.posture_weight,
+                per_input_change=False,
             )
         )
         tasks.append(regularization_task(n_act + n_rho, 1.0))

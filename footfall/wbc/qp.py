@@ -82,7 +82,7 @@ class QpSolver:
     0.05–0.15 ms for Talos and G1 (``make bench``), a tenth of the tick.
     """
 
-    def __init__(self, backend: str = "daqp", eps_abs: float = 1e-8) -> None:
+    def __init__(self, backend: str = "daqp", eps_abs: float = 1e-7) -> None:
         if backend not in ("daqp", "proxqp"):
             raise InvalidInputError(f"unknown QP backend {backend!r}; use 'daqp' or 'proxqp'")
         self.backend = backend

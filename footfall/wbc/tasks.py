@@ -62,16 +62,20 @@ def acceleration_task(
     desired: npt.ArrayLike,
     dynamics: InputDynamics,
     weight: npt.ArrayLike,
+    per_input_change: bool = True,
 ) -> Task:
     """Return the task a_des = J q̈ + J̇v as D u = d (4.21), (4.24), (4.27).
 
-    ``weight`` is per unit of input change (see the module docstring).
+    ``weight`` is per unit of input change (see the module docstring), or, with
+    ``per_input_change`` false, per squared unit of task acceleration.
     """
     a_des = as_array(desired, f"{name} desired acceleration", (jacobian.shape[0],))
     D = jacobian @ dynamics.Q
     d = a_des - drift - jacobian @ dynamics.multibody_acceleration
-    row_norms = np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
-    return Task(name, D, d, _weights(weight, jacobian.shape[0]) / row_norms)
+    weights = _weights(weight, jacobian.shape[0])
+    if per_input_change:
+        weights = weights / np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
+    return Task(name, D, d, weights)
 
 
 def com_wrench_task(
