@@ -27,6 +27,7 @@ test: lint
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_math.py
+	bash benchmarks/peers/setup.sh  # TSID and PlaCo in their own venvs (once: ~7 min)
 	$(BIN)/python benchmarks/bench_wbc.py
 
 clean:

@@ -14,7 +14,10 @@ import os
 for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):  # one core, set before numpy
     os.environ.setdefault(_variable, "1")
 
+import json
+import subprocess
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -53,25 +56,61 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
         parts["assembly"].append(t2 - t1)
         parts["qp"].append(t3 - t2)
         parts["tick"].append(t3 - t0)
-        assert solution.u is not None
+        if solution.u is None:  # counted, and the standing torques of before are held
+            parts.setdefault("failed", []).append(1.0)
+            continue
         sim.step(solution.u[: robot.nv - 6])
     return {name: 1e3 * np.array(values) for name, values in parts.items()}
 
 
+PEERS = Path(__file__).parent / "peers"
+
+
+def peer_tick(library: str, robot: str) -> dict[str, object] | None:
+    """Run a peer's tick script in its own venv; None (said why) when it cannot run."""
+    python = PEERS / f".venv-{library}" / "bin" / "python"
+    if not python.exists():
+        print(f"  {library}: no {python.parent.parent} (run: bash {PEERS / 'setup.sh'})")
+        return None
+    command = [str(python), str(PEERS / f"{library}_tick.py"), "--robot", robot]
+    done = subprocess.run(command, capture_output=True, text=True, check=False)
+    if done.returncode != 0:
+        print(f"  {library}: failed ({done.stderr.strip().splitlines()[-1:]})")
+        return None
+    result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
+    return result
+
+
 def main() -> None:
-    """Print the table."""
+    """Print the table, then our tick against TSID's and PlaCo's."""
     print(
         f"{'robot':6s} {'backend':8s} "
         + " ".join(f"{p:>17s}" for p in ("update", "assembly", "qp", "tick"))
+        + "  QP failures"
     )
     print(f"{'':15s} " + " ".join(f"{'median / p99 ms':>17s}" for _ in range(4)))
+    ours: dict[str, float] = {}
     for description in (TALOS, G1):
         for backend in ("daqp", "proxqp"):
             parts = measure(description, backend)
+            failed = len(parts.pop("failed", []))
             cells = " ".join(
                 f"{np.median(v):7.3f} / {np.percentile(v, 99):6.3f}" for v in parts.values()
             )
-            print(f"{description.name:6s} {backend:8s} {cells}")
+            print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
+            if backend == "daqp":
+                ours[description.name] = float(np.median(parts["tick"]))
+    print("\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md):")
+    for name, tick in ours.items():
+        for library in ("tsid", "placo"):
+            peer = peer_tick(library, name)
+            if peer is None:
+                continue
+            theirs = float(peer["tick_ms_median"])  # type: ignore[arg-type]
+            print(
+                f"  {name:6s} {library:6s} {theirs:7.3f} ms median; footfall (DAQP) "
+                f"{tick:7.3f} ms = {tick / theirs:5.2f} × theirs"
+            )
 
 
 if __name__ == "__main__":
