@@ -302,8 +302,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     simulate = add_simulate("simulate", "run a walking or running scenario: name or TOML file")
     simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
-    demo = add_simulate("demo", "run the main demo (until whole-body walking lands: crater)")
-    demo.set_defaults(scenario="crater")
+    demo = add_simulate("demo", "the main job: Talos walks 20 steps in MuJoCo (scenario 'walk')")
+    demo.set_defaults(scenario="walk")
     envelope = commands.add_parser(
         "push-envelope", help="largest push survived per direction and step phase"
     )

@@ -25,10 +25,11 @@ from typing import Any
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError, SimulationDivergedError
+from footfall.errors import InvalidInputError, ScenarioError, SimulationDivergedError
 from footfall.footsteps import Footstep, Gait, Terrain
 from footfall.locomotion import WholeBodyWalker
 from footfall.robot import RobotDescription, RobotModel, get_robot
+from footfall.robot.description import ROBOTS
 from footfall.robot.model import sole_frame_name
 from footfall.scenarios.common import (
     gait_from,
@@ -107,7 +108,7 @@ def _merged(root: Table, name: str, overrides: Mapping[str, Any]) -> Table:
     data = dict(root.get(name, dict, {}))
     extra = overrides.get(name, {})
     if not isinstance(extra, Mapping):
-        raise TypeError(f"robots override of '{name}' must be a table")
+        raise ScenarioError(f"robots override of '{name}' must be a table")
     data.update(extra)
     return Table(data, name)
 
@@ -137,9 +138,9 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
         name = robot or file_robot
         description = get_robot(name)
         robots = root.get("robots", dict, {})
-        unknown = sorted(set(robots) - {"talos", "g1"})
+        unknown = sorted(set(robots) - set(ROBOTS))
         if unknown:
-            raise ValueError(f"'robots' has tables for unknown robots {unknown}")
+            raise ScenarioError(f"'robots' has tables for unknown robots {unknown}")
         overrides = robots.get(name, {})
         terrain = terrain_from(_merged(root, "terrain", overrides), folder)
         left, right = standing_feet(description)

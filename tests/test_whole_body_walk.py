@@ -1,0 +1,74 @@
+"""Whole-body DCM walking in MuJoCo, a few steps per robot (the CI share of `walk`)."""
+
+from pathlib import Path
+
+import pytest
+
+from footfall.errors import ScenarioError
+from footfall.scenarios.catalog import load_scenario
+from footfall.scenarios.whole_body import (
+    WholeBodyWalkScenario,
+    load_whole_body_scenario,
+    run_whole_body_walk,
+)
+
+SHORT_WALK = """
+kind = "whole-body-walk"
+name = "short-walk"
+robot = "talos"
+
+[terrain]
+type = "flat"
+
+[plan]
+type = "straight"
+steps = 5
+step_length = 0.3
+step_duration = 0.6
+
+[gait]
+type = "finite_foot"
+double_support_duration = 0.2
+heel_offset = 0.03
+toe_offset = 0.04
+final_duration = 0.5
+
+[robots.g1.plan]
+step_length = 0.2
+"""
+
+
+@pytest.mark.parametrize("robot", ["talos", "g1"])
+def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Path) -> None:
+    path = tmp_path / "short.toml"
+    path.write_text(SHORT_WALK)
+    scenario = load_whole_body_scenario(path, robot)
+    assert scenario.footsteps[2].position[0] - scenario.footsteps[1].position[0] == (
+        pytest.approx(0.3 if robot == "talos" else 0.2)
+    )
+    metrics = run_whole_body_walk(scenario).metrics
+    assert metrics["fell"] is False
+    assert metrics["steps_taken"] == 4
+    assert metrics["dcm_error_rms_m"] < 0.02
+    assert metrics["foothold_error_max_m"] < 0.02
+    assert metrics["max_torque_ratio"] <= 1.0 + 1e-9
+    assert metrics["qp_failures"] == 0
+
+
+def test_the_builtin_walk_loads_for_both_robots() -> None:
+    for robot in ("talos", "g1"):
+        scenario = load_scenario("walk", robot)
+        assert isinstance(scenario, WholeBodyWalkScenario)
+        assert len(scenario.footsteps) == 22
+
+
+def test_bad_scenarios_are_refused_by_name(tmp_path: Path) -> None:
+    with pytest.raises(ScenarioError, match="unknown robot 'asimo'"):
+        load_scenario("walk", "asimo")
+    path = tmp_path / "bad.toml"
+    path.write_text(SHORT_WALK + "\n[robots.asimo.plan]\nsteps = 3\n")
+    with pytest.raises(ScenarioError, match="unknown robots"):
+        load_whole_body_scenario(path)
+    path.write_text(SHORT_WALK.replace("step_length = 0.3", "step_length = 0.3\nstride = 1"))
+    with pytest.raises(ScenarioError, match="stride"):
+        load_whole_body_scenario(path)
