@@ -13,7 +13,12 @@ from footfall.footsteps.footstep import (
     finite_foot_sequence,
     point_foot_sequence,
 )
-from footfall.footsteps.generators import straight_walk, turning_walk
+from footfall.footsteps.generators import (
+    PathSegment,
+    segmented_walk,
+    straight_walk,
+    turning_walk,
+)
 from footfall.footsteps.terrain import (
     CraterTerrain,
     FlatTerrain,
@@ -31,6 +36,7 @@ __all__ = [
     "Footstep",
     "Gait",
     "HeightMapTerrain",
+    "PathSegment",
     "PointFootGait",
     "Side",
     "StairsTerrain",
@@ -39,6 +45,7 @@ __all__ = [
     "TransitionPhase",
     "finite_foot_sequence",
     "point_foot_sequence",
+    "segmented_walk",
     "straight_walk",
     "turning_walk",
 ]

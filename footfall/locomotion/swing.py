@@ -161,10 +161,12 @@ class SwingTrajectory:
             ground = _ground_under_sole(
                 horizontal.evaluate(times), (start_yaw, target_yaw), sole_corners, terrain
             )
-            inside = b > 1e-3
-            if np.any(z0[~inside] < ground[~inside] - GROUND_TOLERANCE):
-                raise InvalidInputError(f"the sole at {begin} or {end} is below the terrain")
-            needed = float(np.max((ground[inside] - GROUND_TOLERANCE - z0[inside]) / b[inside]))
+            # A sole standing on the ground may sink into it a little (soft contact): the
+            # swing may be as deep below the ground as its ends are.
+            sunk = max(0.0, ground[0] - z0[0], ground[-1] - z0[-1])
+            inside = b > 1e-3  # not at the ends, where the sole stands on the ground
+            lowest = ground[inside] - GROUND_TOLERANCE - sunk
+            needed = float(np.max((lowest - z0[inside]) / b[inside]))
             if needed > nominal + MAX_EXTRA_APEX:
                 raise InvalidInputError(
                     f"no swing from {begin} to {end} clears the terrain with an apex up to "

@@ -83,6 +83,8 @@ class WholeBodyWalker:
         )
         self.wbc = WholeBodyController(robot, wbc_gains, backend)
         self.clearance = clearance
+        self.terrain = terrain
+        self._sole_corners = np.array(robot.description.sole.corners())
         self._frames = {side: sole_frame_name(robot.description, side.value) for side in SIDES}
         self._swings: dict[Side, tuple[int, SwingTrajectory]] = {}
         torso = robot.frame_placement(robot.description.torso_frame).rotation
@@ -154,6 +156,8 @@ class WholeBodyWalker:
                 t,
                 footstep.touchdown_time - t,
                 self.clearance,
+                self.terrain,
+                self._sole_corners,
             )
             stance = self.footsteps[index - 1]
             yaw = 0.5 * (stance.yaw + footstep.yaw)

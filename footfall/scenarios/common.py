@@ -20,10 +20,12 @@ from footfall.footsteps import (
     Footstep,
     Gait,
     HeightMapTerrain,
+    PathSegment,
     PointFootGait,
     StairsTerrain,
     SteppingStonesTerrain,
     Terrain,
+    segmented_walk,
     turning_walk,
 )
 from footfall.scenarios.config import Table
@@ -129,27 +131,48 @@ def plan_from(
     step_width: float | None = None,
     start: tuple[float, float, float] = (0.0, 0.0, 0.0),
 ) -> tuple[Footstep, ...]:
-    """Return the footsteps of a ``[plan]`` table (straight or turning, on the terrain).
+    """Return the footsteps of a ``[plan]`` table, on the terrain.
 
-    ``step_width`` [m] and ``start`` (x [m], y [m], heading [rad]) are the defaults of the
-    keys of the same names (a robot's stance width and where it stands).
+    ``type`` is "straight", "turn" (``steps``, ``step_length``, ``turn_per_step_deg``) or
+    "segments" (an array ``[[plan.segment]]`` of tables with ``steps``, ``step_length`` and
+    ``turn_per_step_deg``: curves, straights and turns on the spot in a row). ``step_width``
+    [m] and ``start`` (x [m], y [m], heading [rad]) are the defaults of the keys of the same
+    names (a robot's stance width and where it stands).
     """
-    kind = table.choice("type", ("straight", "turn"))
-    footsteps = turning_walk(
-        steps=table.get("steps", int),
-        step_length=table.get("step_length", float),
-        step_width=(
-            table.get("step_width", float)
-            if step_width is None
-            else table.get("step_width", float, step_width)
-        ),
-        step_duration=table.get("step_duration", float),
-        turn_per_step=math.radians(table.get("turn_per_step_deg", float, 0.0))
-        if kind == "turn"
-        else 0.0,
-        terrain=terrain,
-        start=table.vector("start", 3, start),  # type: ignore[arg-type]
+    kind = table.choice("type", ("straight", "turn", "segments"))
+    width = (
+        table.get("step_width", float)
+        if step_width is None
+        else table.get("step_width", float, step_width)
     )
+    duration = table.get("step_duration", float)
+    origin = table.vector("start", 3, start)
+    footsteps: tuple[Footstep, ...]
+    if kind == "segments":
+        segments = []
+        for i, item in enumerate(table.get("segment", list)):
+            segment = Table(item, f"plan.segment[{i}]")
+            segments.append(
+                PathSegment(
+                    segment.get("steps", int),
+                    segment.get("step_length", float),
+                    math.radians(segment.get("turn_per_step_deg", float, 0.0)),
+                )
+            )
+            segment.finish()
+        footsteps = segmented_walk(segments, width, duration, terrain, origin)  # type: ignore[arg-type]
+    else:
+        footsteps = turning_walk(
+            steps=table.get("steps", int),
+            step_length=table.get("step_length", float),
+            step_width=width,
+            step_duration=duration,
+            turn_per_step=math.radians(table.get("turn_per_step_deg", float, 0.0))
+            if kind == "turn"
+            else 0.0,
+            terrain=terrain,
+            start=origin,  # type: ignore[arg-type]
+        )
     table.finish()
     return footsteps
 
