@@ -3,7 +3,8 @@
 Each 1 ms tick (after ``RobotModel.update``), :meth:`WholeBodyWalker.update`
 
 1. asks the DCM walking controller (chapter 5) for F_ext,des, the support and the
-   footholds, feeding its disturbance observer the contact force the QP applied last tick;
+   footholds, feeding its disturbance observer the measured ground reaction force (or,
+   without a measurement, the contact force the QP asked for last tick);
 2. runs the walking state machine: a foot whose footstep has left the support swings to
    the next footstep of its side along a :class:`SwingTrajectory` (4.14)–(4.17) that
    follows that footstep's (possibly adjusted) target; a foot in the support is a stance
@@ -18,7 +19,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
+from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
 from footfall.footsteps import Footstep, Gait, Side, Terrain
@@ -96,15 +99,25 @@ class WholeBodyWalker:
         self._applied_force: FloatArray | None = None
 
     @property
-    def applied_force(self) -> FloatArray:
+    def commanded_contact_force(self) -> FloatArray:
         """The total contact force [N] of the last QP solution (zeros before the first)."""
         return np.zeros(3) if self._applied_force is None else self._applied_force.copy()
 
-    def update(self, t: float) -> WalkerTick:
-        """Return the torques and everything that led to them for time ``t`` [s]."""
+    def update(self, t: float, measured_contact_force: npt.ArrayLike | None = None) -> WalkerTick:
+        """Return the torques and everything that led to them for time ``t`` [s].
+
+        ``measured_contact_force`` [N] is the total ground reaction force since the last
+        update (force sensors in the feet) for the disturbance observer; without it the
+        observer takes the contact forces the last QP solution asked for.
+        """
         robot = self.robot
         com = ComState(robot.com, robot.com_velocity)
-        command = self.walking.update(t, com, self._applied_force)
+        applied = (
+            self._applied_force
+            if measured_contact_force is None
+            else as_array(measured_contact_force, "measured_contact_force", (3,))
+        )
+        command = self.walking.update(t, com, applied)
         in_support = {self.footsteps[i].side for i in command.support}
         swing: dict[str, FootTarget] = {}
         for side in SIDES:

@@ -5,10 +5,12 @@ A scenario file names the robot, the terrain, the plan (``[plan]`` as in point-m
 stands), the gait, the DCM and swing gains (``[control]``), the sensing noise
 (``[sensing]``) and the perturbations (``[[perturbation]]``, on the pelvis/base). The table
 ``[robots.NAME]`` holds per-robot replacements of any of these tables' keys, e.g. a
-shorter step for G1.
+shorter step for G1, and may replace the perturbation list (``[[robots.NAME.perturbation]]``).
 
 The controller reads MuJoCo's ground-truth state through the bridge, optionally with
-Gaussian noise on the measured base position and velocity.
+Gaussian noise on the measured base position and velocity; the disturbance observer reads
+the ground reaction force MuJoCo's contacts exerted (what force sensors in the feet
+measure).
 """
 
 from __future__ import annotations
@@ -175,9 +177,11 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
             sensing_table.get("seed", int, 0),
         )
         sensing_table.finish()
+        listed = root.get("perturbation", list, [])
+        if "perturbation" in overrides:  # a robot's own list replaces the file's
+            listed = overrides["perturbation"]
         perturbations = tuple(
-            perturbation_from(Table(item, f"perturbation[{i}]"))
-            for i, item in enumerate(root.get("perturbation", list, []))
+            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(listed)
         )
         settle = root.get("settle_time", float, SETTLE_TIME)
         scenario = WholeBodyWalkScenario(
@@ -290,6 +294,7 @@ def _walk(
         )
     }
     fell = False
+    measured: FloatArray | None = None  # the ground reaction force of the last step
     steps = round(scenario.duration / sim.dt)
     report_every = max(1, round(0.5 / sim.dt))
     for k in range(steps):
@@ -305,7 +310,7 @@ def _walk(
             v[:6] += rng.normal(scale=scenario.sensing.base_velocity, size=6)
         begin = time.perf_counter()
         robot.update(q, v)
-        tick = walker.update(t)
+        tick = walker.update(t, measured)
         elapsed = time.perf_counter() - begin
         try:
             sim.step(tick.result.torques)
@@ -317,7 +322,7 @@ def _walk(
         if recorder is not None:
             recorder.capture()
         diagnostics = tick.command.diagnostics
-        applied = walker.applied_force
+        measured = applied = sim.ground_reaction_force()  # the feet's force sensors
         soles = {s: robot.frame_placement(f).translation for s, f in frames.items()}
         for index in np.nonzero((touchdowns <= t) & np.isnan(landed[:, 0]))[0]:
             landed[index] = soles[scenario.footsteps[index].side.value]
@@ -392,4 +397,17 @@ def _metrics(
         "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
         "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
         "force_estimate_final_n": [float(v) for v in log["force_estimate"][-1]],
+        **_estimate_error(log),
+    }
+
+
+def _estimate_error(log: Mapping[str, FloatArray]) -> dict[str, Any]:
+    """Return the observer's relative error over the last second, if a force acted then."""
+    last = log["time"] >= log["time"][-1] - 1.0
+    force = log["perturbation"][last]
+    if not np.any(force):
+        return {}
+    error = np.linalg.norm(log["force_estimate"][last] - force, axis=1)
+    return {
+        "force_estimate_error_final": float(np.mean(error) / np.mean(np.linalg.norm(force, axis=1)))
     }

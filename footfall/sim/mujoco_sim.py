@@ -55,6 +55,26 @@ class MujocoRobot:
         """Return the current (q, v) in Pinocchio's convention."""
         return self.bridge.to_pinocchio(self.data.qpos, self.data.qvel)
 
+    def ground_reaction_force(self) -> FloatArray:
+        """Return the total force [N] (world) the ground exerts on the robot.
+
+        What force sensors in the feet would measure, summed: MuJoCo's contact forces of
+        the last step between the terrain (bodies of the world) and the robot.
+        """
+        total = np.zeros(3)
+        wrench = np.zeros(6)
+        for i in range(self.data.ncon):
+            contact = self.data.contact[i]
+            mujoco.mj_contactForce(self.model, self.data, i, wrench)
+            force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along geom1 → geom2
+            world1 = self.model.geom_bodyid[contact.geom1] == 0
+            world2 = self.model.geom_bodyid[contact.geom2] == 0
+            if world1 and not world2:
+                total += force
+            elif world2 and not world1:
+                total -= force
+        return total
+
     def push(self, body: str, force: npt.ArrayLike) -> None:
         """Apply ``force`` [N] (world) at the body's CoM until changed; zeros to stop."""
         index = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, body)
