@@ -90,6 +90,29 @@ def test_the_sole_clears_the_stair_edge(rise: float) -> None:
     assert aware.apex_height >= naive.apex_height
 
 
+def test_the_sole_steps_over_a_tread_higher_than_both_ends() -> None:
+    # Climbing stairs one foot per tread, each foot passes over the tread between.
+    # The sole's toe starts 2 cm and its heel ends 3 cm from the risers of the tread between.
+    bump = StairsTerrain.from_rises(0.15, 0.3, [0.12, -0.12])
+    start, target = np.array([0.03, 0.0, 0.0]), np.array([0.56, 0.0, 0.0])
+    s = SwingTrajectory.plan(start, 0.0, target, 0.0, 0.0, 0.55, 0.05, bump, CORNERS)
+    assert lowest_clearance(s, bump) > -1e-3
+    assert s.horizontal_start > s.start_time  # the foot rose before it moved
+    assert_continuous(s)
+
+
+def test_derivatives_are_continuous() -> None:
+    assert_continuous(swing())
+    assert_continuous(swing().retarget(1.2, TARGET + np.array([0.1, -0.05, 0.0])))
+
+
+def assert_continuous(s: SwingTrajectory) -> None:
+    for t in np.arange(s.start_time + 0.001, s.end_time, 0.001):
+        a, b = s.reference(t - 1e-7), s.reference(t + 1e-7)
+        np.testing.assert_allclose(a.velocity, b.velocity, atol=1e-4)
+        np.testing.assert_allclose(a.acceleration, b.acceleration, atol=1e-2)
+
+
 def test_impossible_terrain_is_refused() -> None:
     wall = StairsTerrain.from_rises(0.15, 0.3, [3.0, -3.0])
     with pytest.raises(InvalidInputError, match="clears the terrain"):

@@ -33,6 +33,10 @@ from footfall.math import (
     from_axis_angle,
 )
 
+HORIZONTAL_DELAYS = (0.0, 0.1, 0.2, 0.3)
+"""Shares of the swing time by which the horizontal motion may start late and end early,
+tried in turn where the terrain asks for more than the mid-swing apex can give."""
+
 MAX_EXTRA_APEX = 0.4
 """Largest raise of the mid-swing point above the nominal clearance [m]."""
 
@@ -77,6 +81,9 @@ class SwingTrajectory:
     ----------
     start_time, end_time
         Lift-off and touchdown [s].
+    horizontal_start, horizontal_end
+        When the horizontal motion starts and ends [s]: the swing's ends, or later and
+        earlier where the foot must rise before it moves (a stair tread in the way).
     target
         Touchdown position of the sole origin [m].
     clearance
@@ -84,7 +91,7 @@ class SwingTrajectory:
     apex_height
         Height of the mid-swing point [m] (world z).
     horizontal
-        x, y polynomial (4.14), 5th order (or lower after a late re-plan).
+        x, y polynomial (4.14), 5th order, on [horizontal_start, horizontal_end].
     vertical
         z polynomial (4.14), 6th order with the mid-swing condition.
     orientation
@@ -93,6 +100,8 @@ class SwingTrajectory:
 
     start_time: float
     end_time: float
+    horizontal_start: float
+    horizontal_end: float
     target: FloatArray
     clearance: float
     apex_height: float
@@ -120,7 +129,10 @@ class SwingTrajectory:
         least height at which no corner, turned by the lift-off or the touchdown yaw, is
         below the ground under it at any of ``CLEARANCE_SAMPLES`` instants: a 6th-order
         profile with the apex only at mid-swing cuts a stair edge that a sole overhangs
-        early (step up) or late (step down) in the swing.
+        early (step up) or late (step down) in the swing. Where no apex up to
+        ``MAX_EXTRA_APEX`` above the nominal one clears (a tread higher than both ends in
+        the way), the horizontal motion starts later and ends earlier by the shares of
+        ``HORIZONTAL_DELAYS``: the foot rises before it moves and comes down after.
 
         Raises
         ------
@@ -133,71 +145,59 @@ class SwingTrajectory:
         t1 = t0 + as_positive_duration(duration, "duration")
         if not as_scalar(clearance, "clearance") >= 0.0:
             raise InvalidInputError(f"clearance must be >= 0, got {clearance}")
-        rest = np.zeros(2)
-        horizontal = Polynomial.from_boundary_conditions(
-            [
-                BoundaryCondition(t0, 0, begin[:2]),
-                BoundaryCondition(t0, 1, rest),
-                BoundaryCondition(t0, 2, rest),
-                BoundaryCondition(t1, 0, end[:2]),
-                BoundaryCondition(t1, 1, rest),
-                BoundaryCondition(t1, 2, rest),
-            ]
-        )
         orientation = QuaternionSpline(
             [t0, t1], [yaw_quaternion(start_yaw), yaw_quaternion(target_yaw)]
         )
         nominal = max(begin[2], end[2]) + clearance
         middle = 0.5 * (t0 + t1)
-        apex = nominal
-        if terrain is not None and sole_corners is not None:
-            # z(t) is affine in the apex height h: z = z₀(t) + h B(t) with B ≥ 0 the
-            # polynomial of the mid-swing condition alone; the least h keeping the sole
-            # above the ground g(t) at every sample is max (g − z₀)/B where B > 0.
-            times = np.linspace(t0, t1, CLEARANCE_SAMPLES)
-            base = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, 0.0)
-            lift = _vertical(t0, (0.0, 0.0, 0.0), t1, 0.0, middle, 1.0)
-            z0, b = base.evaluate(times), lift.evaluate(times)
-            ground = _ground_under_sole(
-                horizontal.evaluate(times), (start_yaw, target_yaw), sole_corners, terrain
-            )
+        if terrain is None or sole_corners is None:
+            horizontal = _horizontal(t0, (begin[:2], np.zeros(2), np.zeros(2)), t1, end[:2])
+            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, nominal)
+            return cls(t0, t1, t0, t1, end, clearance, nominal, horizontal, vertical, orientation)
+        # z(t) is affine in the apex height h: z = z₀(t) + h B(t) with B ≥ 0 the polynomial
+        # of the mid-swing condition alone; the least h keeping the sole above the ground
+        # g(t) at every sample is max (g − z₀)/B where B > 0.
+        times = np.linspace(t0, t1, CLEARANCE_SAMPLES)
+        base = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, 0.0)
+        lift = _vertical(t0, (0.0, 0.0, 0.0), t1, 0.0, middle, 1.0)
+        z0, b = base.evaluate(times), lift.evaluate(times)
+        inside = b > 1e-3  # not at the ends, where the sole stands on the ground
+        for delay in HORIZONTAL_DELAYS:
+            h0, h1 = t0 + delay * (t1 - t0), t1 - delay * (t1 - t0)
+            horizontal = _horizontal(h0, (begin[:2], np.zeros(2), np.zeros(2)), h1, end[:2])
+            xy = horizontal.evaluate(np.clip(times, h0, h1))
+            ground = _ground_under_sole(xy, (start_yaw, target_yaw), sole_corners, terrain)
             # A sole standing on the ground may sink into it a little (soft contact): the
             # swing may be as deep below the ground as its ends are.
             sunk = max(0.0, ground[0] - z0[0], ground[-1] - z0[-1])
-            inside = b > 1e-3  # not at the ends, where the sole stands on the ground
             lowest = ground[inside] - GROUND_TOLERANCE - sunk
-            needed = float(np.max((lowest - z0[inside]) / b[inside]))
-            if needed > nominal + MAX_EXTRA_APEX:
-                raise InvalidInputError(
-                    f"no swing from {begin} to {end} clears the terrain with an apex up to "
-                    f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"
-                )
-            apex = max(nominal, needed)
-        vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
-        return cls(t0, t1, end, float(clearance), apex, horizontal, vertical, orientation)
+            apex = max(nominal, float(np.max((lowest - z0[inside]) / b[inside])))
+            if apex <= nominal + MAX_EXTRA_APEX:
+                vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
+                return cls(t0, t1, h0, h1, end, clearance, apex, horizontal, vertical, orientation)
+        raise InvalidInputError(
+            f"no swing from {begin} to {end} clears the terrain with an apex up to "
+            f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"
+        )
 
     def retarget(self, t: float, target: npt.ArrayLike) -> SwingTrajectory:
         """Return the swing re-planned at time ``t`` [s] to a new ``target`` [m].
 
         The new reference continues the current one's position, velocity and acceleration
         at ``t`` and touches down at the same time; in the last
-        ``FROZEN_BEFORE_TOUCHDOWN`` seconds, and outside the swing, the trajectory is kept.
+        ``FROZEN_BEFORE_TOUCHDOWN`` seconds of the horizontal motion, and outside the
+        swing, the trajectory is kept.
         """
         time = as_scalar(t, "t")
         end = as_array(target, "target", (3,))
-        if not self.start_time < time < self.end_time - FROZEN_BEFORE_TOUCHDOWN:
+        if not self.start_time < time < self.horizontal_end - FROZEN_BEFORE_TOUCHDOWN:
             return self
-        now_xy = [self.horizontal.evaluate(time, d) for d in range(3)]
-        now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
-        rest = np.zeros(2)
-        horizontal = Polynomial.from_boundary_conditions(
-            [BoundaryCondition(time, d, now_xy[d]) for d in range(3)]
-            + [
-                BoundaryCondition(self.end_time, 0, end[:2]),
-                BoundaryCondition(self.end_time, 1, rest),
-                BoundaryCondition(self.end_time, 2, rest),
-            ]
+        h0, h1 = max(time, self.horizontal_start), self.horizontal_end
+        now = self.reference(h0)
+        horizontal = _horizontal(
+            h0, (now.position[:2], now.velocity[:2], now.acceleration[:2]), h1, end[:2]
         )
+        now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
         apex = max(self.apex_height, end[2] + self.clearance)
         middle = 0.5 * (self.start_time + self.end_time)
         vertical = _vertical(
@@ -206,6 +206,8 @@ class SwingTrajectory:
         return SwingTrajectory(
             self.start_time,
             self.end_time,
+            h0,
+            h1,
             end,
             self.clearance,
             apex,
@@ -216,15 +218,30 @@ class SwingTrajectory:
 
     def reference(self, t: float) -> SwingReference:
         """Return the sole reference at time ``t`` [s] (4.15)."""
-        tc = min(max(as_scalar(t, "t"), self.start_time), self.end_time)
-        xy = [self.horizontal.evaluate(tc, d) for d in range(3)]
-        z = [self.vertical.evaluate(tc, d) for d in range(3)]
-        if not self.start_time <= t <= self.end_time:  # at rest outside the swing
-            xy[1:], z[1:] = [np.zeros(2)] * 2, [np.zeros(())] * 2
-        position, velocity, acceleration = (
-            np.concatenate((xy[d], np.atleast_1d(z[d]))) for d in range(3)
-        )
-        return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tc))
+        time = as_scalar(t, "t")
+        th = min(max(time, self.horizontal_start), self.horizontal_end)
+        tz = min(max(time, self.start_time), self.end_time)
+        moving = self.horizontal_start <= time <= self.horizontal_end
+        swinging = self.start_time <= time <= self.end_time
+        xy = [
+            self.horizontal.evaluate(th, d) if d == 0 or moving else np.zeros(2) for d in range(3)
+        ]
+        z = [float(self.vertical.evaluate(tz, d)) if d == 0 or swinging else 0.0 for d in range(3)]
+        position, velocity, acceleration = (np.array([*xy[d], z[d]]) for d in range(3))
+        return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tz))
+
+
+def _horizontal(t0: float, start: Sequence[FloatArray], t1: float, end: FloatArray) -> Polynomial:
+    """Return the x, y polynomial of (4.14) from ``start`` (p, ṗ, p̈) at t0 to rest at t1."""
+    rest = np.zeros(2)
+    return Polynomial.from_boundary_conditions(
+        [BoundaryCondition(t0, d, start[d]) for d in range(3)]
+        + [
+            BoundaryCondition(t1, 0, end),
+            BoundaryCondition(t1, 1, rest),
+            BoundaryCondition(t1, 2, rest),
+        ]
+    )
 
 
 def _ground_under_sole(
