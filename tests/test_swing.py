@@ -103,11 +103,12 @@ def test_the_sole_steps_over_a_tread_higher_than_both_ends() -> None:
 
 def test_derivatives_are_continuous() -> None:
     assert_continuous(swing())
-    assert_continuous(swing().retarget(1.2, TARGET + np.array([0.1, -0.05, 0.0])))
+    # A re-planned swing holds from the re-planning instant on.
+    assert_continuous(swing().retarget(1.2, TARGET + np.array([0.1, -0.05, 0.0])), 1.2)
 
 
-def assert_continuous(s: SwingTrajectory) -> None:
-    for t in np.arange(s.start_time + 0.001, s.end_time, 0.001):
+def assert_continuous(s: SwingTrajectory, since: float | None = None) -> None:
+    for t in np.arange((since or s.start_time) + 0.001, s.end_time, 0.001):
         a, b = s.reference(t - 1e-7), s.reference(t + 1e-7)
         np.testing.assert_allclose(a.velocity, b.velocity, atol=1e-4)
         np.testing.assert_allclose(a.acceleration, b.acceleration, atol=1e-2)
