@@ -37,7 +37,7 @@ HORIZONTAL_DELAYS = (0.0, 0.1, 0.2, 0.3)
 """Shares of the swing time by which the horizontal motion may start late and end early,
 tried in turn where the terrain asks for more than the mid-swing apex can give."""
 
-MAX_EXTRA_APEX = 0.4
+MAX_EXTRA_APEX = 0.25
 """Largest raise of the mid-swing point above the nominal clearance [m]."""
 
 CLEARANCE_SAMPLES = 1001
@@ -129,10 +129,10 @@ class SwingTrajectory:
         least height at which no corner, turned by the lift-off or the touchdown yaw, is
         below the ground under it at any of ``CLEARANCE_SAMPLES`` instants: a 6th-order
         profile with the apex only at mid-swing cuts a stair edge that a sole overhangs
-        early (step up) or late (step down) in the swing. Where no apex up to
-        ``MAX_EXTRA_APEX`` above the nominal one clears (a tread higher than both ends in
-        the way), the horizontal motion starts later and ends earlier by the shares of
-        ``HORIZONTAL_DELAYS``: the foot rises before it moves and comes down after.
+        early (step up) or late (step down) in the swing. The horizontal motion may also
+        start later and end earlier by a share of ``HORIZONTAL_DELAYS`` (the foot rises
+        before it moves and comes down after), where that asks for a lower apex: over a
+        tread higher than both ends, or near a riser.
 
         Raises
         ------
@@ -162,6 +162,7 @@ class SwingTrajectory:
         lift = _vertical(t0, (0.0, 0.0, 0.0), t1, 0.0, middle, 1.0)
         z0, b = base.evaluate(times), lift.evaluate(times)
         inside = b > 1e-3  # not at the ends, where the sole stands on the ground
+        best: tuple[float, float, float, Polynomial] | None = None
         for delay in HORIZONTAL_DELAYS:
             h0, h1 = t0 + delay * (t1 - t0), t1 - delay * (t1 - t0)
             horizontal = _horizontal(h0, (begin[:2], np.zeros(2), np.zeros(2)), h1, end[:2])
@@ -172,9 +173,13 @@ class SwingTrajectory:
             sunk = max(0.0, ground[0] - z0[0], ground[-1] - z0[-1])
             lowest = ground[inside] - GROUND_TOLERANCE - sunk
             apex = max(nominal, float(np.max((lowest - z0[inside]) / b[inside])))
-            if apex <= nominal + MAX_EXTRA_APEX:
-                vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
-                return cls(t0, t1, h0, h1, end, clearance, apex, horizontal, vertical, orientation)
+            if best is None or apex < best[0] - 1e-3:  # a later start only for a lower apex
+                best = (apex, h0, h1, horizontal)
+        assert best is not None
+        apex, h0, h1, horizontal = best
+        if apex <= nominal + MAX_EXTRA_APEX:
+            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
+            return cls(t0, t1, h0, h1, end, clearance, apex, horizontal, vertical, orientation)
         raise InvalidInputError(
             f"no swing from {begin} to {end} clears the terrain with an apex up to "
             f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"

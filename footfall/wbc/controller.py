@@ -48,7 +48,9 @@ class WbcGains:
     com_torque_weight: float = 0.1  # [1/(N m)²]
     angular_momentum_gain: float = 5.0  # k_h,l [1/s] of (4.10)
     stance_weight: float = 1e5  # per unit input change (see tasks.acceleration_task)
-    swing_weight: float = 1e3  # about 100 times lower (footnote 4)
+    # Footnote 4 lowers the swing weight about 100 times; 10 times here: at 100 the swing
+    # foot lagged its reference by up to 9 cm on stairs (torque-limited legs).
+    swing_weight: float = 1e4
     foot_poles: tuple[float, float] = (-25.0, -25.0)  # [1/s]
     torso_weight: float = 10.0
     torso_poles: tuple[float, float] = (-10.0, -10.0)
