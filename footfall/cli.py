@@ -168,28 +168,83 @@ def _standing_envelope(args: argparse.Namespace) -> int:
     return 0
 
 
+def _whole_body_envelope(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from footfall.report import write_metrics
+    from footfall.scenarios.push_envelope import push_envelope
+    from footfall.scenarios.whole_body import load_whole_body_scenario
+    from footfall.walking import StepAdjustment
+
+    scenario = load_whole_body_scenario(args.scenario, args.robot)
+    directions = tuple(args.directions.split(",")) if args.directions else WHOLE_BODY_DIRECTIONS
+    phases = tuple(args.phases.split(",")) if args.phases else ("mid",)
+    max_speed = args.max_speed or 1.0
+    mass = scenario.parameters.mass
+    print(
+        f"footfall push-envelope {scenario.name} --robot {scenario.robot}: pushes on the "
+        f"pelvis while walking, bisected up to {max_speed:g} m/s ({mass * max_speed:.0f} N·s) "
+        f"in {args.iterations} steps, step adjustment on and off, on "
+        f"{args.workers or 'all'} cores ...",
+        flush=True,
+    )
+    table: dict[str, dict[str, float]] = {}
+    for mode in (StepAdjustment.OFFSET, StepAdjustment.OFF):
+        variant = replace(scenario, parameters=replace(scenario.parameters, step_adjustment=mode))
+        entries = push_envelope(
+            variant,
+            step=args.step,
+            max_speed=max_speed,
+            iterations=args.iterations,
+            selected_directions=directions,
+            selected_phases=phases,
+            workers=args.workers,
+        )
+        label = "on" if mode is StepAdjustment.OFFSET else "off"
+        for e in entries:
+            more = "+" if e.failed == float("inf") else ""
+            print(
+                f"  step adjustment {label:3s} {e.direction:8s} {e.phase:5s} "
+                f"{mass * e.survived:6.1f}{more:1s} N·s ({e.survived:.3f} m/s)",
+                flush=True,
+            )
+            table.setdefault(f"{e.direction}/{e.phase}", {})[f"step_adjustment_{label}_ns"] = (
+                mass * e.survived
+            )
+    out_dir = Path(args.out or f"out/{scenario.name}-{scenario.robot}-push-envelope")
+    print(f"  wrote {write_metrics(table, out_dir)}")
+    return 0
+
+
+WHOLE_BODY_DIRECTIONS = ("forward", "back", "left", "right")
+"""Push directions of the whole-body walking envelope (all ten with --directions)."""
+
+
 def _push_envelope(args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
+    from footfall.scenarios.catalog import scenario_kind
     from footfall.scenarios.push_envelope import push_envelope
     from footfall.scenarios.walking import load_walking_scenario
 
-    if args.robot is not None:
-        return _standing_envelope(args)
     if args.scenario is None:
-        raise ScenarioError("push-envelope needs a walking scenario or --robot")
-
+        if args.robot is None:
+            raise ScenarioError("push-envelope needs a walking scenario or --robot")
+        return _standing_envelope(args)
+    if scenario_kind(args.scenario) == "whole-body-walk":
+        return _whole_body_envelope(args)
     scenario = load_walking_scenario(args.scenario)
     directions = tuple(args.directions.split(",")) if args.directions else None
     phases = tuple(args.phases.split(",")) if args.phases else None
+    max_speed = args.max_speed or 3.0
     print(
-        f"footfall push-envelope {scenario.name}: bisecting pushes up to {args.max_speed:g} m/s "
+        f"footfall push-envelope {scenario.name}: bisecting pushes up to {max_speed:g} m/s "
         f"in {args.iterations} steps, on {args.workers or 'all'} cores ...",
         flush=True,
     )
     entries = push_envelope(
         scenario,
         step=args.step,
-        max_speed=args.max_speed,
+        max_speed=max_speed,
         iterations=args.iterations,
         selected_directions=directions,
         selected_phases=phases,
@@ -308,10 +363,14 @@ def build_parser() -> argparse.ArgumentParser:
         "push-envelope", help="largest push survived per direction and step phase"
     )
     envelope.add_argument("scenario", nargs="?", help="walking scenario: name or .toml file")
-    envelope.add_argument("--robot", help="instead: whole-body standing envelope of this robot")
+    envelope.add_argument(
+        "--robot", help="robot of a whole-body scenario; alone: the standing envelope"
+    )
     envelope.add_argument("--out", help="output folder")
     envelope.add_argument("--step", type=int, help="footstep whose stance is pushed")
-    envelope.add_argument("--max-speed", type=float, default=3.0, help="bisection bound [m/s]")
+    envelope.add_argument(
+        "--max-speed", type=float, help="bisection bound [m/s] (3 point mass, 1 whole body)"
+    )
     envelope.add_argument("--iterations", type=int, default=6, help="bisection steps")
     envelope.add_argument("--directions", help="comma-separated subset, e.g. left,forward")
     envelope.add_argument("--phases", help="comma-separated subset of early,mid,late")

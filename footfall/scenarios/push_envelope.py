@@ -1,9 +1,10 @@
 """Push envelope: the largest push a walking scenario survives, per direction and phase.
 
-Beyond the thesis. For each direction (8 horizontal ones and up/down) and each moment of a
-step (early, mid, late), the velocity change Δv of a push is bisected between one that the
-walker survives and one that it does not. A run counts as survived when the walker has not
-fallen ``settle_time`` after the push. Runs are spread over the local cores.
+Beyond the thesis, for point-mass walking and for whole-body walking in MuJoCo alike. For
+each direction (8 horizontal ones and up/down) and each moment of a step (early, mid,
+late), the velocity change Δv of a push is bisected between one that the walker survives
+and one that it does not. A run counts as survived when the walker has not fallen
+``settle_time`` after the push. Runs are spread over the local cores.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.scenarios.walking import WalkingScenario, run_walking_scenario
+from footfall.scenarios.whole_body import WholeBodyWalkScenario, run_whole_body_walk
 from footfall.sim import Push
 
 PHASES = {"early": 0.2, "mid": 0.5, "late": 0.8}
@@ -63,14 +65,20 @@ class EnvelopeEntry:
     failed: float
 
 
-def _survives(scenario: WalkingScenario, push: Push, settle_time: float) -> bool:
+Walk = WalkingScenario | WholeBodyWalkScenario
+"""A walking scenario on the point-mass model or on a whole robot in MuJoCo."""
+
+
+def _survives(scenario: Walk, push: Push, settle_time: float) -> bool:
     duration = min(scenario.duration, push.time + settle_time)
     trial = replace(scenario, perturbations=(*scenario.perturbations, push), duration=duration)
+    if isinstance(trial, WholeBodyWalkScenario):
+        return not run_whole_body_walk(trial).metrics["fell"]
     return not run_walking_scenario(trial).metrics["fell"]
 
 
 def _bisect(
-    scenario: WalkingScenario,
+    scenario: Walk,
     direction: str,
     unit: FloatArray,
     phase: str,
@@ -92,7 +100,7 @@ def _bisect(
 
 
 def push_envelope(
-    scenario: WalkingScenario,
+    scenario: Walk,
     step: int | None = None,
     max_speed: float = 3.0,
     iterations: int = 6,
