@@ -6,6 +6,8 @@ say which argument was wrong and how.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -49,9 +51,13 @@ def as_array(
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as error:
         raise InvalidInputError(f"{name} must be numeric, got {value!r}") from error
-    if shape is not None and (
-        array.ndim != len(shape)
-        or any(want not in (None, got) for got, want in zip(array.shape, shape, strict=True))
+    if (
+        shape is not None
+        and array.shape != shape  # fast path: the exact shape
+        and (
+            array.ndim != len(shape)
+            or any(want not in (None, got) for got, want in zip(array.shape, shape, strict=True))
+        )
     ):
         dims = ["n" if s is None else str(s) for s in shape]
         wanted = "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
@@ -72,6 +78,8 @@ def as_scalar(value: float, name: str) -> float:
     NonFiniteValueError
         ``value`` is NaN or infinite.
     """
+    if isinstance(value, float | int) and math.isfinite(value):  # the common case, fast
+        return float(value)
     return float(as_array(value, name, shape=()))
 
 

@@ -114,3 +114,21 @@ def test_bad_input_raises_named_errors() -> None:
         project_to_unit_sphere(np.zeros(4), np.zeros(4), np.zeros(4))
     with pytest.raises(InvalidInputError):
         SPLINE.evaluate(np.nan)
+
+
+def test_two_waypoints_take_the_quintic_blend_which_equals_the_spline() -> None:
+    from scipy.interpolate import make_interp_spline
+
+    from footfall.math import project_to_unit_sphere
+
+    rng = np.random.default_rng(11)
+    a, b = (q / np.linalg.norm(q) for q in rng.normal(size=(2, 4)))
+    b = b if a @ b >= 0 else -b
+    spline = QuaternionSpline([0.3, 1.1], [a, b])
+    rest = [(1, np.zeros(4)), (2, np.zeros(4))]
+    general = make_interp_spline([0.3, 1.1], np.array([a, b]), k=5, bc_type=(rest, rest), axis=0)
+    for t in np.linspace(0.3, 1.1, 9):
+        expected = project_to_unit_sphere(general(t), general(t, nu=1), general(t, nu=2))
+        got = spline.evaluate(t)
+        for g, e in zip(got, expected, strict=True):
+            np.testing.assert_allclose(g, e, atol=1e-12)
