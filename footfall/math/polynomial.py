@@ -194,7 +194,8 @@ class Polynomial:
         """
         tau = (np.asarray(t, dtype=np.float64) - self.time_offset) / self.time_scale
         basis = time_vector(tau, self.order, derivative)
-        result: FloatArray = np.tensordot(basis, self.coefficients, axes=(-1, 0))
+        columns = self.coefficients.reshape(self.order + 1, -1)
+        result = (basis @ columns).reshape(basis.shape[:-1] + self.coefficients.shape[1:])
         return result / self.time_scale**derivative
 
     def sample(self, t: npt.ArrayLike) -> TrajectoryPoint:

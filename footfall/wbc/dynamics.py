@@ -43,8 +43,9 @@ def input_dynamics(robot: RobotModel, contacts: ContactMaps) -> InputDynamics:
     """Return (4.5)–(4.7) for the robot's current state and contacts."""
     nv = robot.nv
     n_act = nv - 6
-    S_act = np.vstack((np.zeros((6, n_act)), np.eye(n_act)))
-    torque_map = np.hstack((S_act, contacts.generalized))  # τA_u of (4.5)
+    torque_map = np.zeros((nv, n_act + contacts.generalized.shape[1]))  # τA_u of (4.5):
+    np.fill_diagonal(torque_map[6:, :n_act], 1.0)  # S_act, the joints' unit torques,
+    torque_map[:, n_act:] = contacts.generalized  # and Σ J_ciᵀ u_i
     # M is finite and positive definite by construction (RobotModel.update checks q, v);
     # LAPACK's Cholesky directly, without scipy's per-call checks (a third of the time).
     factor, info = scipy.linalg.lapack.dpotrf(robot.mass_matrix, lower=False, clean=False)
