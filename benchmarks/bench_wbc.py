@@ -4,6 +4,10 @@ Prints, for each robot, the median and 99th percentile [ms] of one control tick:
 update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
 (contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
+Then the whole walking tick (model update, DCM control, swing, QP) over 3 s of the ``walk``
+scenario, and TSID's and PlaCo's standing ticks on the same robots, run in their own
+virtual environments (``benchmarks/peers``), with our tick as a ratio to theirs.
+One BLAS thread throughout: the tick must run on one core.
 """
 
 # ruff: noqa: E402 (the BLAS thread count must be set before numpy loads)
@@ -21,8 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
+from footfall._typing import FloatArray
+from footfall.locomotion import WholeBodyWalker
 from footfall.math import QuaternionPoint, from_rotation_matrix
-from footfall.robot import G1, TALOS, RobotDescription, RobotModel
+from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
+from footfall.scenarios.whole_body import load_whole_body_scenario
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.wbc import QpSolver, WbcReferences, WholeBodyController
 
@@ -63,6 +70,32 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
     return {name: 1e3 * np.array(values) for name, values in parts.items()}
 
 
+WALK_TICKS = 3000
+
+
+def measure_walking(robot_name: str) -> FloatArray:
+    """Return the walking tick times [ms]: DCM control, swing, QP, over 3 s of ``walk``."""
+    scenario = load_whole_body_scenario("walk", robot_name)
+    description = get_robot(robot_name)
+    robot = RobotModel(description)
+    sim = MujocoRobot(description, robot, scenario.terrain)
+    robot.update(*sim.state())
+    walker = WholeBodyWalker(
+        robot, scenario.footsteps, scenario.gait, scenario.parameters, scenario.terrain
+    )
+    ticks = []
+    force = None
+    for _ in range(WALK_TICKS):
+        q, v = sim.state()
+        start = time.perf_counter()
+        robot.update(q, v)
+        tick = walker.update(sim.time, force)
+        ticks.append(time.perf_counter() - start)
+        sim.step(tick.result.torques)
+        force = sim.ground_reaction_force()
+    return 1e3 * np.array(ticks)
+
+
 PEERS = Path(__file__).parent / "peers"
 
 
@@ -100,6 +133,12 @@ def main() -> None:
             print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
             if backend == "daqp":
                 ours[description.name] = float(np.median(parts["tick"]))
+    print("\nWalking (scenario 'walk', 3 s): model update, DCM control, swing, QP, per tick:")
+    for name in ours:
+        ticks = measure_walking(name)
+        print(
+            f"  {name:6s} {np.median(ticks):7.3f} ms median, {np.percentile(ticks, 99):7.3f} ms p99"
+        )
     print("\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md):")
     for name, tick in ours.items():
         for library in ("tsid", "placo"):
