@@ -1,5 +1,6 @@
 """Whole-body DCM walking in MuJoCo, a few steps per robot (the CI share of `walk`)."""
 
+import math
 from pathlib import Path
 
 import pytest
@@ -72,3 +73,10 @@ def test_bad_scenarios_are_refused_by_name(tmp_path: Path) -> None:
     path.write_text(SHORT_WALK.replace("step_length = 0.3", "step_length = 0.3\nstride = 1"))
     with pytest.raises(ScenarioError, match="stride"):
         load_whole_body_scenario(path)
+
+
+def test_the_torso_heading_is_the_feet_mean_yaw_the_short_way_round() -> None:
+    from footfall.locomotion.walker import mean_yaw
+
+    assert mean_yaw(0.2, 0.6) == pytest.approx(0.4)
+    assert abs(mean_yaw(3.0, -3.0)) == pytest.approx(math.pi)  # not 0: across ±π

@@ -35,6 +35,11 @@ from footfall.wbc import FootTarget, WbcGains, WbcReferences, WbcResult, WholeBo
 SIDES = (Side.LEFT, Side.RIGHT)
 
 
+def mean_yaw(a: float, b: float) -> float:
+    """Return the yaw [rad] halfway between yaws ``a`` and ``b`` the short way round."""
+    return float(np.arctan2(np.sin(a) + np.sin(b), np.cos(a) + np.cos(b)))
+
+
 @dataclass(frozen=True)
 class WalkerTick:
     """One tick of whole-body walking: the DCM command, the contacts and the QP result."""
@@ -94,14 +99,15 @@ class WholeBodyWalker:
         self._torso_upright = multiply(
             yaw_quaternion(-footsteps[0].yaw), from_rotation_matrix(torso)
         )  # the torso's orientation relative to the heading
-        yaw = 0.5 * (footsteps[0].yaw + footsteps[1].yaw)
-        self._torso = QuaternionSpline([-2.0, -1.0], [self._torso_quaternion(yaw)] * 2)
-        self._applied_force: FloatArray | None = None
+        yaw = mean_yaw(footsteps[0].yaw, footsteps[1].yaw)
+        still = self._torso_quaternion(yaw)  # held until the first swing re-plans it
+        self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
+        self._commanded_force: FloatArray | None = None
 
     @property
     def commanded_contact_force(self) -> FloatArray:
         """The total contact force [N] of the last QP solution (zeros before the first)."""
-        return np.zeros(3) if self._applied_force is None else self._applied_force.copy()
+        return np.zeros(3) if self._commanded_force is None else self._commanded_force.copy()
 
     def update(self, t: float, measured_contact_force: npt.ArrayLike | None = None) -> WalkerTick:
         """Return the torques and everything that led to them for time ``t`` [s].
@@ -113,7 +119,7 @@ class WholeBodyWalker:
         robot = self.robot
         com = ComState(robot.com, robot.com_velocity)
         applied = (
-            self._applied_force
+            self._commanded_force
             if measured_contact_force is None
             else as_array(measured_contact_force, "measured_contact_force", (3,))
         )
@@ -136,7 +142,7 @@ class WholeBodyWalker:
         stance = tuple(side.value for side in SIDES if side in in_support)
         references = WbcReferences(command.external_force, stance, swing, self._torso.evaluate(t))
         result = self.wbc.solve(references)
-        self._applied_force = (
+        self._commanded_force = (
             np.sum([w[:3] for w in result.wrenches.values()], axis=0)
             if result.wrenches
             else np.zeros(3)
@@ -172,8 +178,8 @@ class WholeBodyWalker:
                 self.terrain,
                 self._sole_corners,
             )
-            stance = self.footsteps[index - 1]
-            yaw = 0.5 * (stance.yaw + footstep.yaw)
+            stance = self.footsteps[index - 1]  # the other foot, standing meanwhile
+            yaw = mean_yaw(stance.yaw, footstep.yaw)
             self._torso = QuaternionSpline(
                 [t, footstep.touchdown_time],
                 [self._torso.evaluate(t).zeta, self._torso_quaternion(yaw)],
