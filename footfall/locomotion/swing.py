@@ -7,6 +7,10 @@ seventh condition lifts the foot to a clearance above the higher of both ends at
 lift-off to the target yaw (Sec. 3.4.2), tracked by (3.34)/(3.38) and (4.17) in the
 whole-body controller.
 
+On terrain, the apex is raised to the least height whose sole clears the ground along
+the way, and the horizontal motion may start later and end earlier (the foot rises first
+and comes down last) where that lowers it: the thesis's profile cuts stair edges.
+
 Step adjustment moves the target during swing; :meth:`SwingTrajectory.retarget` then
 re-plans from the reference's current position, velocity and acceleration, so the
 reference stays C2, to the new target at the same touchdown time (with the mid-swing
@@ -34,8 +38,8 @@ from footfall.math import (
 )
 
 HORIZONTAL_DELAYS = (0.0, 0.1, 0.2, 0.3)
-"""Shares of the swing time by which the horizontal motion may start late and end early,
-tried in turn where the terrain asks for more than the mid-swing apex can give."""
+"""Shares of the swing time by which the horizontal motion may start late and end early;
+on terrain, the one that needs the lowest apex is taken (the earliest among equals)."""
 
 MAX_EXTRA_APEX = 0.25
 """Largest raise of the mid-swing point above the nominal clearance [m]."""
@@ -47,8 +51,12 @@ GROUND_TOLERANCE = 1e-3
 """How far a sole corner may dip below the terrain between samples [m]."""
 
 FROZEN_BEFORE_TOUCHDOWN = 0.04
-"""Targets are not moved in the last 40 ms of a swing [s]: the re-planned polynomial would
-need accelerations far beyond what the leg can give."""
+"""Targets are not moved in the last 40 ms of the horizontal motion [s]: the re-planned
+polynomial would need accelerations far beyond what the leg can give."""
+
+MID_SWING_MARGIN = 0.02
+"""A re-plan keeps the mid-swing apex condition only if mid-swing is this far ahead [s];
+closer, the two conditions would make the vertical polynomial ill-conditioned."""
 
 
 def yaw_quaternion(yaw: float) -> FloatArray:
@@ -206,7 +214,12 @@ class SwingTrajectory:
         apex = max(self.apex_height, end[2] + self.clearance)
         middle = 0.5 * (self.start_time + self.end_time)
         vertical = _vertical(
-            time, now_z, self.end_time, end[2], middle if time < middle - 0.02 else None, apex
+            time,
+            now_z,
+            self.end_time,
+            end[2],
+            middle if time < middle - MID_SWING_MARGIN else None,
+            apex,
         )
         return SwingTrajectory(
             self.start_time,
