@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from footfall._typing import FloatArray
+from footfall.errors import SimulationDivergedError
 from footfall.math import (
     QuaternionPoint,
     TrajectoryPoint,
@@ -175,7 +176,11 @@ def run_balance(
         torque_ratio = max(
             torque_ratio, float(np.max(np.abs(result.torques) / robot.torque_limits))
         )
-        sim.step(result.torques)
+        try:
+            sim.step(result.torques)
+        except SimulationDivergedError:
+            fell = True  # flung away: the simulation blew up; the log ends here
+            break
         times.append(t)
         coms.append(robot.com.copy())
         refs.append(np.array(c_ref))

@@ -107,9 +107,10 @@ class MujocoRobot:
         """
         self.data.ctrl[:] = self.bridge.torques_to_controls(joint_torques)
         before = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        time = self.data.time
         mujoco.mj_step(self.model, self.data)
         after = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
         if after != before:
             raise SimulationDivergedError(
-                f"MuJoCo's state became non-finite or huge at t = {self.data.time:.3f} s"
+                f"MuJoCo's state became non-finite or huge at t = {time:.3f} s (it reset it)"
             )
