@@ -31,7 +31,7 @@ from footfall.math import QuaternionPoint, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
 from footfall.scenarios.whole_body import load_whole_body_scenario
 from footfall.sim.mujoco_sim import MujocoRobot
-from footfall.wbc import QpSolver, WbcReferences, WholeBodyController
+from footfall.wbc import WbcReferences, WholeBodyController
 
 TICKS = 300
 
@@ -40,7 +40,7 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
     controller = WholeBodyController(robot, backend=backend)
-    solver = QpSolver(backend)
+    solver = controller.solver
     robot.update(*sim.state())
     torso = QuaternionPoint(
         from_rotation_matrix(robot.frame_placement(description.torso_frame).rotation),
@@ -63,7 +63,7 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
         parts["assembly"].append(t2 - t1)
         parts["qp"].append(t3 - t2)
         parts["tick"].append(t3 - t0)
-        if solution.u is None:  # counted, and the standing torques of before are held
+        if solution.u is None:  # counted; the simulation waits for the next solve
             parts.setdefault("failed", []).append(1.0)
             continue
         sim.step(solution.u[: robot.nv - 6])
@@ -81,7 +81,12 @@ def measure_walking(robot_name: str) -> FloatArray:
     sim = MujocoRobot(description, robot, scenario.terrain)
     robot.update(*sim.state())
     walker = WholeBodyWalker(
-        robot, scenario.footsteps, scenario.gait, scenario.parameters, scenario.terrain
+        robot,
+        scenario.footsteps,
+        scenario.gait,
+        scenario.parameters,
+        scenario.terrain,
+        scenario.clearance,
     )
     ticks = []
     force = None

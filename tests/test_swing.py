@@ -125,3 +125,15 @@ def test_bad_input_raises() -> None:
         SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.5, -0.01)
     with pytest.raises(InvalidInputError):
         SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.0, 0.05)
+
+
+@pytest.mark.parametrize("when", [0.1, 0.15, 0.17, 0.19, 0.21])
+def test_a_higher_target_late_in_the_swing_keeps_the_profile_tame(when: float) -> None:
+    s = SwingTrajectory.plan([0, 0, 0], 0.0, [0.3, 0, 0], 0.0, 0.0, 0.4, 0.05)
+    r = s.retarget(when, [0.3, 0.0, 0.15])
+    times = np.arange(when, 0.4, 1e-3)
+    z = np.array([r.reference(t).position[2] for t in times])
+    zdd = np.array([r.reference(t).acceleration[2] for t in times])
+    assert z.max() <= 0.05 + 0.15 + 1e-9  # no higher than the old apex plus the rise
+    assert np.abs(zdd).max() < 60.0  # [m/s²]; the mid-swing condition kept gave 716
+    assert r.reference(0.4).position[2] == pytest.approx(0.15)

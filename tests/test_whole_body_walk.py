@@ -80,3 +80,16 @@ def test_the_torso_heading_is_the_feet_mean_yaw_the_short_way_round() -> None:
 
     assert mean_yaw(0.2, 0.6) == pytest.approx(0.4)
     assert abs(mean_yaw(3.0, -3.0)) == pytest.approx(math.pi)  # not 0: across ±π
+
+
+def test_terrain_and_overrides_are_checked_at_load_time(tmp_path: Path) -> None:
+    path = tmp_path / "crater.toml"
+    path.write_text(SHORT_WALK.replace('type = "flat"', 'type = "crater"'))
+    with pytest.raises(ScenarioError, match="flat or stairs"):
+        load_whole_body_scenario(path)
+    path.write_text(SHORT_WALK.replace('type = "flat"', 'type = "flat"\nelevation = 0.1'))
+    with pytest.raises(ScenarioError, match="starts standing at z = 0"):
+        load_whole_body_scenario(path)
+    path.write_text(SHORT_WALK + "\n[robots.g1.contrl]\ndcm_gain = 2.0\n")
+    with pytest.raises(ScenarioError, match="contrl"):
+        load_whole_body_scenario(path, "g1")

@@ -13,8 +13,8 @@ and comes down last) where that lowers it: the thesis's profile cuts stair edges
 
 Step adjustment moves the target during swing; :meth:`SwingTrajectory.retarget` then
 re-plans from the reference's current position, velocity and acceleration, so the
-reference stays C2, to the new target at the same touchdown time (with the mid-swing
-condition while mid-swing is ahead).
+reference stays C2, to the new target at the same touchdown time, keeping the vertical
+profile's shape (lifted by what the target rose). A re-plan does not re-check the terrain.
 """
 
 from __future__ import annotations
@@ -55,8 +55,7 @@ FROZEN_BEFORE_TOUCHDOWN = 0.04
 polynomial would need accelerations far beyond what the leg can give."""
 
 MID_SWING_MARGIN = 0.02
-"""A re-plan keeps the mid-swing apex condition only if mid-swing is this far ahead [s];
-closer, the two conditions would make the vertical polynomial ill-conditioned."""
+"""A re-plan keeps a mid-way height condition only if it lies this far ahead [s]."""
 
 
 def yaw_quaternion(yaw: float) -> FloatArray:
@@ -211,16 +210,21 @@ class SwingTrajectory:
             h0, (now.position[:2], now.velocity[:2], now.acceleration[:2]), h1, end[:2]
         )
         now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
-        apex = max(self.apex_height, end[2] + self.clearance)
-        middle = 0.5 * (self.start_time + self.end_time)
+        # The vertical profile keeps its shape, lifted by what the target rose: its point
+        # halfway through the remaining swing (always well inside, so the sextic stays
+        # tame) moves up by max(0, Δz) and the end to the new height.
+        rise = max(0.0, float(end[2] - self.target[2]))
+        middle = 0.5 * (time + self.end_time)
+        lifted = float(self.vertical.evaluate(middle)) + rise
         vertical = _vertical(
             time,
             now_z,
             self.end_time,
             end[2],
-            middle if time < middle - MID_SWING_MARGIN else None,
-            apex,
+            middle if self.end_time - time > 2 * MID_SWING_MARGIN else None,
+            lifted,
         )
+        apex = self.apex_height + rise
         return SwingTrajectory(
             self.start_time,
             self.end_time,

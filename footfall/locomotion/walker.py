@@ -24,6 +24,7 @@ import numpy.typing as npt
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
+from footfall.errors import InvalidInputError
 from footfall.footsteps import Footstep, Gait, Side, Terrain
 from footfall.locomotion.swing import SwingTrajectory, yaw_quaternion
 from footfall.math import QuaternionSpline, from_rotation_matrix, multiply
@@ -66,7 +67,7 @@ class WholeBodyWalker:
     parameters
         The DCM controller's model and gains (mass: the robot's).
     terrain
-        Ground for adjusted footholds.
+        Ground for adjusted footholds and for the swings' clearance.
     clearance
         Swing height above the higher of lift-off and touchdown [m].
     wbc_gains, backend
@@ -96,18 +97,13 @@ class WholeBodyWalker:
         self._frames = {side: sole_frame_name(robot.description, side.value) for side in SIDES}
         self._swings: dict[Side, tuple[int, SwingTrajectory]] = {}
         torso = robot.frame_placement(robot.description.torso_frame).rotation
-        self._torso_upright = multiply(
-            yaw_quaternion(-footsteps[0].yaw), from_rotation_matrix(torso)
-        )  # the torso's orientation relative to the heading
         yaw = mean_yaw(footsteps[0].yaw, footsteps[1].yaw)
+        self._torso_upright = multiply(
+            yaw_quaternion(-yaw), from_rotation_matrix(torso)
+        )  # the torso's orientation relative to the heading
         still = self._torso_quaternion(yaw)  # held until the first swing re-plans it
         self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
         self._commanded_force: FloatArray | None = None
-
-    @property
-    def commanded_contact_force(self) -> FloatArray:
-        """The total contact force [N] of the last QP solution (zeros before the first)."""
-        return np.zeros(3) if self._commanded_force is None else self._commanded_force.copy()
 
     def update(self, t: float, measured_contact_force: npt.ArrayLike | None = None) -> WalkerTick:
         """Return the torques and everything that led to them for time ``t`` [s].
@@ -142,11 +138,8 @@ class WholeBodyWalker:
         stance = tuple(side.value for side in SIDES if side in in_support)
         references = WbcReferences(command.external_force, stance, swing, self._torso.evaluate(t))
         result = self.wbc.solve(references)
-        self._commanded_force = (
-            np.sum([w[:3] for w in result.wrenches.values()], axis=0)
-            if result.wrenches
-            else np.zeros(3)
-        )
+        if result.wrenches:  # after a QP failure the last commanded force stands
+            self._commanded_force = np.sum([w[:3] for w in result.wrenches.values()], axis=0)
         return WalkerTick(command, stance, swing, result)
 
     def _swing(self, t: float, side: Side, command: CentroidalCommand) -> SwingTrajectory | None:
@@ -167,7 +160,7 @@ class WholeBodyWalker:
             placement = self.robot.frame_placement(self._frames[side])
             start_yaw = float(np.arctan2(placement.rotation[1, 0], placement.rotation[0, 0]))
             footstep = self.footsteps[index]
-            trajectory = SwingTrajectory.plan(
+            swing = (
                 placement.translation,
                 start_yaw,
                 target,
@@ -175,9 +168,11 @@ class WholeBodyWalker:
                 t,
                 footstep.touchdown_time - t,
                 self.clearance,
-                self.terrain,
-                self._sole_corners,
             )
+            try:
+                trajectory = SwingTrajectory.plan(*swing, self.terrain, self._sole_corners)
+            except InvalidInputError:  # no apex clears the terrain: the plain profile
+                trajectory = SwingTrajectory.plan(*swing)
             stance = self.footsteps[index - 1]  # the other foot, standing meanwhile
             yaw = mean_yaw(stance.yaw, footstep.yaw)
             self._torso = QuaternionSpline(

@@ -191,8 +191,8 @@ def run_balance(
         if robot.com[2] < 0.6 * start[2]:
             fell = True
             break
-    com, ref = np.array(coms), np.array(refs)
-    error = np.linalg.norm((com - ref)[:, :2], axis=1)
+    com, ref = np.array(coms).reshape(-1, 3), np.array(refs).reshape(-1, 3)
+    error = np.linalg.norm((com - ref)[:, :2], axis=1) if times else np.zeros(1)
     metrics: dict[str, float | int | bool] = {
         "fell": fell,
         "duration_s": float(times[-1]) if times else 0.0,

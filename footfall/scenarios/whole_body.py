@@ -15,7 +15,6 @@ measure).
 
 from __future__ import annotations
 
-import math
 import os
 import time
 from collections.abc import Callable, Mapping
@@ -28,7 +27,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, ScenarioError, SimulationDivergedError
-from footfall.footsteps import Footstep, Gait, Terrain
+from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
 from footfall.locomotion import WholeBodyWalker
 from footfall.robot import RobotDescription, RobotModel, get_robot
 from footfall.robot.description import ROBOTS
@@ -55,6 +54,12 @@ from footfall.walking import StepAdjustment, WalkingParameters
 
 FALL_HEIGHT_RATIO = 0.6
 """The robot has fallen when its CoM is below this share of its standing height."""
+
+OVERRIDABLE = {"terrain", "plan", "gait", "control", "sensing", "perturbation"}
+"""What a ``[robots.NAME]`` table may replace."""
+
+MAX_ADJUSTMENT = 0.2
+"""Default largest step adjustment [m]: a robot's reach, less than the point mass's 0.6."""
 
 SETTLE_TIME = 1.0
 """Simulated time after the last touchdown [s], by default."""
@@ -144,9 +149,21 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
         if unknown:
             raise ScenarioError(f"'robots' has tables for unknown robots {unknown}")
         overrides = robots.get(name, {})
+        unknown = sorted(set(overrides) - OVERRIDABLE)
+        if unknown:
+            raise ScenarioError(f"'robots.{name}' may replace {sorted(OVERRIDABLE)}, not {unknown}")
         terrain = terrain_from(_merged(root, "terrain", overrides), folder)
+        if not isinstance(terrain, FlatTerrain | StairsTerrain):
+            raise ScenarioError(
+                f"whole-body scenarios walk on flat or stairs terrain, not {type(terrain).__name__}"
+            )
         left, right = standing_feet(description)
         middle = 0.5 * (left + right)
+        start_level = terrain.height_at(float(middle[0]), float(middle[1]))
+        if abs(start_level) > 1e-9:
+            raise ScenarioError(
+                f"the robot starts standing at z = 0, but the terrain there is at {start_level} m"
+            )
         footsteps = plan_from(
             _merged(root, "plan", overrides),
             terrain,
@@ -161,12 +178,14 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
             default,
             dcm_gain=control.get("dcm_gain", float, default.dcm_gain),
             observer_gain=control.get("observer_gain", float, default.observer_gain),
-            observer_force_limit=control.get("observer_force_limit", float, math.inf),
+            observer_force_limit=control.get(
+                "observer_force_limit", float, default.observer_force_limit
+            ),
             leaning=control.get("leaning", bool, default.leaning),
             step_adjustment=StepAdjustment(
                 control.choice("step_adjustment", ("off", "offset"), "off")
             ),
-            max_adjustment=control.get("max_adjustment", float, 0.2),
+            max_adjustment=control.get("max_adjustment", float, MAX_ADJUSTMENT),
         )
         clearance = control.get("clearance", float, 0.05)
         control.finish()
@@ -362,6 +381,8 @@ def _metrics(
     scenario: WholeBodyWalkScenario, log: Mapping[str, FloatArray], fell: bool
 ) -> dict[str, Any]:
     t = log["time"]
+    if t.size == 0:  # lost at the first tick
+        return {"robot": scenario.robot, "fell": True, "duration_s": 0.0, "steps_taken": 0}
     error = np.linalg.norm(log["dcm"] - log["dcm_target"], axis=1)
     planned, landed = log["planned_footholds"], log["landed_footholds"]
     placed = int(np.sum(~np.isnan(landed[:, 0])))

@@ -24,6 +24,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
+from footfall.math import skew
 from footfall.robot.model import RobotModel
 
 EDGES_PER_CORNER = 4
@@ -45,12 +46,6 @@ def pyramid_edges(normal: FloatArray, tangent: FloatArray, friction: float) -> F
         ]
     )
     return edges / np.linalg.norm(edges, axis=1, keepdims=True)
-
-
-def skew(vector: FloatArray) -> FloatArray:
-    """Return [v×], the matrix with [v×] w = v × w."""
-    x, y, z = vector
-    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
 @dataclass(frozen=True)

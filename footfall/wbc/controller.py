@@ -3,7 +3,7 @@
 Per tick (after ``RobotModel.update``): contact maps (4.1)–(4.4) for the soles in stance,
 the input dynamics (4.5)–(4.7), the tasks — CoM wrench with angular momentum regulation
 (4.9)–(4.13), foot accelerations (4.14)–(4.21) (zero in stance at a high weight, tracking
-in swing at a weight about 100 times lower, footnote 4), torso orientation by quaternion
+in swing at a weight 10 times lower; footnote 4 has about 100), torso orientation by quaternion
 tracking (4.22)–(4.25), posture (4.26)–(4.27), regularization (4.28) — and the QP (4.31)
 with torque limits, 0 ≤ ρ ≤ ρ_max and joint limits by constraint attractors (Sec. 3.3).
 

@@ -8,7 +8,8 @@ a task acceleration a = J q̈ + J̇v with q̈ = q̈_MB + Q u (4.7) gives
 which is the foot task (4.21) with J the hybrid sole Jacobian, the torso task (4.24) with
 its angular rows, and the posture task (4.27) with J = S_post, J̇v = 0.
 
-Acceleration-task weights are given per unit of *input change*: row i gets w/‖D_i‖², so
+Acceleration-task weights are given per unit of *input change* (the posture task's, with
+``per_input_change`` false, per squared joint acceleration instead): row i gets w/‖D_i‖², so
 that an acceleration error is measured by the smallest change of u that removes it. Light
 links (G1's ankles and wrists) give rows ~10³ times larger than Talos's; unscaled, the
 Hessian's condition number reaches 1e15 and an active-set solver stalls.
