@@ -69,6 +69,9 @@ SETTLE_TIME = 1.0
 class Sensing:
     """Noise on the measured base state (standard deviations, Gaussian, per axis).
 
+    The log, the metrics and the fall check see the measured state too (the controller's
+    view), not MuJoCo's true one.
+
     Attributes
     ----------
     base_position
@@ -390,7 +393,8 @@ def _metrics(
     target_error = np.linalg.norm(landed[:placed] - log["footholds"][:placed], axis=1)
     adjustment = np.linalg.norm(log["footholds"][:placed] - planned[:placed], axis=1)
     touchdowns = log["touchdown_times"]
-    # Speed: the CoM's mean horizontal speed over the middle half of the walk.
+    # Speed: the CoM's net horizontal displacement over the middle half of the walk per
+    # time (on a curve, less than the distance walked).
     start, end = touchdowns[1], touchdowns[-1]
     window = (t >= start + 0.25 * (end - start)) & (t <= start + 0.75 * (end - start))
     if np.count_nonzero(window) > 1:
