@@ -402,7 +402,7 @@ def _list(args: argparse.Namespace) -> int:
     from footfall.scenarios.common import builtin_scenarios
 
     for name in builtin_scenarios():
-        print(f"  {name:20s} {scenario_kind(name):8s} {load_scenario(name).description}")
+        print(f"  {name:18s} {scenario_kind(name):16s} {load_scenario(name).description}")
     return 0
 
 
