@@ -28,7 +28,7 @@ import numpy.typing as npt
 from footfall._checks import as_array, as_positive_duration, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
-from footfall.footsteps import Terrain
+from footfall.footsteps import FlatTerrain, Terrain
 from footfall.math import (
     BoundaryCondition,
     Polynomial,
@@ -157,7 +157,8 @@ class SwingTrajectory:
         )
         nominal = max(begin[2], end[2]) + clearance
         middle = 0.5 * (t0 + t1)
-        if terrain is None or sole_corners is None:
+        # On flat ground the sextic stays above both ends (its apex term is ≥ 0): no check.
+        if terrain is None or sole_corners is None or isinstance(terrain, FlatTerrain):
             horizontal = _horizontal(t0, (begin[:2], np.zeros(2), np.zeros(2)), t1, end[:2])
             vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, nominal)
             return cls(t0, t1, t0, t1, end, clearance, nominal, horizontal, vertical, orientation)
