@@ -157,7 +157,8 @@ class SwingTrajectory:
         )
         nominal = max(begin[2], end[2]) + clearance
         middle = 0.5 * (t0 + t1)
-        # On flat ground the sextic stays above both ends (its apex term is ≥ 0): no check.
+        # On flat ground the sextic stays above equal ends (its apex term is ≥ 0; a sole sunk
+        # by a millimetre into the floor changes that by a fraction of one): no check.
         if terrain is None or sole_corners is None or isinstance(terrain, FlatTerrain):
             horizontal = _horizontal(t0, (begin[:2], np.zeros(2), np.zeros(2)), t1, end[:2])
             vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, nominal)
