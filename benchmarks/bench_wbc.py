@@ -26,10 +26,9 @@ from pathlib import Path
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.locomotion import WholeBodyWalker
 from footfall.math import QuaternionPoint, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
-from footfall.scenarios.whole_body import load_whole_body_scenario
+from footfall.scenarios.whole_body import build_walker, load_whole_body_scenario
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.wbc import WbcReferences, WholeBodyController
 
@@ -80,14 +79,7 @@ def measure_walking(robot_name: str) -> FloatArray:
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot, scenario.terrain)
     robot.update(*sim.state())
-    walker = WholeBodyWalker(
-        robot,
-        scenario.footsteps,
-        scenario.gait,
-        scenario.parameters,
-        scenario.terrain,
-        scenario.clearance,
-    )
+    walker = build_walker(scenario, robot)
     ticks = []
     force = None
     for _ in range(WALK_TICKS):

@@ -7,10 +7,13 @@ import os
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from footfall import __version__
 from footfall.errors import FootfallError, ScenarioError
+
+if TYPE_CHECKING:  # numpy must not load before main() sets the BLAS threads
+    from footfall.scenarios.push_envelope import EnvelopeEntry, Walk
 
 
 def _progress(fraction: float) -> None:
@@ -168,11 +171,31 @@ def _standing_envelope(args: argparse.Namespace) -> int:
     return 0
 
 
+def _bisected_envelope(
+    args: argparse.Namespace,
+    scenario: Walk,
+    directions: tuple[str, ...] | None,
+    phases: tuple[str, ...] | None,
+    max_speed: float,
+) -> list[EnvelopeEntry]:
+    """Run :func:`push_envelope` on ``scenario`` with the command line's settings."""
+    from footfall.scenarios.push_envelope import push_envelope
+
+    return push_envelope(
+        scenario,
+        step=args.step,
+        max_speed=max_speed,
+        iterations=args.iterations,
+        selected_directions=directions,
+        selected_phases=phases,
+        workers=args.workers,
+    )
+
+
 def _whole_body_envelope(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from footfall.report import write_metrics
-    from footfall.scenarios.push_envelope import push_envelope
     from footfall.scenarios.whole_body import load_whole_body_scenario
     from footfall.walking import StepAdjustment
 
@@ -191,15 +214,7 @@ def _whole_body_envelope(args: argparse.Namespace) -> int:
     table: dict[str, dict[str, float]] = {}
     for mode in (StepAdjustment.OFFSET, StepAdjustment.OFF):
         variant = replace(scenario, parameters=replace(scenario.parameters, step_adjustment=mode))
-        entries = push_envelope(
-            variant,
-            step=args.step,
-            max_speed=max_speed,
-            iterations=args.iterations,
-            selected_directions=directions,
-            selected_phases=phases,
-            workers=args.workers,
-        )
+        entries = _bisected_envelope(args, variant, directions, phases, max_speed)
         label = "on" if mode is StepAdjustment.OFFSET else "off"
         for e in entries:
             more = "+" if e.failed == float("inf") else ""
@@ -223,7 +238,6 @@ WHOLE_BODY_DIRECTIONS = ("forward", "back", "left", "right")
 def _push_envelope(args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
     from footfall.scenarios.catalog import scenario_kind
-    from footfall.scenarios.push_envelope import push_envelope
     from footfall.scenarios.walking import load_walking_scenario
 
     if args.scenario is None:
@@ -241,15 +255,7 @@ def _push_envelope(args: argparse.Namespace) -> int:
         f"in {args.iterations} steps, on {args.workers or 'all'} cores ...",
         flush=True,
     )
-    entries = push_envelope(
-        scenario,
-        step=args.step,
-        max_speed=max_speed,
-        iterations=args.iterations,
-        selected_directions=directions,
-        selected_phases=phases,
-        workers=args.workers,
-    )
+    entries = _bisected_envelope(args, scenario, directions, phases, max_speed)
     mass = scenario.parameters.mass
     print(f"  {'direction':14s} {'phase':6s} {'survived Δv':>12s} {'impulse':>10s}")
     for e in entries:

@@ -3,7 +3,7 @@ from dataclasses import replace
 import pytest
 
 from footfall.errors import ScenarioError
-from footfall.robot import TALOS
+from footfall.robot import TALOS, RobotModel
 from footfall.scenarios.catalog import load_scenario
 from footfall.scenarios.stand_push import (
     BalanceScenario,
@@ -35,5 +35,6 @@ def test_talos_survives_the_first_push() -> None:
 def test_standing_envelope_brackets_a_fall() -> None:
     (limit,) = standing_push_envelope(TALOS, upper=200.0, iterations=1, directions=("forward",))
     assert limit.failed == pytest.approx(200.0) or limit.failed == pytest.approx(100.0)
-    assert _survives(TALOS, "forward", limit.survived) or limit.survived == 0.0
-    assert not _survives(TALOS, "forward", limit.failed)
+    mass = RobotModel(TALOS).total_mass
+    assert _survives(TALOS, mass, "forward", limit.survived) or limit.survived == 0.0
+    assert not _survives(TALOS, mass, "forward", limit.failed)

@@ -8,6 +8,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -123,6 +124,11 @@ def perturbation_from(table: Table) -> Perturbation:
         )
     table.finish()
     return perturbation
+
+
+def perturbations_from(items: list[Any], path: str = "perturbation") -> tuple[Perturbation, ...]:
+    """Return the perturbations of an array of ``[[perturbation]]`` tables at ``path``."""
+    return tuple(perturbation_from(Table(item, f"{path}[{i}]")) for i, item in enumerate(items))
 
 
 def plan_from(

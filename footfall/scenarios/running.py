@@ -32,7 +32,7 @@ from footfall.running import (
 )
 from footfall.scenarios.common import (
     open_scenario,
-    perturbation_from,
+    perturbations_from,
     recovery_steps,
     scenario_errors,
     terrain_from,
@@ -175,19 +175,13 @@ def load_running_scenario(source: str | Path) -> RunningScenario:
         model = root.table("model")
         parameters = _parameters(root.table("gait"), control, model)
         model.finish()
-        raw = root.get("perturbation", list, [])
-        base = tuple(
-            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
-        )
+        base = perturbations_from(root.get("perturbation", list, []))
         variants = []
         for i, item in enumerate(root.get("variant", list, [])):
             table = Table(item, f"variant[{i}]")
             name = table.get("name", str)
             extra = table.get("perturbation", list, [])
-            perturbations = base + tuple(
-                perturbation_from(Table(e, f"variant[{i}].perturbation[{j}]"))
-                for j, e in enumerate(extra)
-            )
+            perturbations = base + perturbations_from(extra, f"variant[{i}].perturbation")
             overrides = table.table("control") if table.has("control") else None
             variant_parameters = parameters
             if overrides is not None:

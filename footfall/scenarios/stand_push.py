@@ -16,8 +16,7 @@ import numpy as np
 from footfall.errors import InvalidInputError
 from footfall.robot import RobotDescription, RobotModel, get_robot
 from footfall.scenarios.balance import BalanceResult, run_balance
-from footfall.scenarios.common import open_scenario, perturbation_from, scenario_errors
-from footfall.scenarios.config import Table
+from footfall.scenarios.common import open_scenario, perturbations_from, scenario_errors
 from footfall.sim.perturbations import Perturbation, Push
 
 DIRECTIONS = {
@@ -38,9 +37,10 @@ class PushLimit:
     failed: float
 
 
-def _survives(description: RobotDescription, direction: str, impulse: float) -> bool:
+def _survives(description: RobotDescription, mass: float, direction: str, impulse: float) -> bool:
+    """Return whether the robot (``mass`` [kg]) still stands 3 s after ``impulse`` [N s]."""
     dx, dy = DIRECTIONS[direction]
-    speed = impulse / RobotModel(description).total_mass
+    speed = impulse / mass
     push = Push(0.5, np.array([speed * dx, speed * dy, 0.0]))
     return not run_balance(description, 3.5, perturbations=(push,)).metrics["fell"]
 
@@ -61,15 +61,16 @@ def standing_push_envelope(
     unknown = sorted(set(directions) - set(DIRECTIONS))
     if unknown:
         raise InvalidInputError(f"unknown push directions {unknown}; use {sorted(DIRECTIONS)}")
+    mass = RobotModel(description).total_mass  # [kg], once for all trials
     limits = []
     for direction in directions:
         low, high = 0.0, upper
-        if _survives(description, direction, upper):
+        if _survives(description, mass, direction, upper):
             limits.append(PushLimit(direction, upper, math.inf))
             continue
         for _ in range(iterations):
             mid = 0.5 * (low + high)
-            low, high = (mid, high) if _survives(description, direction, mid) else (low, mid)
+            low, high = (mid, high) if _survives(description, mass, direction, mid) else (low, mid)
         limits.append(PushLimit(direction, low, high))
     return limits
 
@@ -90,10 +91,7 @@ def load_balance_scenario(source: str | Path, robot: str | None = None) -> Balan
     root, _ = open_scenario(source, "balance")
     with scenario_errors(source):
         file_robot = root.get("robot", str, "talos")
-        perturbations = tuple(
-            perturbation_from(Table(item, f"perturbation[{i}]"))
-            for i, item in enumerate(root.get("perturbation", list, []))
-        )
+        perturbations = perturbations_from(root.get("perturbation", list, []))
         scenario = BalanceScenario(
             name=root.get("name", str, Path(str(source)).stem),
             description=root.get("description", str, ""),

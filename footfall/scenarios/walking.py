@@ -26,7 +26,7 @@ from footfall.footsteps import (
 from footfall.scenarios.common import (
     gait_from,
     open_scenario,
-    perturbation_from,
+    perturbations_from,
     plan_from,
     recovery_steps,
     scenario_errors,
@@ -102,10 +102,7 @@ def load_walking_scenario(source: str | Path) -> WalkingScenario:
         footsteps = plan_from(root.table("plan"), terrain)
         gait = gait_from(root.table("gait"))
         parameters = _parameters(root.table("control"), root.table("model"))
-        raw = root.get("perturbation", list, [])
-        perturbations = tuple(
-            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(raw)
-        )
+        perturbations = perturbations_from(root.get("perturbation", list, []))
         plan_end = gait.sequence(footsteps).end_time
         scenario = WalkingScenario(
             name=root.get("name", str, Path(str(source)).stem),

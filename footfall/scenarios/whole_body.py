@@ -29,13 +29,13 @@ from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, ScenarioError, SimulationDivergedError
 from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
 from footfall.locomotion import WholeBodyWalker
-from footfall.robot import RobotDescription, RobotModel, get_robot
+from footfall.robot import RobotModel, get_robot
 from footfall.robot.description import ROBOTS
 from footfall.robot.model import sole_frame_name
 from footfall.scenarios.common import (
     gait_from,
     open_scenario,
-    perturbation_from,
+    perturbations_from,
     plan_from,
     recovery_steps,
     scenario_errors,
@@ -123,11 +123,10 @@ def _merged(root: Table, name: str, overrides: Mapping[str, Any]) -> Table:
     return Table(data, name)
 
 
-def standing_feet(description: RobotDescription) -> tuple[FloatArray, FloatArray]:
+def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
     """Return the left and right sole centres [m] of the robot in its reference posture."""
-    robot = RobotModel(description)
     left, right = (
-        robot.frame_placement(sole_frame_name(description, side)).translation
+        robot.frame_placement(sole_frame_name(robot.description, side)).translation
         for side in ("left", "right")
     )
     return left, right
@@ -160,7 +159,8 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
             raise ScenarioError(
                 f"whole-body scenarios walk on flat or stairs terrain, not {type(terrain).__name__}"
             )
-        left, right = standing_feet(description)
+        model = RobotModel(description)  # in its reference posture
+        left, right = standing_feet(model)
         middle = 0.5 * (left + right)
         start_level = terrain.height_at(float(middle[0]), float(middle[1]))
         if abs(start_level) > 1e-9:
@@ -175,7 +175,6 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
         )
         gait = gait_from(_merged(root, "gait", overrides))
         control = _merged(root, "control", overrides)
-        model = RobotModel(description)
         default = WalkingParameters(mass=model.total_mass, dz_vrp=float(model.com[2]))
         parameters = replace(
             default,
@@ -202,9 +201,7 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
         listed = root.get("perturbation", list, [])
         if "perturbation" in overrides:  # a robot's own list replaces the file's
             listed = overrides["perturbation"]
-        perturbations = tuple(
-            perturbation_from(Table(item, f"perturbation[{i}]")) for i, item in enumerate(listed)
-        )
+        perturbations = perturbations_from(listed)
         settle = root.get("settle_time", float, SETTLE_TIME)
         scenario = WholeBodyWalkScenario(
             name=root.get("name", str, Path(str(source)).stem),
@@ -270,6 +267,18 @@ def open_viewer(sim: MujocoRobot) -> Any:
     return mujoco.viewer.launch_passive(sim.model, sim.data)
 
 
+def build_walker(scenario: WholeBodyWalkScenario, robot: RobotModel) -> WholeBodyWalker:
+    """Return the scenario's walker on ``robot`` (its state current)."""
+    return WholeBodyWalker(
+        robot,
+        scenario.footsteps,
+        scenario.gait,
+        scenario.parameters,
+        scenario.terrain,
+        scenario.clearance,
+    )
+
+
 def _walk(
     scenario: WholeBodyWalkScenario,
     robot: RobotModel,
@@ -279,14 +288,7 @@ def _walk(
     recorder: VideoRecorder | None,
 ) -> WholeBodyWalkResult:
     description = robot.description
-    walker = WholeBodyWalker(
-        robot,
-        scenario.footsteps,
-        scenario.gait,
-        scenario.parameters,
-        scenario.terrain,
-        scenario.clearance,
-    )
+    walker = build_walker(scenario, robot)
     rng = np.random.default_rng(scenario.sensing.seed)
     m, b = robot.total_mass, walker.walking.planner.b
     standing_height = float(robot.com[2])
