@@ -127,6 +127,8 @@ def test_bad_input_raises() -> None:
         SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.0, 0.05)
 
 
+# Around mid-swing, where a kept apex condition made the spikes. Later re-plans to a 15 cm
+# higher target need large accelerations by physics (0.1 s before touchdown: ~200 m/s²).
 @pytest.mark.parametrize("when", [0.1, 0.15, 0.17, 0.19, 0.21])
 def test_a_higher_target_late_in_the_swing_keeps_the_profile_tame(when: float) -> None:
     s = SwingTrajectory.plan([0, 0, 0], 0.0, [0.3, 0, 0], 0.0, 0.0, 0.4, 0.05)
