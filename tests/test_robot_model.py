@@ -106,3 +106,11 @@ def test_mass_matrix_is_symmetric_positive_definite_and_h_is_gravity_at_rest(
     np.testing.assert_allclose(
         R @ robot.nonlinear_effects[:3], [0, 0, robot.total_mass * 9.81], rtol=1e-12, atol=1e-9
     )
+
+
+def test_inverse_mass_matrix_inverts_the_mass_matrix(robot: RobotModel) -> None:
+    q, v = state(robot)
+    robot.update(q, v)
+    inverse = robot.inverse_mass_matrix
+    np.testing.assert_array_equal(inverse, inverse.T)
+    np.testing.assert_allclose(inverse @ robot.mass_matrix, np.eye(robot.nv), atol=1e-9)

@@ -68,13 +68,17 @@ def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: 
     references = standing_references(robot)
     tasks = controller.build(references).tasks
     result = controller.solve(references)
-    regularization = tasks[-1]
-    assert regularization.name == "regularization"
-    D = np.vstack([t.D for t in tasks[:-1]])
-    d = np.concatenate([t.d for t in tasks[:-1]])
-    W = np.concatenate([t.weights for t in tasks[:-1]])
-    u = damped_pseudo_inverse(D, W, regularization.weights) @ d  # (3.49)
-    n_act = robot.nv - 6
+    D = np.vstack([t.D for t in tasks])
+    d = np.concatenate([t.d for t in tasks])
+    W = np.concatenate([t.weights for t in tasks])
+    n_act, gains = robot.nv - 6, controller.gains
+    regularization = np.concatenate(
+        (
+            np.full(n_act, gains.torque_regularization),
+            np.full(D.shape[1] - n_act, gains.force_regularization),
+        )
+    )  # (4.28)
+    u = damped_pseudo_inverse(D, W, regularization) @ d  # (3.49)
     assert np.all(u[n_act:] > 0.0)  # standing: no contact force at its bound,
     assert np.all(np.abs(u[:n_act]) < robot.torque_limits)  # no torque at its limit
     solved = np.concatenate((result.torques, result.forces))
@@ -105,10 +109,10 @@ def test_contact_maps_equal_corner_jacobians_by_finite_differences(robot: RobotM
         axis=-1,
     )  # (corners, 3, nv)
     rho = np.random.default_rng(1).uniform(0.0, 50.0, contact.size)
-    forces = maps.directions * rho[:, None]  # (n_rho, 3), corner by corner, edge by edge
+    directions = maps.sole_wrenches[0][:3].T  # u_i, corner by corner, edge by edge
+    forces = directions * rho[:, None]  # (n_rho, 3)
     expected = sum(J[k // 4].T @ forces[k] for k in range(contact.size))
     np.testing.assert_allclose(maps.generalized @ rho, expected, atol=1e-4 * np.abs(expected).max())
-    np.testing.assert_allclose(maps.points[::4], base, atol=1e-12)
 
 
 def test_com_wrench_map_is_the_centroidal_momentum_rate_less_gravity(robot: RobotModel) -> None:

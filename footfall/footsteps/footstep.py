@@ -10,7 +10,8 @@ heel-to-toe shift within the stance foot (Fig. 5.5).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import bisect
+from dataclasses import dataclass, field, replace
 from enum import Enum
 from itertools import pairwise
 
@@ -117,10 +118,12 @@ class ContactSequence:
 
     footsteps: tuple[Footstep, ...]
     phases: tuple[TransitionPhase, ...]
+    _starts: tuple[float, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not self.phases:
             raise InvalidInputError("a contact sequence needs at least one phase")
+        object.__setattr__(self, "_starts", tuple(phase.start_time for phase in self.phases))
         for before, after in pairwise(self.phases):
             if abs(after.start_time - before.end_time) > 1e-9:
                 raise InvalidDurationError(
@@ -140,8 +143,7 @@ class ContactSequence:
 
     def phase_index(self, t: float) -> int:
         """Return the index of the phase containing ``t`` (clamped to the first and last)."""
-        starts = [phase.start_time for phase in self.phases]
-        return int(np.clip(np.searchsorted(starts, t, side="right") - 1, 0, len(starts) - 1))
+        return min(max(bisect.bisect_right(self._starts, t) - 1, 0), len(self._starts) - 1)
 
 
 def _check_footsteps(footsteps: tuple[Footstep, ...], minimum: int) -> None:

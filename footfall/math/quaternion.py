@@ -12,6 +12,8 @@ velocity is Rᵀ ω.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import numpy.typing as npt
 
@@ -24,6 +26,8 @@ UNIT_NORM_TOLERANCE = 1e-6
 
 IDENTITY: FloatArray = np.array([1.0, 0.0, 0.0, 0.0])
 """The identity rotation [1, 0, 0, 0]."""
+
+_EYE3 = np.eye(3)
 
 
 def as_quaternion(zeta: npt.ArrayLike, name: str = "zeta", *, unit: bool = True) -> FloatArray:
@@ -147,28 +151,26 @@ def from_rotation_matrix(rotation: npt.ArrayLike) -> FloatArray:
         The matrix is not orthonormal with determinant 1.
     """
     R = as_array(rotation, "rotation", shape=(3, 3))
-    if np.abs(R.T @ R - np.eye(3)).max() > UNIT_NORM_TOLERANCE or np.linalg.det(R) < 0.0:
+    if np.abs(R.T @ R - _EYE3).max() > UNIT_NORM_TOLERANCE or np.linalg.det(R) < 0.0:
         raise NotRotationMatrixError(f"rotation must be orthonormal with det 1, got\n{R}")
-    trace = R[0, 0] + R[1, 1] + R[2, 2]
-    diagonal = np.diag(R)
-    k = int(np.argmax(diagonal))
-    if trace >= diagonal[k]:
-        eta = 0.5 * np.sqrt(max(1.0 + trace, 0.0))  # (3.22)
-        eps = -np.array([R[1, 2] - R[2, 1], R[2, 0] - R[0, 2], R[0, 1] - R[1, 0]]) / (
-            4.0 * eta
-        )  # (3.23)
-        q = np.concatenate(([eta], eps))
+    # On Python floats: a control tick converts two or three matrices, and the branches
+    # below cost less than numpy's per-call overhead on 3×3 arrays.
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
+    trace = r00 + r11 + r22
+    if trace >= max(r00, r11, r22):
+        eta = 0.5 * math.sqrt(max(1.0 + trace, 0.0))  # (3.22)
+        s = -0.25 / eta
+        return np.array([eta, s * (r12 - r21), s * (r20 - r02), s * (r01 - r10)])  # (3.23)
+    if r00 >= r11 and r00 >= r22:
+        e = 0.5 * math.sqrt(max(1.0 + r00 - r11 - r22, 0.0))
+        q = [(r21 - r12) / (4.0 * e), e, (r10 + r01) / (4.0 * e), (r20 + r02) / (4.0 * e)]
+    elif r11 >= r22:
+        e = 0.5 * math.sqrt(max(1.0 + r11 - r22 - r00, 0.0))
+        q = [(r02 - r20) / (4.0 * e), (r10 + r01) / (4.0 * e), e, (r21 + r12) / (4.0 * e)]
     else:
-        i, j, m = k, (k + 1) % 3, (k + 2) % 3
-        eps_i = 0.5 * np.sqrt(max(1.0 + R[i, i] - R[j, j] - R[m, m], 0.0))
-        q = np.empty(4)
-        q[1 + i] = eps_i
-        q[0] = (R[m, j] - R[j, m]) / (4.0 * eps_i)
-        q[1 + j] = (R[j, i] + R[i, j]) / (4.0 * eps_i)
-        q[1 + m] = (R[m, i] + R[i, m]) / (4.0 * eps_i)
-        if q[0] < 0.0:
-            q = -q
-    return q
+        e = 0.5 * math.sqrt(max(1.0 + r22 - r00 - r11, 0.0))
+        q = [(r10 - r01) / (4.0 * e), (r20 + r02) / (4.0 * e), (r21 + r12) / (4.0 * e), e]
+    return np.array(q) if q[0] >= 0.0 else -np.array(q)
 
 
 def arc_length(zeta_i: npt.ArrayLike, zeta_j: npt.ArrayLike) -> float:

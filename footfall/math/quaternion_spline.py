@@ -13,6 +13,7 @@ Three steps:
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -93,16 +94,21 @@ def project_to_unit_sphere(
     q_nu = as_quaternion(zeta_nu, "zeta_nu", unit=False)
     qd_nu = as_quaternion(zeta_nu_dot, "zeta_nu_dot", unit=False)
     qdd_nu = as_quaternion(zeta_nu_ddot, "zeta_nu_ddot", unit=False)
-    norm = float(np.linalg.norm(q_nu))
+    return _project(q_nu, qd_nu, qdd_nu)
+
+
+def _project(q_nu: FloatArray, qd_nu: FloatArray, qdd_nu: FloatArray) -> QuaternionPoint:
+    """:func:`project_to_unit_sphere` for checked shape-(4,) arrays."""
+    norm = math.sqrt(float(q_nu @ q_nu))
     if norm < _MIN_NORM:
         raise DegenerateQuaternionError(
             f"non-unit quaternion {q_nu} is too close to zero to project onto the unit sphere"
         )
     zeta = q_nu / norm  # (3.26)
-    radial_rate = float(zeta @ qd_nu) / norm
-    zeta_dot = (qd_nu - zeta * (zeta @ qd_nu)) / norm  # (3.28)
-    tangent = (qdd_nu - zeta * (zeta @ qdd_nu)) / norm
-    zeta_ddot = -float(zeta_dot @ zeta_dot) * zeta + tangent - 2.0 * radial_rate * zeta_dot
+    radial = float(zeta @ qd_nu)
+    zeta_dot = (qd_nu - radial * zeta) / norm  # (3.28)
+    tangent = (qdd_nu - float(zeta @ qdd_nu) * zeta) / norm
+    zeta_ddot = -float(zeta_dot @ zeta_dot) * zeta + tangent - (2.0 * radial / norm) * zeta_dot
     return QuaternionPoint(zeta, zeta_dot, zeta_ddot)
 
 
@@ -131,6 +137,7 @@ class QuaternionSpline:
         self._times = as_increasing_times(times, "times")
         if self._times.size < 2:
             raise InvalidInputError("a quaternion spline needs at least two waypoints")
+        self._t_start, self._t_end = float(self._times[0]), float(self._times[-1])
         self._waypoints = shortest_path_waypoints(waypoints)
         if self._waypoints.shape[0] != self._times.size:
             raise ShapeMismatchError(
@@ -159,14 +166,12 @@ class QuaternionSpline:
 
     def evaluate(self, t: float) -> QuaternionPoint:
         """Return ζ_ref, ζ̇_ref, ζ̈_ref at time ``t`` [s]."""
-        tc = float(np.clip(as_scalar(t, "t"), self._times[0], self._times[-1]))
+        tc = min(max(as_scalar(t, "t"), self._t_start), self._t_end)
         if self._euclidean is None:
             start, end = self._waypoints
-            duration = float(self._times[1] - self._times[0])
-            w, w_dot, w_ddot = quintic_blend_weights(tc - float(self._times[0]), duration)
-            return project_to_unit_sphere(
-                start + w * (end - start), w_dot * (end - start), w_ddot * (end - start)
+            w, w_dot, w_ddot = quintic_blend_weights(
+                tc - self._t_start, self._t_end - self._t_start
             )
-        return project_to_unit_sphere(
-            self._euclidean(tc), self._euclidean(tc, nu=1), self._euclidean(tc, nu=2)
-        )
+            step = end - start
+            return _project(start + w * step, w_dot * step, w_ddot * step)
+        return _project(self._euclidean(tc), self._euclidean(tc, nu=1), self._euclidean(tc, nu=2))

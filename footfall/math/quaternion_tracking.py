@@ -69,7 +69,12 @@ def closer_antipode(reference: QuaternionPoint, zeta: npt.ArrayLike) -> Quaterni
 
     The acceleration flips with ζ and ζ̇, so the flipped trajectory is again consistent.
     """
-    if float(reference.zeta @ as_quaternion(zeta, unit=False)) >= 0.0:
+    return _closer_antipode(reference, as_quaternion(zeta, unit=False))
+
+
+def _closer_antipode(reference: QuaternionPoint, q: FloatArray) -> QuaternionPoint:
+    """:func:`closer_antipode` for a checked ζ."""
+    if float(reference.zeta @ q) >= 0.0:
         return reference
     return QuaternionPoint(-reference.zeta, -reference.zeta_dot, -reference.zeta_ddot)
 
@@ -140,7 +145,7 @@ def _tracking(
     q: FloatArray, qd: FloatArray, reference: QuaternionPoint, gains: QuaternionGains
 ) -> FloatArray:
     """(3.32)–(3.38) for checked arrays."""
-    ref = closer_antipode(reference, q)  # (3.32)–(3.33)
+    ref = _closer_antipode(reference, q)  # (3.32)–(3.33)
     Z = _mapping_matrix(ref.zeta)
     Z_dot = _mapping_matrix(ref.zeta_dot)
     Z_ddot = _mapping_matrix(ref.zeta_ddot)

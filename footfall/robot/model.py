@@ -82,6 +82,7 @@ class RobotModel:
         self.joint_names: tuple[str, ...] = tuple(self.model.names[2:])
         self._q = self.reference_configuration.copy()
         self._v = np.zeros(self.model.nv)
+        self._zero_acceleration = np.zeros(self.model.nv)  # q̈ = 0 for the drifts
         self.update(self._q, self._v)
 
     def _add_sole(self, name: str, foot: FootDescription) -> None:
@@ -162,7 +163,8 @@ class RobotModel:
         """Compute, for q and v, all that the accessors return.
 
         Kinematics with zero acceleration (so frame accelerations are the drifts J̇v),
-        joint Jacobians, frame placements, the mass matrix M (CRBA, symmetrised), the
+        joint Jacobians, frame placements, the mass matrix M (CRBA, symmetrised) and its
+        inverse, the
         nonlinear effects h = C v + g, the CoM with its velocity and Jacobian, and the
         centroidal momentum matrix with its drift.
 
@@ -174,21 +176,21 @@ class RobotModel:
         m, d = self.model, self.data
         self._q = as_array(q, "q", (m.nq,))
         self._v = as_array(v, "v", (m.nv,))
-        zero = np.zeros(m.nv)
-        pin.forwardKinematics(m, d, self._q, self._v, zero)
-        pin.computeJointJacobians(m, d, self._q)
-        pin.updateFramePlacements(m, d)
-        M = pin.crba(m, d, self._q)
-        self._mass_matrix = np.triu(M) + np.triu(M, 1).T
-        self._nonlinear = np.array(pin.nonLinearEffects(m, d, self._q, self._v))
-        pin.centerOfMass(m, d, self._q, self._v, False)
+        # One pass for kinematics, Jacobians, M (symmetrised), h, the CoM quantities and
+        # A_g; M⁻¹ by the O(n²) articulated-body algorithm; then the centroidal drift at
+        # q̈ = 0, whose kinematic pass leaves data.a at zero acceleration for the frame
+        # drifts.
+        pin.computeAllTerms(m, d, self._q, self._v)
+        self._mass_matrix = np.array(d.M)
+        self._nonlinear = np.array(d.nle)
         self._com = np.array(d.com[0])
         self._com_velocity = np.array(d.vcom[0])
-        self._com_jacobian = np.array(pin.jacobianCenterOfMass(m, d, self._q, False))
-        self._centroidal = np.array(pin.ccrba(m, d, self._q, self._v))
-        pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, zero)
+        self._com_jacobian = np.array(d.Jcom)
+        self._centroidal = np.array(d.Ag)
+        self._inverse_mass_matrix = np.array(pin.computeMinverse(m, d, self._q))
+        pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, self._zero_acceleration)
         self._centroidal_drift = np.array(d.dhg.vector)
-        pin.forwardKinematics(m, d, self._q, self._v, zero)  # frame drifts read data.a
+        pin.updateFramePlacements(m, d)
 
     @property
     def q(self) -> FloatArray:
@@ -204,6 +206,11 @@ class RobotModel:
     def mass_matrix(self) -> FloatArray:
         """M(q), shape (nv, nv) [kg, kg m, kg m²]."""
         return self._mass_matrix
+
+    @property
+    def inverse_mass_matrix(self) -> FloatArray:
+        """M(q)⁻¹, shape (nv, nv), symmetric."""
+        return self._inverse_mass_matrix
 
     @property
     def nonlinear_effects(self) -> FloatArray:

@@ -12,7 +12,7 @@ from footfall.wbc.controller import (
 )
 from footfall.wbc.dynamics import InputDynamics, input_dynamics
 from footfall.wbc.qp import QpProblem, QpSolution, QpSolver, assemble
-from footfall.wbc.tasks import Task, acceleration_task, com_wrench_task, regularization_task
+from footfall.wbc.tasks import Task, acceleration_task, com_wrench_task, joint_acceleration_task
 
 __all__ = [
     "ContactMaps",
@@ -32,6 +32,6 @@ __all__ = [
     "com_wrench_task",
     "contact_maps",
     "input_dynamics",
+    "joint_acceleration_task",
     "pyramid_edges",
-    "regularization_task",
 ]

@@ -97,16 +97,13 @@ class ContactMaps(NamedTuple):
         ^comA_ρ, shape (6, n_ρ): [force; moment about the CoM] (4.12).
     sole_wrenches
         Per contact, its world wrench basis B_w, shape (6, contact.size): the contact's
-        [force; moment about the sole origin] in world axes is B_w ρ_contact.
-    directions, points
-        u_i and the contact points x_ci in the world [m], each shape (n_ρ, 3).
+        [force; moment about the sole origin] in world axes is B_w ρ_contact; its first
+        three rows are the unit forces u_i.
     """
 
     generalized: FloatArray
     com_wrench: FloatArray
     sole_wrenches: tuple[FloatArray, ...]
-    directions: FloatArray
-    points: FloatArray
 
 
 def contact_maps(robot: RobotModel, contacts: tuple[SoleContact, ...]) -> ContactMaps:
@@ -115,24 +112,17 @@ def contact_maps(robot: RobotModel, contacts: tuple[SoleContact, ...]) -> Contac
     Order of ρ: contact by contact, corner by corner, edge by edge.
     """
     if not contacts:
-        empty = np.zeros((0, 3))
-        return ContactMaps(np.zeros((robot.nv, 0)), np.zeros((6, 0)), (), empty, empty)
-    generalized, wrench, sole_wrenches, directions, points = [], [], [], [], []
+        return ContactMaps(np.zeros((robot.nv, 0)), np.zeros((6, 0)), ())
+    generalized, wrench, sole_wrenches = [], [], []
     for contact in contacts:
         placement = robot.frame_placement(contact.frame)
         R, origin = placement.rotation, placement.translation
-        basis = np.vstack((R @ contact.basis[:3], R @ contact.basis[3:]))  # B_w
+        # B_w = diag(R, R) B: force and moment rows rotated in one product.
+        basis = (R @ contact.basis.reshape(2, 3, -1)).reshape(6, -1)
         J = robot.frame_jacobian(contact.frame)  # hybrid: velocity of the sole origin
         generalized.append(J.T @ basis)
-        shift = skew(origin - robot.com) @ basis[:3]
-        wrench.append(np.vstack((basis[:3], basis[3:] + shift)))  # (4.4) about the CoM
+        about_com = basis.copy()
+        about_com[3:] += skew(origin - robot.com) @ basis[:3]  # (4.4) about the CoM
+        wrench.append(about_com)
         sole_wrenches.append(basis)
-        directions.append(basis[:3].T)
-        points.append(np.repeat(origin + contact.corners @ R.T, EDGES_PER_CORNER, axis=0))
-    return ContactMaps(
-        np.hstack(generalized),
-        np.hstack(wrench),
-        tuple(sole_wrenches),
-        np.vstack(directions),
-        np.vstack(points),
-    )
+    return ContactMaps(np.hstack(generalized), np.hstack(wrench), tuple(sole_wrenches))

@@ -34,7 +34,12 @@ from footfall.robot.model import RobotModel, sole_frame_name
 from footfall.wbc.contacts import ContactMaps, SoleContact, contact_maps
 from footfall.wbc.dynamics import InputDynamics, input_dynamics
 from footfall.wbc.qp import QpProblem, QpSolver, assemble
-from footfall.wbc.tasks import Task, acceleration_task, com_wrench_task, regularization_task
+from footfall.wbc.tasks import (
+    Task,
+    acceleration_task,
+    com_wrench_task,
+    joint_acceleration_task,
+)
 
 
 @dataclass(frozen=True)
@@ -160,8 +165,7 @@ class WholeBodyController:
         self._foot_quaternion = QuaternionGains.from_poles(*g.foot_poles)
         self._torso_quaternion = QuaternionGains.from_poles(*g.torso_poles)
         self._posture_pd = pole_placement_gains(g.posture_poles)  # (4.26)
-        n_act = robot.nv - 6
-        self._posture_selection = np.hstack((np.zeros((n_act, 6)), np.eye(n_act)))  # S_post
+        self._com_weights = np.repeat([g.com_force_weight, g.com_torque_weight], 3)
         self._last_torques = np.zeros(robot.nv - 6)
 
     def build(self, references: WbcReferences) -> WbcProblem:
@@ -181,7 +185,7 @@ class WholeBodyController:
                     references.external_force,
                     com_torque,
                     n_act,
-                    [g.com_force_weight] * 3 + [g.com_torque_weight] * 3,
+                    self._com_weights,
                 )
             )
         for side, contact in self.contacts.items():
@@ -208,34 +212,22 @@ class WholeBodyController:
         )
         k_p, k_d = self._posture_pd
         q_act, v_act = robot.q[7:], robot.v[6:]
-        posture_acceleration = k_p * (q_act - self.posture) + k_d * v_act
-        S_post = self._posture_selection
+        posture_acceleration = k_p * (q_act - self.posture) + k_d * v_act  # (4.26)
         tasks.append(
-            acceleration_task(
-                "posture",
-                S_post,
-                np.zeros(n_act),
-                posture_acceleration,
-                dynamics,
-                g.posture_weight,
-                per_input_change=False,
-            )
+            joint_acceleration_task("posture", posture_acceleration, dynamics, g.posture_weight)
         )
-        tasks.append(regularization_task(n_act + n_rho, 1.0))
-        tasks[-1] = tasks[-1]._replace(
-            weights=np.concatenate(
-                (np.full(n_act, g.torque_regularization), np.full(n_rho, g.force_regularization))
-            )
-        )
+        regularization = np.concatenate(
+            (np.full(n_act, g.torque_regularization), np.full(n_rho, g.force_regularization))
+        )  # (4.28)
         limit = robot.torque_limits
         lower = np.concatenate((-limit, np.zeros(n_rho)))
         upper = np.concatenate((limit, np.full(n_rho, g.max_contact_force)))
         bounds = acceleration_bounds(
             q_act, v_act, self.limits, g.joint_limit_poles
-        )  # (3.11)–(3.12)
-        A = S_post @ dynamics.Q
+        )  # (3.11)–(3.12) on q̈_act = q̈_MB,act + Q_act u
         offset = dynamics.multibody_acceleration[6:]
-        problem = assemble(tasks, lower, upper, A, bounds.lower - offset, bounds.upper - offset)
+        a_lower, a_upper = bounds.lower - offset, bounds.upper - offset
+        problem = assemble(tasks, regularization, lower, upper, dynamics.Q[6:], a_lower, a_upper)
         return WbcProblem(tasks, problem, maps, dynamics)
 
     def solve(self, references: WbcReferences) -> WbcResult:

@@ -10,10 +10,8 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg
 
 from footfall._typing import FloatArray
-from footfall.errors import RobotModelError
 from footfall.robot.model import RobotModel
 from footfall.wbc.contacts import ContactMaps
 
@@ -23,8 +21,6 @@ class InputDynamics(NamedTuple):
 
     Attributes
     ----------
-    torque_map
-        τA_u, shape (nv, n_u).
     Q
         M⁻¹ τA_u, shape (nv, n_u).
     multibody_acceleration
@@ -33,25 +29,18 @@ class InputDynamics(NamedTuple):
         Number of actuated joints (the first n_act entries of u).
     """
 
-    torque_map: FloatArray
     Q: FloatArray
     multibody_acceleration: FloatArray
     n_act: int
 
 
 def input_dynamics(robot: RobotModel, contacts: ContactMaps) -> InputDynamics:
-    """Return (4.5)–(4.7) for the robot's current state and contacts."""
-    nv = robot.nv
-    n_act = nv - 6
-    torque_map = np.zeros((nv, n_act + contacts.generalized.shape[1]))  # τA_u of (4.5):
-    np.fill_diagonal(torque_map[6:, :n_act], 1.0)  # S_act, the joints' unit torques,
-    torque_map[:, n_act:] = contacts.generalized  # and Σ J_ciᵀ u_i
-    # M is finite and positive definite by construction (RobotModel.update checks q, v);
-    # LAPACK's Cholesky directly, without scipy's per-call checks (a third of the time).
-    factor, info = scipy.linalg.lapack.dpotrf(robot.mass_matrix, lower=False, clean=False)
-    if info != 0:
-        raise RobotModelError(f"the mass matrix is not positive definite (dpotrf info {info})")
-    solved, _ = scipy.linalg.lapack.dpotrs(
-        factor, np.column_stack((torque_map, robot.nonlinear_effects)), lower=False
-    )
-    return InputDynamics(torque_map, solved[:, :-1], -solved[:, -1], n_act)
+    """Return (4.5)–(4.7) for the robot's current state and contacts.
+
+    τA_u = [S_act, Σ J_ciᵀ u_i] with S_act the joints' unit torques, so the torque columns
+    of Q are the joint columns of M⁻¹ and only the contact columns need a product.
+    """
+    inverse = robot.inverse_mass_matrix
+    n_act = robot.nv - 6
+    Q = np.hstack((inverse[:, 6:], inverse @ contacts.generalized))
+    return InputDynamics(Q, -inverse @ robot.nonlinear_effects, n_act)

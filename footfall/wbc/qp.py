@@ -1,10 +1,11 @@
 """The single weighted QP (thesis Sec. 4.3, (4.29)–(4.31)) and its solvers.
 
 The task errors Δd_i = D_i u − d_i,des (4.29) give the cost G = ½ uᵀ H u − fᵀ u with
-H = Σ D_iᵀ W_i D_i and f = Σ D_iᵀ W_i d_i,des (4.30); the constraints are box bounds on
-τ_act and 0 ≤ ρ ≤ ρ_max (4.31), plus optional general rows l ≤ A u ≤ h (joint position and
-velocity limits through the constraint attractors of Sec. 3.3, which the thesis left as
-future work). Solvers: DAQP (default) and ProxQP.
+H = Σ D_iᵀ W_i D_i + W_reg and f = Σ D_iᵀ W_i d_i,des (4.30), where the regularization
+task (4.28), u_des = 0 with D = I, contributes its diagonal weights W_reg; the constraints
+are box bounds on τ_act and 0 ≤ ρ ≤ ρ_max (4.31), plus optional general rows l ≤ A u ≤ h
+(joint position and velocity limits through the constraint attractors of Sec. 3.3, which
+the thesis left as future work). Solvers: DAQP (default) and ProxQP.
 """
 
 from __future__ import annotations
@@ -53,19 +54,30 @@ class QpSolution:
 
 def assemble(
     tasks: list[Task],
+    regularization: FloatArray,
     lower: FloatArray,
     upper: FloatArray,
     A: FloatArray | None = None,
     a_lower: FloatArray | None = None,
     a_upper: FloatArray | None = None,
 ) -> QpProblem:
-    """Return the QP of (4.30)–(4.31) for the tasks and bounds."""
+    """Return the QP of (4.30)–(4.31) for the tasks, regularization weights and bounds.
+
+    Raises
+    ------
+    InvalidInputError
+        No task, or regularization weights that are not positive (H must be positive
+        definite).
+    """
     if not tasks:
         raise InvalidInputError("a QP needs at least one task")
     n = lower.size
+    if regularization.shape != (n,) or not np.all(regularization > 0.0):
+        raise InvalidInputError(f"regularization needs {n} positive weights (4.28)")
     D = np.vstack([task.D for task in tasks])  # all tasks stacked: H = Dᵀ W D, f = Dᵀ W d
     WD = np.concatenate([task.weights for task in tasks])[:, None] * D
     H = D.T @ WD
+    H.flat[:: n + 1] += regularization  # (4.28): W_reg on the diagonal
     f = WD.T @ np.concatenate([task.d for task in tasks])
     if A is None or a_lower is None or a_upper is None:
         return QpProblem(H, f, lower, upper, np.zeros((0, n)), np.zeros(0), np.zeros(0))

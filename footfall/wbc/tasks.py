@@ -5,8 +5,10 @@ a task acceleration a = J q̈ + J̇v with q̈ = q̈_MB + Q u (4.7) gives
 
     D = J Q,    d_des = a_des − J̇v − J q̈_MB,
 
-which is the foot task (4.21) with J the hybrid sole Jacobian, the torso task (4.24) with
-its angular rows, and the posture task (4.27) with J = S_post, J̇v = 0.
+which is the foot task (4.21) with J the hybrid sole Jacobian and the torso task (4.24) with
+its angular rows. The posture task (4.27) has J = S_post, J̇v = 0: D is the joint rows of Q.
+The regularization (4.28), u_des = 0 with D = I, is not a task here: it adds its weights to
+the diagonal of H (:func:`footfall.wbc.qp.assemble`).
 
 Acceleration-task weights are given per unit of *input change* (the posture task's, with
 ``per_input_change`` false, per squared joint acceleration instead): row i gets w/‖D_i‖², so
@@ -17,6 +19,7 @@ Hessian's condition number reaches 1e15 and an active-set solver stalls.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -50,10 +53,22 @@ class Task(NamedTuple):
 
 def _weights(weight: npt.ArrayLike, size: int) -> FloatArray:
     """Return the diagonal of W: a scalar is repeated, a vector must have ``size`` entries."""
+    if isinstance(weight, float | int) and math.isfinite(weight):  # the common case, fast
+        return np.full(size, float(weight))
     array = as_array(weight, "weight")
     if array.ndim == 0:
         return np.full(size, float(array))
     return as_array(array, "weight", (size,))
+
+
+def _task(
+    name: str, D: FloatArray, d: FloatArray, weight: npt.ArrayLike, per_input_change: bool
+) -> Task:
+    """Return the task with W per unit of input change (row i: w/‖D_i‖²) or as given."""
+    weights = _weights(weight, D.shape[0])
+    if per_input_change:
+        weights = weights / np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
+    return Task(name, D, d, weights)
 
 
 def acceleration_task(
@@ -65,7 +80,7 @@ def acceleration_task(
     weight: npt.ArrayLike,
     per_input_change: bool = True,
 ) -> Task:
-    """Return the task a_des = J q̈ + J̇v as D u = d (4.21), (4.24), (4.27).
+    """Return the task a_des = J q̈ + J̇v as D u = d (4.21), (4.24).
 
     ``weight`` is per unit of input change (see the module docstring), or, with
     ``per_input_change`` false, per squared unit of task acceleration.
@@ -73,10 +88,25 @@ def acceleration_task(
     a_des = as_array(desired, f"{name} desired acceleration", (jacobian.shape[0],))
     D = jacobian @ dynamics.Q
     d = a_des - drift - jacobian @ dynamics.multibody_acceleration
-    weights = _weights(weight, jacobian.shape[0])
-    if per_input_change:
-        weights = weights / np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
-    return Task(name, D, d, weights)
+    return _task(name, D, d, weight, per_input_change)
+
+
+def joint_acceleration_task(
+    name: str,
+    desired: npt.ArrayLike,
+    dynamics: InputDynamics,
+    weight: npt.ArrayLike,
+    per_input_change: bool = False,
+) -> Task:
+    """Return the task q̈_act,des = S_post q̈ (4.27): D = Q's joint rows, d = q̈_des − q̈_MB,act.
+
+    The posture task; ``weight`` as in :func:`acceleration_task`, by default per squared
+    joint acceleration [1/(rad/s²)²].
+    """
+    n_act = dynamics.n_act
+    a_des = as_array(desired, f"{name} desired acceleration", (n_act,))
+    d = a_des - dynamics.multibody_acceleration[-n_act:]
+    return _task(name, dynamics.Q[-n_act:], d, weight, per_input_change)
 
 
 def com_wrench_task(
@@ -92,8 +122,3 @@ def com_wrench_task(
         (as_array(external_force, "external_force", (3,)), as_array(com_torque, "com_torque", (3,)))
     )
     return Task("com_wrench", D, d, _weights(weight, 6))
-
-
-def regularization_task(size: int, weight: npt.ArrayLike) -> Task:
-    """Return the input regularization (4.28): u_des = 0 = I u."""
-    return Task("regularization", np.eye(size), np.zeros(size), _weights(weight, size))
