@@ -5,8 +5,10 @@ update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task as
 (contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
 Then the whole walking tick (model update, DCM control, swing, QP) over 3 s of the ``walk``
-scenario, and TSID's and PlaCo's standing ticks on the same robots, run in their own
-virtual environments (``benchmarks/peers``), with our tick as a ratio to theirs.
+scenario, beside the spread of one standing tick repeated on a frozen state (the machine's
+own jitter, against which to read the walking tick's 99th percentile), and TSID's and
+PlaCo's standing ticks on the same robots, run in their own virtual environments
+(``benchmarks/peers``), with our tick as a ratio to theirs.
 One BLAS thread throughout: the tick must run on one core.
 """
 
@@ -93,6 +95,32 @@ def measure_walking(robot_name: str) -> FloatArray:
     return 1e3 * np.array(ticks)
 
 
+def measure_frozen(description: RobotDescription) -> FloatArray:
+    """Return the times [ms] of one standing tick repeated on a frozen state.
+
+    The work is identical every time, so the spread is the machine's alone (scheduling,
+    caches, frequency): the yardstick for the walking tick's 99th percentile.
+    """
+    robot = RobotModel(description)
+    q, v = MujocoRobot(description, robot).state()
+    robot.update(q, v)
+    controller = WholeBodyController(robot)
+    torso = QuaternionPoint(
+        from_rotation_matrix(robot.frame_placement(description.torso_frame).rotation),
+        np.zeros(4),
+        np.zeros(4),
+    )
+    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
+    references = WbcReferences(force, ("left", "right"), {}, torso)
+    ticks = []
+    for _ in range(WALK_TICKS):
+        start = time.perf_counter()
+        robot.update(q, v)
+        controller.solve(references)
+        ticks.append(time.perf_counter() - start)
+    return 1e3 * np.array(ticks)
+
+
 PEERS = Path(__file__).parent / "peers"
 
 
@@ -109,6 +137,10 @@ def peer_tick(library: str, robot: str) -> dict[str, object] | None:
         return None
     result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
     return result
+
+
+def _spread(times: FloatArray) -> float:
+    return float(np.percentile(times, 99) / np.median(times))
 
 
 def main() -> None:
@@ -131,10 +163,13 @@ def main() -> None:
             if backend == "daqp":
                 ours[description.name] = float(np.median(parts["tick"]))
     print("\nWalking (scenario 'walk', 3 s): model update, DCM control, swing, QP, per tick:")
-    for name in ours:
-        ticks = measure_walking(name)
+    for description in (TALOS, G1):
+        ticks = measure_walking(description.name)
+        frozen = measure_frozen(description)
         print(
-            f"  {name:6s} {np.median(ticks):7.3f} ms median, {np.percentile(ticks, 99):7.3f} ms p99"
+            f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
+            f"{np.percentile(ticks, 99):7.3f} ms p99 (p99/median {_spread(ticks):4.2f}); "
+            f"one standing tick repeated on a frozen state: p99/median {_spread(frozen):4.2f}"
         )
     print("\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md):")
     for name, tick in ours.items():

@@ -19,6 +19,7 @@ from footfall.math import (
     from_rotation_vector,
     mapping_matrix,
     multiply,
+    quaternion,
     quaternion_acceleration,
     quaternion_velocity,
     relative,
@@ -189,3 +190,21 @@ def test_bad_input_raises_named_errors() -> None:
         from_rotation_matrix(2 * np.eye(3))
     with pytest.raises(InvalidInputError, match="axis"):
         from_axis_angle([0.0, 0.0, 0.0], 1.0)
+
+
+@pytest.mark.parametrize("index", range(5))
+def test_written_out_products_equal_the_matrices(index: int) -> None:
+    """The float kernels of the control tick against Z (3.17) and E (3.40) as matrices."""
+    a, b = RANDOM_QUATERNIONS[index], RNG.normal(size=4)
+    w = RNG.normal(size=3)
+    floats = (quaternion._floats4(a), quaternion._floats4(b))
+    np.testing.assert_allclose(quaternion._product(*floats), mapping_matrix(a) @ b, atol=1e-15)
+    np.testing.assert_allclose(
+        quaternion._transposed_product(*floats), mapping_matrix(a).T @ b, atol=1e-15
+    )
+    np.testing.assert_allclose(
+        quaternion._e_product(floats[0], (w[0], w[1], w[2])), e_matrix(a) @ w, atol=1e-15
+    )
+    np.testing.assert_allclose(
+        quaternion._e_transposed_product(*floats), e_matrix(a).T @ b, atol=1e-15
+    )

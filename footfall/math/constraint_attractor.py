@@ -171,8 +171,8 @@ def acceleration_bounds(
     velocity_lower = poles.velocity * (qd - limits.velocity_lower)  # (3.10)
     velocity_upper = poles.velocity * (qd - limits.velocity_upper)
     # (3.11)–(3.12), velocity bounds clipped into the position bounds.
-    lower = np.clip(velocity_lower, position_lower, position_upper)
-    upper = np.clip(velocity_upper, position_lower, position_upper)
+    lower = np.minimum(np.maximum(velocity_lower, position_lower), position_upper)
+    upper = np.minimum(np.maximum(velocity_upper, position_lower), position_upper)
     return AccelerationBounds(lower, upper)
 
 

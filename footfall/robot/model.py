@@ -83,6 +83,7 @@ class RobotModel:
         self._q = self.reference_configuration.copy()
         self._v = np.zeros(self.model.nv)
         self._zero_acceleration = np.zeros(self.model.nv)  # q̈ = 0 for the drifts
+        self._jacobians: dict[str, FloatArray] = {}
         self.update(self._q, self._v)
 
     def _add_sole(self, name: str, foot: FootDescription) -> None:
@@ -191,6 +192,7 @@ class RobotModel:
         pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, self._zero_acceleration)
         self._centroidal_drift = np.array(d.dhg.vector)
         pin.updateFramePlacements(m, d)
+        self._jacobians.clear()  # computed again on first use
 
     @property
     def q(self) -> FloatArray:
@@ -247,8 +249,17 @@ class RobotModel:
         return self.data.oMf[self.frame_id(name)].copy()
 
     def frame_jacobian(self, name: str) -> FloatArray:
-        """Return the hybrid Jacobian of frame ``name``, shape (6, nv), linear rows first."""
-        return np.array(pin.getFrameJacobian(self.model, self.data, self.frame_id(name), HYBRID))
+        """Return the hybrid Jacobian of frame ``name``, shape (6, nv), linear rows first.
+
+        Read-only: computed once per update and shared by every caller of that tick.
+        """
+        jacobian = self._jacobians.get(name)
+        if jacobian is None:
+            frame = self.frame_id(name)
+            jacobian = np.array(pin.getFrameJacobian(self.model, self.data, frame, HYBRID))
+            jacobian.flags.writeable = False
+            self._jacobians[name] = jacobian
+        return jacobian
 
     def frame_drift(self, name: str) -> FloatArray:
         """Return J̇v of frame ``name`` [m/s², rad/s²]: its classical acceleration at q̈ = 0.

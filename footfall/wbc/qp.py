@@ -87,11 +87,11 @@ def assemble(
 class QpSolver:
     """A QP backend: ``"daqp"`` (default) or ``"proxqp"``.
 
-    ProxQP is warm-started from the previous tick's primal and dual solution while the
-    problem's dimensions stay the same (a contact switch changes them and starts it cold).
-    DAQP is called cold: its active-set warm start goes through the ``sense`` array it
-    writes into, which corrupted memory here (daqp 0.11 from Python); cold it takes
-    0.05–0.15 ms for Talos and G1 (``make bench``), a tenth of the tick.
+    Both are warm-started from the previous tick while the problem's dimensions stay the
+    same (a contact switch changes them and starts the solver cold). DAQP keeps one
+    workspace (``daqp.Model``) whose data are replaced each tick, so its active set carries
+    over: one iteration instead of about ten, and a quarter off the solve (``make bench``).
+    ProxQP starts from the previous primal and dual solution.
     """
 
     def __init__(self, backend: str = "daqp", eps_abs: float = 1e-7) -> None:
@@ -99,6 +99,8 @@ class QpSolver:
             raise InvalidInputError(f"unknown QP backend {backend!r}; use 'daqp' or 'proxqp'")
         self.backend = backend
         self.eps_abs = eps_abs
+        self._daqp_model: Any = None
+        self._daqp_shape: tuple[int, int] | None = None
         self._proxqp_solver: Any = None
 
     def solve(self, problem: QpProblem) -> QpSolution:
@@ -108,26 +110,31 @@ class QpSolver:
             u, status = self._daqp(problem) if self.backend == "daqp" else self._proxqp(problem)
         except (ValueError, ArithmeticError, RuntimeError) as error:  # backend-level failure
             u, status = None, f"solver error: {error}"
-            self._proxqp_solver = None
         elapsed = time.perf_counter() - start
         if u is not None and not np.all(np.isfinite(u)):
             u, status = None, "solver returned non-finite values"
+        if u is None:  # the next solve starts cold
+            self._daqp_model = self._proxqp_solver = None
         return QpSolution(u, elapsed, status)
 
     def _daqp(self, p: QpProblem) -> tuple[FloatArray | None, str]:
         import daqp
 
-        upper = np.ascontiguousarray(np.concatenate((p.upper, p.a_upper)))
-        lower = np.ascontiguousarray(np.concatenate((p.lower, p.a_lower)))
-        sense = np.zeros(upper.size, dtype=np.intc)  # DAQP writes into it: a fresh one
-        x, _, exitflag, _ = daqp.solve(
-            np.ascontiguousarray(p.H),
-            np.ascontiguousarray(-p.f),
-            np.ascontiguousarray(p.A),
-            upper,
-            lower,
-            sense,
-        )
+        H = np.ascontiguousarray(p.H)
+        f = np.ascontiguousarray(-p.f)
+        A = np.ascontiguousarray(p.A)
+        upper = np.concatenate((p.upper, p.a_upper))
+        lower = np.concatenate((p.lower, p.a_lower))
+        shape = (H.shape[0], A.shape[0])
+        if self._daqp_model is None or self._daqp_shape != shape:
+            model = daqp.Model()  # keeps its own references to the arrays it is given
+            exitflag, _ = model.setup(H, f, A, upper, lower)
+            self._daqp_model, self._daqp_shape = model, shape
+        else:
+            exitflag = self._daqp_model.update(H=H, f=f, A=A, bupper=upper, blower=lower)
+        if exitflag < 0:
+            return None, f"DAQP setup exit flag {exitflag}"
+        x, _, exitflag, _ = self._daqp_model.solve()
         if exitflag < 1:
             return None, f"DAQP exit flag {exitflag}"
         return np.array(x, dtype=np.float64), "optimal"
@@ -149,6 +156,5 @@ class QpSolver:
             qp.update(p.H, -p.f, None, None, p.A, p.a_lower, p.a_upper, p.lower, p.upper)
             qp.solve()
         if qp.results.info.status != proxqp.QPSolverOutput.PROXQP_SOLVED:
-            self._proxqp_solver = None
             return None, f"ProxQP status {qp.results.info.status.name}"
         return np.array(qp.results.x, dtype=np.float64), "optimal"
