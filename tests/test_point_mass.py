@@ -67,3 +67,33 @@ def test_bad_controller_input_raises_named_errors() -> None:
     controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))
     with pytest.raises(InvalidInputError, match="increase"):
         controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))
+
+
+def test_a_fixed_foothold_is_kept_until_placed_then_adjustment_resumes() -> None:
+    parameters = WalkingParameters(
+        MASS, DZ_VRP, step_adjustment=StepAdjustment.OFFSET, max_adjustment=1.0
+    )
+    controller = WalkingController(FOOTSTEPS, GAIT, parameters, FlatTerrain())
+    start = controller.planner.reference(controller.sequence(), 0.0).dcm
+    pushed = ComState(start, np.array([0.0, 0.5, 0.0]))  # moving off the plan
+    controller.update(0.01, pushed)
+    moved = controller.footholds[controller.placed_count]
+    assert np.linalg.norm(moved - FOOTSTEPS[controller.placed_count].position) > 0.01
+    where_it_lands = moved + np.array([0.02, 0.0, 0.0])
+    controller.fix_next_foothold(where_it_lands)
+    for t in (0.02, 0.03):  # the push still asks for adjustment; the fixed foothold stays
+        controller.update(t, pushed)
+        np.testing.assert_array_equal(controller.footholds[controller.placed_count], where_it_lands)
+    placed = controller.placed_count
+    controller.update(FOOTSTEPS[placed].touchdown_time, pushed)  # placed where it was fixed
+    assert controller.placed_count == placed + 1
+    np.testing.assert_array_equal(controller.footholds[placed], where_it_lands)
+    next_planned = FOOTSTEPS[placed + 1].position
+    assert np.linalg.norm(controller.footholds[placed + 1] - next_planned) > 0.01  # adjusted again
+
+
+def test_fixing_a_foothold_after_the_last_placement_is_refused() -> None:
+    controller = WalkingController(FOOTSTEPS, GAIT, WalkingParameters(MASS, DZ_VRP))
+    controller.update(FOOTSTEPS[-1].touchdown_time, ComState(np.zeros(3) + 0.8, np.zeros(3)))
+    with pytest.raises(InvalidInputError, match="every footstep"):
+        controller.fix_next_foothold(np.zeros(3))

@@ -194,6 +194,10 @@ class SwingTrajectory:
             f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"
         )
 
+    def is_frozen(self, t: float) -> bool:
+        """Return whether the target can no longer move at time ``t`` [s] (see retarget)."""
+        return t >= self.horizontal_end - FROZEN_BEFORE_TOUCHDOWN
+
     def retarget(self, t: float, target: npt.ArrayLike) -> SwingTrajectory:
         """Return the swing re-planned at time ``t`` [s] to a new ``target`` [m].
 
@@ -204,7 +208,7 @@ class SwingTrajectory:
         """
         time = as_scalar(t, "t")
         end = as_array(target, "target", (3,))
-        if not self.start_time < time < self.horizontal_end - FROZEN_BEFORE_TOUCHDOWN:
+        if time <= self.start_time or self.is_frozen(time):
             return self
         h0, h1 = max(time, self.horizontal_start), self.horizontal_end
         now = self.reference(h0)

@@ -7,7 +7,8 @@ Each 1 ms tick (after ``RobotModel.update``), :meth:`WholeBodyWalker.update`
    without a measurement, the contact force the QP asked for last tick);
 2. runs the walking state machine: a foot whose footstep has left the support swings to
    the next footstep of its side along a :class:`SwingTrajectory` (4.14)–(4.17) that
-   follows that footstep's (possibly adjusted) target; a foot in the support is a stance
+   follows that footstep's (possibly adjusted) target until shortly before touchdown,
+   when the target is fixed where the foot will land; a foot in the support is a stance
    contact (zero acceleration at the high stance weight, footnote 4);
 3. turns the torso towards the mean yaw of the feet, smoothly over each swing;
 4. solves the whole-body QP (chapter 4) with the CoM wrench task driven by F_ext,des,
@@ -183,6 +184,8 @@ class WholeBodyWalker:
             trajectory = planned[1]
             if float(np.linalg.norm(trajectory.target - target)) > 1e-4:
                 trajectory = trajectory.retarget(t, target)
+        if trajectory.is_frozen(t) and index == self.walking.placed_count:
+            self.walking.fix_next_foothold(trajectory.target)  # where the foot will land
         self._swings[side] = (index, trajectory)
         return trajectory
 

@@ -158,6 +158,7 @@ class WalkingController:
         )
         self._footholds = np.array([f.position for f in self.planned])
         self._placed = 0
+        self._next_fixed = False  # the next foothold is where its swing foot will land
         self._sequence_cache: tuple[int, ContactSequence, FloatArray, FloatArray] | None = None
         self._last_time: float | None = None
         self._last_force = -gravity_force(parameters.mass)
@@ -172,6 +173,22 @@ class WalkingController:
     def footholds(self) -> FloatArray:
         """Placed footholds, then the next target, then the planned ones [m], shape (n, 3)."""
         return self._footholds.copy()
+
+    def fix_next_foothold(self, position: npt.ArrayLike) -> None:
+        """Fix the next footstep's foothold at ``position`` [m] until it is placed.
+
+        For a swing foot that can no longer follow a moving target: the plan takes the
+        foothold where the foot will land, and step adjustment leaves that footstep alone.
+
+        Raises
+        ------
+        InvalidInputError
+            Every footstep has been placed.
+        """
+        if self._placed >= len(self.planned):
+            raise InvalidInputError("every footstep has been placed; none left to fix")
+        self._footholds[self._placed] = as_array(position, "position", (3,))
+        self._next_fixed = True
 
     def sequence(self) -> ContactSequence:
         """Return the contact sequence through the placed and the planned footsteps."""
@@ -217,6 +234,7 @@ class WalkingController:
             and self.planned[self._placed].touchdown_time <= t + 1e-9
         ):
             self._placed += 1
+            self._next_fixed = False
             self._next_adjustment_time = -math.inf
 
     def update(
@@ -254,7 +272,7 @@ class WalkingController:
         command = self.tracker.command(
             com.position, com.velocity, reference, force_estimate if p.leaning else None
         )
-        if self._placed < len(self.planned):
+        if self._placed < len(self.planned) and not self._next_fixed:
             if p.step_adjustment is StepAdjustment.OFFSET:
                 self._adjust_by_offset(com, reference, sequence, v_start, v_end)
             elif (
