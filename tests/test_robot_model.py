@@ -114,3 +114,13 @@ def test_inverse_mass_matrix_inverts_the_mass_matrix(robot: RobotModel) -> None:
     inverse = robot.inverse_mass_matrix
     np.testing.assert_array_equal(inverse, inverse.T)
     np.testing.assert_allclose(inverse @ robot.mass_matrix, np.eye(robot.nv), atol=1e-9)
+
+
+def test_leg_joints_are_the_six_between_the_base_and_each_sole(robot: RobotModel) -> None:
+    legs = robot.leg_joints()
+    names = [n for n, leg in zip(robot.joint_names, legs, strict=True) if leg]
+    assert len(names) == 12
+    words = ("leg", "hip", "knee", "ankle")
+    assert all(any(w in n for w in words) for n in names)
+    others = [n for n, leg in zip(robot.joint_names, legs, strict=True) if not leg]
+    assert not any(any(w in n for w in words) for n in others)

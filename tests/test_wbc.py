@@ -4,7 +4,7 @@ import pytest
 
 from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
-from footfall.wbc import WbcReferences, WholeBodyController, contact_maps
+from footfall.wbc import WbcGains, WbcReferences, WholeBodyController, contact_maps
 
 
 @pytest.fixture(scope="module", params=["talos", "g1"])
@@ -144,3 +144,14 @@ def test_proxqp_warm_started_agrees_with_daqp(robot: RobotModel) -> None:
         # ten decades that leaves relative torque errors up to ~5e-5 (DAQP solves exactly).
         np.testing.assert_allclose(b.torques, a.torques, atol=2e-4 * scale)
         np.testing.assert_allclose(b.accelerations, a.accelerations, atol=1e-4)
+
+
+def test_upper_body_posture_weight_defaults_to_the_robots(robot: RobotModel) -> None:
+    """Legs at ``posture_weight``; arms, waist and head at the robot's weight unless given."""
+    legs = robot.leg_joints()
+    default = WholeBodyController(robot)._posture_weights
+    assert np.all(default[legs] == WbcGains().posture_weight)
+    assert np.all(default[~legs] == robot.description.upper_body_posture_weight)
+    given = WholeBodyController(robot, WbcGains(upper_body_posture_weight=0.5))._posture_weights
+    assert np.all(given[~legs] == 0.5)
+    assert np.all(given[legs] == WbcGains().posture_weight)

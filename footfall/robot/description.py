@@ -69,6 +69,10 @@ class RobotDescription:
     posture
         Joint angles [rad] of the reference posture (bent knees), overriding the SRDF;
         joints not named stay at zero (or at the SRDF value).
+    upper_body_posture_weight
+        Whole-body posture weight of the joints off the legs [1/(rad/s²)²], the default of
+        ``WbcGains.upper_body_posture_weight``: how firmly arms, waist and head keep their
+        posture while the legs walk.
     """
 
     name: str
@@ -80,6 +84,7 @@ class RobotDescription:
     srdf: str | None = None
     posture_name: str | None = None
     posture: dict[str, float] = field(default_factory=dict)
+    upper_body_posture_weight: float = 1e-2
 
 
 TALOS = RobotDescription(
@@ -91,6 +96,11 @@ TALOS = RobotDescription(
     torso_frame="torso_2_link",
     srdf="talos_data/srdf/talos.srdf",
     posture_name="half_sitting",
+    # 100 times the legs': with the legs' weight the heavy arms serve the foot and torso
+    # tasks as reaction masses, swinging up to 1.8 rad with their torques at the limit a
+    # third of the time. (G1 keeps the legs' weight: its light arms and wrists, held this
+    # firmly, make the QP ill-conditioned and the robot fall.)
+    upper_body_posture_weight=1.0,
 )
 
 G1 = RobotDescription(

@@ -148,6 +148,18 @@ class RobotModel:
             frame = self._frame_ids[name] = int(self.model.getFrameId(name))
         return frame
 
+    def leg_joints(self) -> npt.NDArray[np.bool_]:
+        """Return, per actuated joint, whether it lies between the base and a sole."""
+        legs = np.zeros(self.nv - 6, dtype=bool)
+        for side in ("left", "right"):
+            sole = self.model.frames[self.frame_id(sole_frame_name(self.description, side))]
+            j = sole.parentJoint
+            while j > 1:  # 0: the universe, 1: the free-flyer base
+                start = self.model.idx_vs[j] - 6
+                legs[start : start + self.model.nvs[j]] = True
+                j = self.model.parents[j]
+        return legs
+
     def joint_index(self, name: str) -> int:
         """Return the index of joint ``name`` among the actuated joints (τ, q[7:], v[6:]).
 

@@ -59,7 +59,9 @@ class WbcGains:
     foot_poles: tuple[float, float] = (-25.0, -25.0)  # [1/s]
     torso_weight: float = 10.0
     torso_poles: tuple[float, float] = (-10.0, -10.0)
-    posture_weight: float = 1e-2  # per (rad/s²)² of joint acceleration error
+    posture_weight: float = 1e-2  # legs, per (rad/s²)² of joint acceleration error
+    # Arms, waist and head; None: the robot's (RobotDescription.upper_body_posture_weight).
+    upper_body_posture_weight: float | None = None
     posture_poles: tuple[float, float] = (-6.0, -6.0)
     # Regularization keeps H well conditioned (cond < 1e12) for the active-set solver.
     torque_regularization: float = 1e-4
@@ -165,6 +167,10 @@ class WholeBodyController:
         self._foot_quaternion = QuaternionGains.from_poles(*g.foot_poles)
         self._torso_quaternion = QuaternionGains.from_poles(*g.torso_poles)
         self._posture_pd = pole_placement_gains(g.posture_poles)  # (4.26)
+        upper_body = g.upper_body_posture_weight
+        if upper_body is None:
+            upper_body = robot.description.upper_body_posture_weight
+        self._posture_weights = np.where(robot.leg_joints(), g.posture_weight, upper_body)
         self._com_weights = np.repeat([g.com_force_weight, g.com_torque_weight], 3)
         self._last_torques = np.zeros(robot.nv - 6)
 
@@ -214,7 +220,9 @@ class WholeBodyController:
         q_act, v_act = robot.q[7:], robot.v[6:]
         posture_acceleration = k_p * (q_act - self.posture) + k_d * v_act  # (4.26)
         tasks.append(
-            joint_acceleration_task("posture", posture_acceleration, dynamics, g.posture_weight)
+            joint_acceleration_task(
+                "posture", posture_acceleration, dynamics, self._posture_weights
+            )
         )
         regularization = np.concatenate(
             (np.full(n_act, g.torque_regularization), np.full(n_rho, g.force_regularization))
