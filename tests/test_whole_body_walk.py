@@ -3,6 +3,7 @@
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from footfall.errors import ScenarioError
@@ -54,6 +55,22 @@ def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Pa
     assert metrics["foothold_error_max_m"] < 0.02
     assert metrics["max_torque_ratio"] <= 1.0 + 1e-9
     assert metrics["qp_failures"] == 0
+
+
+def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path: Path) -> None:
+    path = tmp_path / "noisy.toml"
+    path.write_text(
+        SHORT_WALK + "\n[sensing]\nbase_position_noise = 0.002\nbase_velocity_noise = 0.02\n"
+    )
+    result = run_whole_body_walk(load_whole_body_scenario(path, "talos"))
+    assert result.metrics["fell"] is False
+    # Measured from the true state: the DCM law feeds the noise back (b × 0.02 m/s is 6 mm
+    # on the measured DCM), which roughly triples the noiseless 1 cm.
+    assert result.metrics["dcm_error_rms_m"] < 0.05
+    # The true CoM moves smoothly: its second difference per 1 ms tick is about a dt²
+    # (~1e-5 m); a log of the measured CoM would jump by the 2 mm noise.
+    jerkiness = np.abs(np.diff(result.log["com"], n=2, axis=0)).max()
+    assert jerkiness < 1e-4
 
 
 def test_the_builtin_walk_loads_for_both_robots() -> None:

@@ -50,7 +50,7 @@ from footfall.sim.perturbations import (
     pushes_between,
 )
 from footfall.sim.video import VideoRecorder, open_video
-from footfall.walking import StepAdjustment, WalkingParameters
+from footfall.walking import StepAdjustment, WalkingParameters, dcm
 
 FALL_HEIGHT_RATIO = 0.6
 """The robot has fallen when its CoM is below this share of its standing height."""
@@ -69,8 +69,8 @@ SETTLE_TIME = 1.0
 class Sensing:
     """Noise on the measured base state (standard deviations, Gaussian, per axis).
 
-    The log, the metrics and the fall check see the measured state too (the controller's
-    view), not MuJoCo's true one.
+    Only the controller sees the noise; the log, the metrics and the fall check read
+    MuJoCo's true state.
 
     Attributes
     ----------
@@ -290,6 +290,9 @@ def _walk(
     description = robot.description
     walker = build_walker(scenario, robot)
     rng = np.random.default_rng(scenario.sensing.seed)
+    noisy = bool(scenario.sensing.base_position or scenario.sensing.base_velocity)
+    # The controller sees the noisy state; logs, metrics and the fall test the true one.
+    truth = RobotModel(description) if noisy else robot
     m, b = robot.total_mass, walker.walking.planner.b
     standing_height = float(robot.com[2])
     frames = {side: sole_frame_name(description, side) for side in ("left", "right")}
@@ -329,7 +332,8 @@ def _walk(
         perturbation = perturbation_force(scenario.perturbations, t)
         sim.push(sim.root_body, perturbation)
         q, v = sim.state()
-        if scenario.sensing.base_position or scenario.sensing.base_velocity:
+        if noisy:
+            truth.update(q, v)
             q[:3] += rng.normal(scale=scenario.sensing.base_position, size=3)
             v[:6] += rng.normal(scale=scenario.sensing.base_velocity, size=6)
         begin = time.perf_counter()
@@ -347,16 +351,16 @@ def _walk(
             recorder.capture()
         diagnostics = tick.command.diagnostics
         measured = applied = sim.ground_reaction_force()  # the feet's force sensors
-        soles = {s: robot.frame_placement(f).translation for s, f in frames.items()}
+        soles = {s: truth.frame_placement(f).translation for s, f in frames.items()}
         for index in np.nonzero((touchdowns <= t) & np.isnan(landed[:, 0]))[0]:
             landed[index] = soles[scenario.footsteps[index].side.value]
         values = {
             "time": np.array(t),
-            "com": robot.com.copy(),
-            "dcm": diagnostics["dcm"],
+            "com": truth.com.copy(),
+            "dcm": dcm(truth.com, truth.com_velocity, b),
             "dcm_target": diagnostics["dcm_target"],
             "ecmp_ref": diagnostics["ecmp_ref"],
-            "ecmp_realised": robot.com - b**2 / m * applied,  # (5.27)
+            "ecmp_realised": truth.com - b**2 / m * applied,  # (5.27)
             "applied_force": applied,
             "force_estimate": diagnostics["force_estimate"],
             "perturbation": perturbation,
@@ -368,8 +372,8 @@ def _walk(
         }
         for key, value in values.items():
             rows[key].append(value)
-        ground = scenario.terrain.height_at(float(robot.com[0]), float(robot.com[1]))
-        if robot.com[2] - ground < FALL_HEIGHT_RATIO * standing_height:
+        ground = scenario.terrain.height_at(float(truth.com[0]), float(truth.com[1]))
+        if truth.com[2] - ground < FALL_HEIGHT_RATIO * standing_height:
             fell = True
             break
         if progress is not None and k % report_every == 0:
