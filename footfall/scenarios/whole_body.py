@@ -49,7 +49,7 @@ from footfall.sim.perturbations import (
     perturbation_force,
     pushes_between,
 )
-from footfall.sim.video import VideoRecorder, open_video
+from footfall.sim.video import VideoRecorder, follow_robot, open_video
 from footfall.walking import StepAdjustment, WalkingParameters, dcm
 
 FALL_HEIGHT_RATIO = 0.6
@@ -255,6 +255,8 @@ def run_whole_body_walk(
 def open_viewer(sim: MujocoRobot) -> Any:
     """Return MuJoCo's passive viewer on the simulation (a context manager).
 
+    Its camera follows the robot.
+
     Raises
     ------
     InvalidInputError
@@ -264,7 +266,10 @@ def open_viewer(sim: MujocoRobot) -> Any:
         raise InvalidInputError("--viewer needs a display (DISPLAY is not set)")
     import mujoco.viewer
 
-    return mujoco.viewer.launch_passive(sim.model, sim.data)
+    handle = mujoco.viewer.launch_passive(sim.model, sim.data)
+    with handle.lock():
+        follow_robot(handle.cam)
+    return handle
 
 
 def build_walker(scenario: WholeBodyWalkScenario, robot: RobotModel) -> WholeBodyWalker:

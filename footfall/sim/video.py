@@ -19,10 +19,19 @@ FPS = 30
 """Frames per second of the video."""
 
 
+def follow_robot(camera: mujoco.MjvCamera) -> None:
+    """Point ``camera`` at the robot's root body from the side-front, following it."""
+    camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
+    camera.trackbodyid = 1
+    camera.distance = 3.0
+    camera.azimuth = 135.0
+    camera.elevation = -15.0
+
+
 class VideoRecorder:
     """Renders the scene every 1/FPS simulated seconds and writes it to ``path``.
 
-    The camera follows the robot's root body from the side-front.
+    The camera follows the robot (:func:`follow_robot`).
     """
 
     def __init__(
@@ -36,11 +45,7 @@ class VideoRecorder:
         self.model, self.data, self.path = model, data, path
         self._writer, self._renderer = writer, renderer
         self._camera = mujoco.MjvCamera()
-        self._camera.type = mujoco.mjtCamera.mjCAMERA_TRACKING
-        self._camera.trackbodyid = 1
-        self._camera.distance = 3.0
-        self._camera.azimuth = 135.0
-        self._camera.elevation = -15.0
+        follow_robot(self._camera)
         self._next_time = 0.0
 
     def capture(self) -> None:
