@@ -85,6 +85,7 @@ def test_matrix_to_quaternion_round_trip(zeta: np.ndarray) -> None:
     back = from_rotation_matrix(R)
     assert back[0] >= 0.0
     np.testing.assert_allclose(back, np.sign(zeta[0]) * zeta, atol=1e-14)
+    np.testing.assert_array_equal(from_rotation_matrix(R, check=False), back)
     np.testing.assert_allclose(to_rotation_matrix(back), R, atol=1e-14)
 
 

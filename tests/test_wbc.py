@@ -2,9 +2,16 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from footfall.errors import NonFiniteValueError, ShapeMismatchError
 from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
-from footfall.wbc import WbcGains, WbcReferences, WholeBodyController, contact_maps
+from footfall.wbc import (
+    WbcGains,
+    WbcReferences,
+    WholeBodyController,
+    acceleration_task,
+    contact_maps,
+)
 
 
 @pytest.fixture(scope="module", params=["talos", "g1"])
@@ -155,3 +162,17 @@ def test_upper_body_posture_weight_defaults_to_the_robots(robot: RobotModel) -> 
     given = WholeBodyController(robot, WbcGains(upper_body_posture_weight=0.5))._posture_weights
     assert np.all(given[~legs] == 0.5)
     assert np.all(given[legs] == WbcGains().posture_weight)
+
+
+def test_bad_task_weights_are_refused_by_name(robot: RobotModel) -> None:
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    controller = WholeBodyController(robot)
+    dynamics = controller.build(standing_references(robot)).dynamics
+    J = robot.frame_jacobian(controller.contacts["left"].frame)
+    drift = robot.frame_drift(controller.contacts["left"].frame)
+    with pytest.raises(ShapeMismatchError, match=r"weight must have shape \(6,\)"):
+        acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.ones(5))
+    with pytest.raises(NonFiniteValueError):
+        acceleration_task("foot", J, drift, np.zeros(6), dynamics, float("nan"))
+    task = acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.arange(1.0, 7.0))
+    assert task.weights.shape == (6,)

@@ -194,7 +194,7 @@ def to_rotation_matrix(zeta: npt.ArrayLike) -> FloatArray:
     )
 
 
-def from_rotation_matrix(rotation: npt.ArrayLike) -> FloatArray:
+def from_rotation_matrix(rotation: npt.ArrayLike, *, check: bool = True) -> FloatArray:
     """Return the unit quaternion with η ≥ 0 of a rotation matrix (inverse of (3.21)).
 
     Implements (3.22)–(3.23) where η is large. The thesis's (3.23) divides by η, which
@@ -203,15 +203,18 @@ def from_rotation_matrix(rotation: npt.ArrayLike) -> FloatArray:
     sums and differences (Shepperd's method), so every branch divides by a component of at
     least 1/2.
 
+    ``check=False`` skips the orthonormality test, for matrices that are rotations by
+    construction (a rigid-body library's frame placements, every control tick).
+
     Raises
     ------
     ShapeMismatchError, NonFiniteValueError
         Not a finite 3×3 array.
     NotRotationMatrixError
-        The matrix is not orthonormal with determinant 1.
+        ``check`` and the matrix is not orthonormal with determinant 1.
     """
     R = as_array(rotation, "rotation", shape=(3, 3))
-    if np.abs(R.T @ R - _EYE3).max() > UNIT_NORM_TOLERANCE or np.linalg.det(R) < 0.0:
+    if check and (np.abs(R.T @ R - _EYE3).max() > UNIT_NORM_TOLERANCE or np.linalg.det(R) < 0.0):
         raise NotRotationMatrixError(f"rotation must be orthonormal with det 1, got\n{R}")
     # On Python floats: a control tick converts two or three matrices, and the branches
     # below cost less than numpy's per-call overhead on 3×3 arrays.

@@ -206,7 +206,7 @@ class WholeBodyController:
             tasks.append(acceleration_task(f"{side}_foot", J, drift, desired, dynamics, weight))
         torso = robot.description.torso_frame
         J_torso = robot.frame_jacobian(torso)[3:]
-        zeta = from_rotation_matrix(robot.frame_placement(torso).rotation)
+        zeta = from_rotation_matrix(robot.frame_placement(torso).rotation, check=False)
         omega = J_torso @ robot.v
         omega_dot = angular_acceleration_command(
             zeta, omega, references.torso, self._torso_quaternion
@@ -274,7 +274,7 @@ class WholeBodyController:
             + k_p * (placement.translation - target.position)
             + k_d * (velocity[:3] - target.velocity)
         )  # (4.16)
-        zeta = from_rotation_matrix(placement.rotation)
+        zeta = from_rotation_matrix(placement.rotation, check=False)
         angular = angular_acceleration_command(
             zeta, velocity[3:], target.orientation, self._foot_quaternion
         )  # (4.17)

@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
+from footfall.errors import ShapeMismatchError
 from footfall.wbc.dynamics import InputDynamics
 
 
@@ -58,7 +59,9 @@ def _weights(weight: npt.ArrayLike, size: int) -> FloatArray:
     array = as_array(weight, "weight")
     if array.ndim == 0:
         return np.full(size, float(array))
-    return as_array(array, "weight", (size,))
+    if array.shape != (size,):
+        raise ShapeMismatchError(f"weight must have shape ({size},), got {array.shape}")
+    return array
 
 
 def _task(
