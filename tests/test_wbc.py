@@ -2,14 +2,17 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from footfall.errors import NonFiniteValueError, ShapeMismatchError
+from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
 from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
 from footfall.wbc import (
+    QpSolver,
+    Task,
     WbcGains,
     WbcReferences,
     WholeBodyController,
     acceleration_task,
+    assemble,
     contact_maps,
 )
 
@@ -176,3 +179,25 @@ def test_bad_task_weights_are_refused_by_name(robot: RobotModel) -> None:
         acceleration_task("foot", J, drift, np.zeros(6), dynamics, float("nan"))
     task = acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.arange(1.0, 7.0))
     assert task.weights.shape == (6,)
+
+
+def test_warm_started_daqp_agrees_with_cold_solves(robot: RobotModel) -> None:
+    """One reused DAQP workspace across changing problems, against a fresh one each time."""
+    warm = WholeBodyController(robot)
+    q, v = perturbed_state(robot)
+    for k in range(4):
+        robot.update(q, v * (1.0 - 0.2 * k))
+        problem = warm.build(standing_references(robot, 15.0 * k)).problem
+        a, b = warm.solver.solve(problem), QpSolver().solve(problem)
+        assert a.u is not None
+        assert b.u is not None
+        np.testing.assert_allclose(a.u, b.u, rtol=1e-6, atol=1e-6 * np.abs(b.u).max())
+
+
+def test_assemble_refuses_a_regularization_that_is_not_positive() -> None:
+    task = Task("t", np.eye(2), np.ones(2), np.ones(2))
+    bounds = (-np.ones(2), np.ones(2))
+    with pytest.raises(InvalidInputError, match="positive weights"):
+        assemble([task], np.array([1.0, 0.0]), *bounds)
+    with pytest.raises(InvalidInputError, match="at least one task"):
+        assemble([], np.ones(2), *bounds)

@@ -90,7 +90,7 @@ class QpSolver:
     Both are warm-started from the previous tick while the problem's dimensions stay the
     same (a contact switch changes them and starts the solver cold). DAQP keeps one
     workspace (``daqp.Model``) whose data are replaced each tick, so its active set carries
-    over: one iteration instead of about ten, and a quarter off the solve (``make bench``).
+    over: one iteration instead of about ten, and 20–40 % off the solve (walking Talos, G1).
     ProxQP starts from the previous primal and dual solution.
     """
 
