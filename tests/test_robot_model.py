@@ -2,6 +2,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from footfall.errors import InvalidInputError
 from footfall.robot.description import G1, TALOS
 from footfall.robot.model import RobotModel
 
@@ -124,3 +125,13 @@ def test_leg_joints_are_the_six_between_the_base_and_each_sole(robot: RobotModel
     assert all(any(w in n for w in words) for n in names)
     others = [n for n, leg in zip(robot.joint_names, legs, strict=True) if not leg]
     assert not any(any(w in n for w in words) for n in others)
+
+
+def test_sole_corners_move_inwards_by_the_margin() -> None:
+    sole = TALOS.sole
+    inner = np.array(sole.corners(0.02))
+    outer = np.array(sole.corners())
+    np.testing.assert_allclose(np.abs(outer[:, :2]) - np.abs(inner[:, :2]), 0.02, atol=1e-15)
+    for bad in (-0.01, sole.half_width):
+        with pytest.raises(InvalidInputError, match="sole margin"):
+            sole.corners(bad)

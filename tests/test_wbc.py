@@ -201,3 +201,11 @@ def test_assemble_refuses_a_regularization_that_is_not_positive() -> None:
         assemble([task], np.array([1.0, 0.0]), *bounds)
     with pytest.raises(InvalidInputError, match="at least one task"):
         assemble([], np.ones(2), *bounds)
+
+
+def test_contact_corners_are_the_sole_inset_by_the_robots_margin(robot: RobotModel) -> None:
+    sole = robot.description.sole
+    default = WholeBodyController(robot).contacts["left"].corners
+    np.testing.assert_array_equal(default, sole.corners(robot.description.sole_margin))
+    given = WholeBodyController(robot, WbcGains(sole_margin=0.0)).contacts["left"].corners
+    np.testing.assert_array_equal(given, sole.corners())

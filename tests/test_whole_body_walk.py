@@ -55,6 +55,9 @@ def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Pa
     assert metrics["foothold_error_max_m"] < 0.02
     assert metrics["max_torque_ratio"] <= 1.0 + 1e-9
     assert metrics["qp_failures"] == 0
+    # Standing soles stay put (Talos without its sole margin: 37 mm and 16°).
+    assert metrics["stance_slip_max_m"] < 0.02
+    assert metrics["stance_twist_max_deg"] < 8.0
 
 
 def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path: Path) -> None:
@@ -110,3 +113,26 @@ def test_terrain_and_overrides_are_checked_at_load_time(tmp_path: Path) -> None:
     path.write_text(SHORT_WALK + "\n[robots.g1.contrl]\ndcm_gain = 2.0\n")
     with pytest.raises(ScenarioError, match="contrl"):
         load_whole_body_scenario(path, "g1")
+
+
+def test_stance_slip_is_the_largest_motion_of_a_standing_sole() -> None:
+    from footfall.scenarios.whole_body import _stance_slip
+
+    n = 10
+    left = np.zeros((n, 3))
+    left[3:6, 0] = [0.0, 0.004, 0.010]  # stands from tick 3 to 5 and slides 1 cm
+    left[6:, 0] = 0.5  # swings: not a slip
+    yaw = np.zeros(n)
+    yaw[5] = np.radians(4.0)
+    log = {
+        "left_sole": left,
+        "right_sole": np.zeros((n, 3)),
+        "left_sole_yaw": yaw,
+        "right_sole_yaw": np.full(n, np.pi - 0.01),  # stands still across ±π
+        "left_stance": np.array([0, 0, 0, 1, 1, 1, 0, 0, 0, 0], dtype=float),
+        "right_stance": np.ones(n),
+    }
+    log["right_sole_yaw"][5:] = -np.pi + 0.01  # wrapped: a 0.02 rad twist
+    metrics = _stance_slip(log)
+    assert metrics["stance_slip_max_m"] == pytest.approx(0.010)
+    assert metrics["stance_twist_max_deg"] == pytest.approx(4.0)

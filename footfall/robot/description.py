@@ -10,7 +10,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from footfall.errors import RobotModelError, UnknownRobotError
+from footfall.errors import InvalidInputError, RobotModelError, UnknownRobotError
 
 
 @dataclass(frozen=True)
@@ -21,13 +21,27 @@ class SoleRectangle:
     back: float
     half_width: float
 
-    def corners(self) -> tuple[tuple[float, float, float], ...]:
-        """Return the four corners (x, y, 0) [m]: front left, front right, back right, back left."""
+    def corners(self, margin: float = 0.0) -> tuple[tuple[float, float, float], ...]:
+        """Return the four corners (x, y, 0) [m]: front left, front right, back right, back left.
+
+        ``margin`` [m] moves every edge inwards by that much.
+
+        Raises
+        ------
+        InvalidInputError
+            The margin is negative or leaves no rectangle.
+        """
+        if not 0.0 <= margin < min(self.front, self.back, self.half_width):
+            raise InvalidInputError(
+                f"a sole margin must lie in [0, {min(self.front, self.back, self.half_width)}) m,"
+                f" got {margin}"
+            )
+        front, back, half_width = self.front - margin, self.back - margin, self.half_width - margin
         return (
-            (self.front, self.half_width, 0.0),
-            (self.front, -self.half_width, 0.0),
-            (-self.back, -self.half_width, 0.0),
-            (-self.back, self.half_width, 0.0),
+            (front, half_width, 0.0),
+            (front, -half_width, 0.0),
+            (-back, -half_width, 0.0),
+            (-back, half_width, 0.0),
         )
 
 
@@ -73,6 +87,9 @@ class RobotDescription:
         Whole-body posture weight of the joints off the legs [1/(rad/s²)²], the default of
         ``WbcGains.upper_body_posture_weight``: how firmly arms, waist and head keep their
         posture while the legs walk.
+    sole_margin
+        How far inside the sole's edges the whole-body controller keeps the contact forces'
+        corners [m], the default of ``WbcGains.sole_margin``.
     """
 
     name: str
@@ -85,6 +102,7 @@ class RobotDescription:
     posture_name: str | None = None
     posture: dict[str, float] = field(default_factory=dict)
     upper_body_posture_weight: float = 1e-2
+    sole_margin: float = 0.0
 
 
 TALOS = RobotDescription(
@@ -101,6 +119,12 @@ TALOS = RobotDescription(
     # third of the time. (G1 keeps the legs' weight: its light arms and wrists, held this
     # firmly, make the QP ill-conditioned and the robot fall.)
     upper_body_posture_weight=1.0,
+    # With the corners on the edges, the QP puts the centre of pressure on the toe edge in
+    # early single support: the heel lifts and the stance foot twists by 15° and slides
+    # 3 cm every step of `walk`; 3 cm inside, by 3° and 1 cm. The price: pushes while
+    # walking survived drop by a fifth to two fifths (README). (G1's 5.5 cm wide sole has
+    # no room for a margin: 1 cm made it fall in `lean`.)
+    sole_margin=0.03,
 )
 
 G1 = RobotDescription(

@@ -323,6 +323,10 @@ def _walk(
             "qp_ok",
             "left_sole",
             "right_sole",
+            "left_sole_yaw",
+            "right_sole_yaw",
+            "left_stance",
+            "right_stance",
         )
     }
     fell = False
@@ -356,7 +360,8 @@ def _walk(
             recorder.capture()
         diagnostics = tick.command.diagnostics
         measured = applied = sim.ground_reaction_force()  # the feet's force sensors
-        soles = {s: truth.frame_placement(f).translation for s, f in frames.items()}
+        placements = {s: truth.frame_placement(f) for s, f in frames.items()}
+        soles = {s: placement.translation for s, placement in placements.items()}
         for index in np.nonzero((touchdowns <= t) & np.isnan(landed[:, 0]))[0]:
             landed[index] = soles[scenario.footsteps[index].side.value]
         values = {
@@ -374,6 +379,8 @@ def _walk(
             "qp_ok": np.array(float(tick.result.status == "optimal")),
             "left_sole": soles["left"],
             "right_sole": soles["right"],
+            **{f"{s}_sole_yaw": np.array(_yaw(p.rotation)) for s, p in placements.items()},
+            **{f"{s}_stance": np.array(float(s in tick.stance)) for s in frames},
         }
         for key, value in values.items():
             rows[key].append(value)
@@ -428,6 +435,7 @@ def _metrics(
         "recovery_steps": recovery_steps(
             touchdowns[:placed], adjustment, last_perturbation_time(scenario.perturbations)
         ),
+        **_stance_slip(log),
         "max_torque_ratio": float(log["torque_ratio"].max()),
         "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
         "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
@@ -435,6 +443,29 @@ def _metrics(
         "force_estimate_final_n": [float(v) for v in log["force_estimate"][-1]],
         **_estimate_error(log),
     }
+
+
+def _yaw(rotation: FloatArray) -> float:
+    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
+
+
+def _stance_slip(log: Mapping[str, FloatArray]) -> dict[str, float]:
+    """Return how far a stance sole slid [m] and twisted [deg] while it stood, at most.
+
+    A sole stands from the tick its foot joins the support to the tick it leaves it; it
+    should not move meanwhile.
+    """
+    slip, twist = 0.0, 0.0
+    for side in ("left", "right"):
+        stance = log[f"{side}_stance"] > 0.5
+        starts = np.flatnonzero(stance & ~np.concatenate(([False], stance[:-1])))
+        ends = np.flatnonzero(stance & ~np.concatenate((stance[1:], [False])))
+        for start, end in zip(starts, ends, strict=True):
+            position = log[f"{side}_sole"][start : end + 1, :2]
+            yaw = np.unwrap(log[f"{side}_sole_yaw"][start : end + 1])
+            slip = max(slip, float(np.linalg.norm(position - position[0], axis=1).max()))
+            twist = max(twist, float(np.abs(yaw - yaw[0]).max()))
+    return {"stance_slip_max_m": slip, "stance_twist_max_deg": float(np.degrees(twist))}
 
 
 def _estimate_error(log: Mapping[str, FloatArray]) -> dict[str, Any]:

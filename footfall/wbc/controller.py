@@ -67,6 +67,9 @@ class WbcGains:
     torque_regularization: float = 1e-4
     force_regularization: float = 1e-5
     friction: float = 0.7
+    # Contact corners this far inside the sole's edges [m]; None: the robot's
+    # (RobotDescription.sole_margin).
+    sole_margin: float | None = None
     max_contact_force: float = 3000.0  # ρ_max [N]
     joint_limit_poles: AttractorPoles = field(
         default_factory=lambda: AttractorPoles((-30.0, -30.0), -50.0)
@@ -152,7 +155,8 @@ class WholeBodyController:
         self.gains = gains or WbcGains()
         self.solver = QpSolver(backend)
         d = robot.description
-        corners = np.array(d.sole.corners())
+        margin = d.sole_margin if self.gains.sole_margin is None else self.gains.sole_margin
+        corners = np.array(d.sole.corners(margin))
         self.contacts = {
             side: SoleContact(sole_frame_name(d, side), corners, self.gains.friction)
             for side in ("left", "right")
