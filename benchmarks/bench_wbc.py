@@ -37,19 +37,21 @@ from footfall.wbc import WbcReferences, WholeBodyController
 TICKS = 300
 
 
+def standing_references(robot: RobotModel) -> WbcReferences:
+    """Return the references of standing still on both feet in the current posture."""
+    torso = robot.frame_placement(robot.description.torso_frame).rotation
+    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
+    point = QuaternionPoint(from_rotation_matrix(torso), np.zeros(4), np.zeros(4))
+    return WbcReferences(force, ("left", "right"), {}, point)
+
+
 def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray]:
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
     controller = WholeBodyController(robot, backend=backend)
     solver = controller.solver
     robot.update(*sim.state())
-    torso = QuaternionPoint(
-        from_rotation_matrix(robot.frame_placement(description.torso_frame).rotation),
-        np.zeros(4),
-        np.zeros(4),
-    )
-    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
-    references = WbcReferences(force, ("left", "right"), {}, torso)
+    references = standing_references(robot)
     parts: dict[str, list[float]] = {"update": [], "assembly": [], "qp": [], "tick": []}
     for _ in range(TICKS):
         q, v = sim.state()
@@ -105,13 +107,8 @@ def measure_frozen(description: RobotDescription) -> FloatArray:
     q, v = MujocoRobot(description, robot).state()
     robot.update(q, v)
     controller = WholeBodyController(robot)
-    torso = QuaternionPoint(
-        from_rotation_matrix(robot.frame_placement(description.torso_frame).rotation),
-        np.zeros(4),
-        np.zeros(4),
-    )
-    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
-    references = WbcReferences(force, ("left", "right"), {}, torso)
+    references = standing_references(robot)
+    controller.solve(references)  # the first, cold QP solve is not timed
     ticks = []
     for _ in range(WALK_TICKS):
         start = time.perf_counter()

@@ -3,9 +3,9 @@ import pytest
 
 from footfall.errors import InvalidInputError
 from footfall.footsteps import StairsTerrain
-from footfall.locomotion import SwingTrajectory
+from footfall.locomotion import SwingTrajectory, heading, yaw_quaternion
 from footfall.locomotion.swing import FROZEN_BEFORE_TOUCHDOWN
-from footfall.math import IDENTITY, rotation_angle
+from footfall.math import IDENTITY, rotation_angle, to_rotation_matrix
 
 START, TARGET = np.array([0.0, 0.1, 0.0]), np.array([0.6, 0.12, 0.12])
 
@@ -139,3 +139,8 @@ def test_a_higher_target_late_in_the_swing_keeps_the_profile_tame(when: float) -
     assert z.max() <= 0.05 + 0.15 + 1e-9  # no higher than the old apex plus the rise
     assert np.abs(zdd).max() < 60.0  # [m/s²]; the mid-swing condition kept gave 716
     assert r.reference(0.4).position[2] == pytest.approx(0.15)
+
+
+@pytest.mark.parametrize("yaw", [0.0, 0.7, -2.9, np.pi - 1e-6])
+def test_heading_is_the_yaw_of_a_yaw_rotation(yaw: float) -> None:
+    assert heading(to_rotation_matrix(yaw_quaternion(yaw))) == pytest.approx(yaw, abs=1e-12)

@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -159,10 +161,16 @@ def test_proxqp_warm_started_agrees_with_daqp(robot: RobotModel) -> None:
 def test_upper_body_posture_weight_defaults_to_the_robots(robot: RobotModel) -> None:
     """Legs at ``posture_weight``; arms, waist and head at the robot's weight unless given."""
     legs = robot.leg_joints()
-    default = WholeBodyController(robot)._posture_weights
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+
+    def posture_weights(gains: WbcGains) -> np.ndarray:
+        tasks = WholeBodyController(robot, gains).build(standing_references(robot)).tasks
+        return next(task.weights for task in tasks if task.name == "posture")
+
+    default = posture_weights(WbcGains())
     assert np.all(default[legs] == WbcGains().posture_weight)
     assert np.all(default[~legs] == robot.description.upper_body_posture_weight)
-    given = WholeBodyController(robot, WbcGains(upper_body_posture_weight=0.5))._posture_weights
+    given = posture_weights(WbcGains(upper_body_posture_weight=0.5))
     assert np.all(given[~legs] == 0.5)
     assert np.all(given[legs] == WbcGains().posture_weight)
 
@@ -175,19 +183,24 @@ def test_bad_task_weights_are_refused_by_name(robot: RobotModel) -> None:
     drift = robot.frame_drift(controller.contacts["left"].frame)
     with pytest.raises(ShapeMismatchError, match=r"weight must have shape \(6,\)"):
         acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.ones(5))
-    with pytest.raises(NonFiniteValueError):
+    with pytest.raises(NonFiniteValueError, match="weight"):
         acceleration_task("foot", J, drift, np.zeros(6), dynamics, float("nan"))
     task = acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.arange(1.0, 7.0))
     assert task.weights.shape == (6,)
 
 
 def test_warm_started_daqp_agrees_with_cold_solves(robot: RobotModel) -> None:
-    """One reused DAQP workspace across changing problems, against a fresh one each time."""
+    """One reused DAQP workspace across changing problems, against a fresh one each time.
+
+    The stance goes from both feet to the left, the right (the same dimensions, another
+    active set) and back to both.
+    """
     warm = WholeBodyController(robot)
     q, v = perturbed_state(robot)
-    for k in range(4):
+    for k, stance in enumerate([("left", "right"), ("left",), ("right",), ("left", "right")]):
         robot.update(q, v * (1.0 - 0.2 * k))
-        problem = warm.build(standing_references(robot, 15.0 * k)).problem
+        references = replace(standing_references(robot, 15.0 * k), stance=stance)
+        problem = warm.build(references).problem
         a, b = warm.solver.solve(problem), QpSolver().solve(problem)
         assert a.u is not None
         assert b.u is not None

@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from footfall.locomotion.swing import SwingReference, SwingTrajectory, yaw_quaternion
+from footfall.locomotion.swing import SwingReference, SwingTrajectory, heading, yaw_quaternion
 from footfall.locomotion.walker import WalkerTick, WholeBodyWalker
 
-__all__ = ["SwingReference", "SwingTrajectory", "WalkerTick", "WholeBodyWalker", "yaw_quaternion"]
+__all__ = [
+    "SwingReference",
+    "SwingTrajectory",
+    "WalkerTick",
+    "WholeBodyWalker",
+    "heading",
+    "yaw_quaternion",
+]

@@ -63,6 +63,11 @@ def yaw_quaternion(yaw: float) -> FloatArray:
     return from_axis_angle(np.array([0.0, 0.0, 1.0]), yaw)
 
 
+def heading(rotation: FloatArray) -> float:
+    """Return the yaw [rad] of a rotation matrix: the angle of its x axis about world z."""
+    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
+
+
 @dataclass(frozen=True)
 class SwingReference:
     """The sole's reference at one instant.

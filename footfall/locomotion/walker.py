@@ -27,7 +27,7 @@ from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidInputError
 from footfall.footsteps import Footstep, Gait, Side, Terrain
-from footfall.locomotion.swing import SwingTrajectory, yaw_quaternion
+from footfall.locomotion.swing import SwingTrajectory, heading, yaw_quaternion
 from footfall.math import QuaternionSpline, from_rotation_matrix, multiply
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
@@ -159,7 +159,7 @@ class WholeBodyWalker:
         planned = self._swings.get(side)
         if planned is None or planned[0] != index:
             placement = self.robot.frame_placement(self._frames[side])
-            start_yaw = float(np.arctan2(placement.rotation[1, 0], placement.rotation[0, 0]))
+            start_yaw = heading(placement.rotation)
             footstep = self.footsteps[index]
             swing = (
                 placement.translation,

@@ -77,12 +77,7 @@ def closer_antipode(reference: QuaternionPoint, zeta: npt.ArrayLike) -> Quaterni
 
     The acceleration flips with ζ and ζ̇, so the flipped trajectory is again consistent.
     """
-    return _closer_antipode(reference, as_quaternion(zeta, unit=False))
-
-
-def _closer_antipode(reference: QuaternionPoint, q: FloatArray) -> QuaternionPoint:
-    """:func:`closer_antipode` for a checked ζ."""
-    if float(reference.zeta @ q) >= 0.0:
+    if float(reference.zeta @ as_quaternion(zeta, unit=False)) >= 0.0:
         return reference
     return QuaternionPoint(-reference.zeta, -reference.zeta_dot, -reference.zeta_ddot)
 

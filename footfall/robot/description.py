@@ -122,7 +122,7 @@ TALOS = RobotDescription(
     # With the corners on the edges, the QP puts the centre of pressure on the toe edge in
     # early single support: the heel lifts and the stance foot twists by 15° and slides
     # 3 cm every step of `walk`; 3 cm inside, by 3° and 1 cm. The price: pushes while
-    # walking survived drop by a fifth to two fifths (README). (G1's 5.5 cm wide sole has
+    # walking survived drop by 12–40 % (README). (G1's 5.5 cm wide sole has
     # no room for a margin: 1 cm made it fall in `lean`.)
     sole_margin=0.03,
 )

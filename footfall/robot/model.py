@@ -50,6 +50,13 @@ def dynamics_urdf(description: RobotDescription) -> str:
     return ET.tostring(root, encoding="unicode")
 
 
+def _frozen(array: npt.ArrayLike) -> FloatArray:
+    """Return a read-only float copy: results of one update, shared by all its readers."""
+    result = np.array(array, dtype=np.float64)
+    result.flags.writeable = False
+    return result
+
+
 def sole_frame_name(description: RobotDescription, side: str) -> str:
     """Return the name footfall gives the sole frame of foot ``side`` ("left"/"right")."""
     return f"footfall_{side}_sole"
@@ -177,9 +184,9 @@ class RobotModel:
 
         Kinematics with zero acceleration (so frame accelerations are the drifts J̇v),
         joint Jacobians, frame placements, the mass matrix M (CRBA, symmetrised) and its
-        inverse, the
-        nonlinear effects h = C v + g, the CoM with its velocity and Jacobian, and the
-        centroidal momentum matrix with its drift.
+        inverse, the nonlinear effects h = C v + g, the CoM with its velocity and Jacobian,
+        and the centroidal momentum matrix with its drift. The model keeps copies of q and
+        v; the arrays the accessors return are read-only.
 
         Raises
         ------
@@ -187,22 +194,22 @@ class RobotModel:
             Bad q or v.
         """
         m, d = self.model, self.data
-        self._q = as_array(q, "q", (m.nq,))
-        self._v = as_array(v, "v", (m.nv,))
+        self._q = as_array(q, "q", (m.nq,)).copy()
+        self._v = as_array(v, "v", (m.nv,)).copy()
         # One pass for kinematics, Jacobians, M (symmetrised), h, the CoM quantities and
         # A_g; M⁻¹ by the O(n²) articulated-body algorithm; then the centroidal drift at
         # q̈ = 0, whose kinematic pass leaves data.a at zero acceleration for the frame
         # drifts.
         pin.computeAllTerms(m, d, self._q, self._v)
-        self._mass_matrix = np.array(d.M)
-        self._nonlinear = np.array(d.nle)
-        self._com = np.array(d.com[0])
-        self._com_velocity = np.array(d.vcom[0])
-        self._com_jacobian = np.array(d.Jcom)
-        self._centroidal = np.array(d.Ag)
-        self._inverse_mass_matrix = np.array(pin.computeMinverse(m, d, self._q))
+        self._mass_matrix = _frozen(d.M)
+        self._nonlinear = _frozen(d.nle)
+        self._com = _frozen(d.com[0])
+        self._com_velocity = _frozen(d.vcom[0])
+        self._com_jacobian = _frozen(d.Jcom)
+        self._centroidal = _frozen(d.Ag)
+        self._inverse_mass_matrix = _frozen(pin.computeMinverse(m, d, self._q))
         pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, self._zero_acceleration)
-        self._centroidal_drift = np.array(d.dhg.vector)
+        self._centroidal_drift = _frozen(d.dhg.vector)
         pin.updateFramePlacements(m, d)
         self._jacobians.clear()  # computed again on first use
 
@@ -268,8 +275,7 @@ class RobotModel:
         jacobian = self._jacobians.get(name)
         if jacobian is None:
             frame = self.frame_id(name)
-            jacobian = np.array(pin.getFrameJacobian(self.model, self.data, frame, HYBRID))
-            jacobian.flags.writeable = False
+            jacobian = _frozen(pin.getFrameJacobian(self.model, self.data, frame, HYBRID))
             self._jacobians[name] = jacobian
         return jacobian
 

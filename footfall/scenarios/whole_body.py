@@ -28,7 +28,7 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, ScenarioError, SimulationDivergedError
 from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
-from footfall.locomotion import WholeBodyWalker
+from footfall.locomotion import WholeBodyWalker, heading
 from footfall.robot import RobotModel, get_robot
 from footfall.robot.description import ROBOTS
 from footfall.robot.model import sole_frame_name
@@ -379,7 +379,7 @@ def _walk(
             "qp_ok": np.array(float(tick.result.status == "optimal")),
             "left_sole": soles["left"],
             "right_sole": soles["right"],
-            **{f"{s}_sole_yaw": np.array(_yaw(p.rotation)) for s, p in placements.items()},
+            **{f"{s}_sole_yaw": np.array(heading(p.rotation)) for s, p in placements.items()},
             **{f"{s}_stance": np.array(float(s in tick.stance)) for s in frames},
         }
         for key, value in values.items():
@@ -445,15 +445,12 @@ def _metrics(
     }
 
 
-def _yaw(rotation: FloatArray) -> float:
-    return float(np.arctan2(rotation[1, 0], rotation[0, 0]))
-
-
 def _stance_slip(log: Mapping[str, FloatArray]) -> dict[str, float]:
     """Return how far a stance sole slid [m] and twisted [deg] while it stood, at most.
 
-    A sole stands from the tick its foot joins the support to the tick it leaves it; it
-    should not move meanwhile.
+    A sole stands from the tick its foot joins the planned support to the tick it leaves
+    it; it should not move meanwhile. A foot that lands late or lifts early counts its
+    motion in the air as slip.
     """
     slip, twist = 0.0, 0.0
     for side in ("left", "right"):

@@ -3,9 +3,11 @@
 Per tick (after ``RobotModel.update``): contact maps (4.1)–(4.4) for the soles in stance,
 the input dynamics (4.5)–(4.7), the tasks — CoM wrench with angular momentum regulation
 (4.9)–(4.13), foot accelerations (4.14)–(4.21) (zero in stance at a high weight, tracking
-in swing at a weight 10 times lower; footnote 4 has about 100), torso orientation by quaternion
-tracking (4.22)–(4.25), posture (4.26)–(4.27), regularization (4.28) — and the QP (4.31)
-with torque limits, 0 ≤ ρ ≤ ρ_max and joint limits by constraint attractors (Sec. 3.3).
+in swing at a weight 10 times lower; footnote 4 has about 100), torso orientation by
+quaternion tracking (4.22)–(4.25), posture (4.26)–(4.27) — the regularization (4.28) on
+the diagonal of H, and the QP (4.31) with torque limits, 0 ≤ ρ ≤ ρ_max and joint limits
+by constraint attractors (Sec. 3.3). Contact corners sit ``sole_margin`` inside the
+soles' edges.
 
 If the QP fails, no NaN or unbounded torque leaves the controller: the last valid torques,
 clipped to the limits, are sent again (zero torques before any valid solution), and the
@@ -176,6 +178,8 @@ class WholeBodyController:
             upper_body = robot.description.upper_body_posture_weight
         self._posture_weights = np.where(robot.leg_joints(), g.posture_weight, upper_body)
         self._com_weights = np.repeat([g.com_force_weight, g.com_torque_weight], 3)
+        for weights in (self._posture_weights, self._com_weights):
+            weights.flags.writeable = False  # shared with every tick's tasks
         self._last_torques = np.zeros(robot.nv - 6)
 
     def build(self, references: WbcReferences) -> WbcProblem:

@@ -88,7 +88,9 @@ class QpSolver:
     """A QP backend: ``"daqp"`` (default) or ``"proxqp"``.
 
     Both are warm-started from the previous tick while the problem's dimensions stay the
-    same (a contact switch changes them and starts the solver cold). DAQP keeps one
+    same; a change of dimensions (one foot to two, or back) starts the solver cold. A
+    switch from one foot to the other keeps them: the previous active set is then only a
+    poorer start, which the solver corrects. DAQP keeps one
     workspace (``daqp.Model``) whose data are replaced each tick, so its active set carries
     over: one iteration instead of about ten, and 20–40 % off the solve (walking Talos, G1).
     ProxQP starts from the previous primal and dual solution.
@@ -130,10 +132,12 @@ class QpSolver:
             model = daqp.Model()  # keeps its own references to the arrays it is given
             exitflag, _ = model.setup(H, f, A, upper, lower)
             self._daqp_model, self._daqp_shape = model, shape
+            stage = "setup"
         else:
             exitflag = self._daqp_model.update(H=H, f=f, A=A, bupper=upper, blower=lower)
+            stage = "update"
         if exitflag < 0:
-            return None, f"DAQP setup exit flag {exitflag}"
+            return None, f"DAQP {stage} exit flag {exitflag}"
         x, _, exitflag, _ = self._daqp_model.solve()
         if exitflag < 1:
             return None, f"DAQP exit flag {exitflag}"

@@ -108,8 +108,9 @@ def joint_acceleration_task(
     """
     n_act = dynamics.n_act
     a_des = as_array(desired, f"{name} desired acceleration", (n_act,))
-    d = a_des - dynamics.multibody_acceleration[-n_act:]
-    return _task(name, dynamics.Q[-n_act:], d, weight, per_input_change)
+    joints = slice(dynamics.Q.shape[0] - n_act, None)  # after the base's six
+    d = a_des - dynamics.multibody_acceleration[joints]
+    return _task(name, dynamics.Q[joints], d, weight, per_input_change)
 
 
 def com_wrench_task(
