@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 
 from footfall.errors import ScenarioError
+from footfall.robot import TALOS, RobotModel, get_robot
 from footfall.scenarios.catalog import load_scenario
 from footfall.scenarios.whole_body import (
     WholeBodyWalkScenario,
+    build_walker,
     load_whole_body_scenario,
     run_whole_body_walk,
 )
@@ -136,3 +138,33 @@ def test_stance_slip_is_the_largest_motion_of_a_standing_sole() -> None:
     metrics = _stance_slip(log)
     assert metrics["stance_slip_max_m"] == pytest.approx(0.010)
     assert metrics["stance_twist_max_deg"] == pytest.approx(4.0)
+
+
+def test_a_wbc_table_sets_whole_body_gains_per_robot(tmp_path: Path) -> None:
+    path = tmp_path / "gains.toml"
+    path.write_text(
+        SHORT_WALK
+        + "\n[wbc]\nsole_margin = 0\nswing_weight = 2e3\n"
+        + "\n[robots.g1.wbc]\nupper_body_posture_weight = 0.5\n"
+    )
+    talos, g1 = (load_whole_body_scenario(path, robot) for robot in ("talos", "g1"))
+    assert talos.wbc_gains.sole_margin == 0.0
+    assert talos.wbc_gains.swing_weight == 2e3
+    assert talos.wbc_gains.upper_body_posture_weight is None  # the robot's
+    assert g1.wbc_gains.upper_body_posture_weight == 0.5
+    robot = RobotModel(get_robot("talos"))
+    walker = build_walker(talos, robot)
+    np.testing.assert_array_equal(walker.wbc.contacts["left"].corners, TALOS.sole.corners())
+
+
+def test_bad_wbc_keys_are_refused_by_name(tmp_path: Path) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text(SHORT_WALK + "\n[wbc]\nswing_wieght = 1.0\n")
+    with pytest.raises(ScenarioError, match="swing_wieght"):
+        load_whole_body_scenario(path)
+    path.write_text(SHORT_WALK + "\n[wbc]\nsole_margin = 0.2\n")
+    with pytest.raises(ScenarioError, match="sole margin"):
+        load_whole_body_scenario(path)
+    path.write_text(SHORT_WALK + '\n[wbc]\nfriction = "high"\n')
+    with pytest.raises(ScenarioError, match="friction"):
+        load_whole_body_scenario(path)

@@ -2,10 +2,12 @@
 
 A scenario file names the robot, the terrain, the plan (``[plan]`` as in point-mass walking;
 ``step_width`` defaults to the robot's stance width and the plan starts where the robot
-stands), the gait, the DCM and swing gains (``[control]``), the sensing noise
-(``[sensing]``) and the perturbations (``[[perturbation]]``, on the pelvis/base). The table
-``[robots.NAME]`` holds per-robot replacements of any of these tables' keys, e.g. a
-shorter step for G1, and may replace the perturbation list (``[[robots.NAME.perturbation]]``).
+stands), the gait, the DCM and swing gains (``[control]``), whole-body weights and gains
+(``[wbc]``: any number-valued field of :class:`~footfall.wbc.WbcGains`, e.g.
+``sole_margin``), the sensing noise (``[sensing]``) and the perturbations
+(``[[perturbation]]``, on the pelvis/base). The table ``[robots.NAME]`` holds per-robot
+replacements of any of these tables' keys, e.g. a shorter step for G1, and may replace
+the perturbation list (``[[robots.NAME.perturbation]]``).
 
 The controller reads MuJoCo's ground-truth state through the bridge, optionally with
 Gaussian noise on the measured base position and velocity; the disturbance observer reads
@@ -19,7 +21,7 @@ import os
 import time
 from collections.abc import Callable, Mapping
 from contextlib import ExitStack
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -30,7 +32,7 @@ from footfall.errors import InvalidInputError, ScenarioError, SimulationDiverged
 from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
 from footfall.locomotion import WholeBodyWalker, heading
 from footfall.robot import RobotModel, get_robot
-from footfall.robot.description import ROBOTS
+from footfall.robot.description import ROBOTS, RobotDescription
 from footfall.robot.model import sole_frame_name
 from footfall.scenarios.common import (
     gait_from,
@@ -51,11 +53,12 @@ from footfall.sim.perturbations import (
 )
 from footfall.sim.video import VideoRecorder, follow_robot, open_video
 from footfall.walking import StepAdjustment, WalkingParameters, dcm
+from footfall.wbc import WbcGains
 
 FALL_HEIGHT_RATIO = 0.6
 """The robot has fallen when its CoM is below this share of its standing height."""
 
-OVERRIDABLE = {"terrain", "plan", "gait", "control", "sensing", "perturbation"}
+OVERRIDABLE = {"terrain", "plan", "gait", "control", "wbc", "sensing", "perturbation"}
 """What a ``[robots.NAME]`` table may replace."""
 
 MAX_ADJUSTMENT = 0.2
@@ -99,6 +102,7 @@ class WholeBodyWalkScenario:
     gait: Gait
     parameters: WalkingParameters
     clearance: float
+    wbc_gains: WbcGains
     sensing: Sensing
     perturbations: tuple[Perturbation, ...]
     duration: float
@@ -111,6 +115,30 @@ class WholeBodyWalkResult:
     scenario: WholeBodyWalkScenario
     log: dict[str, FloatArray]
     metrics: dict[str, Any]
+
+
+def _wbc_gains(table: Table, description: RobotDescription) -> WbcGains:
+    """Return the default gains with the table's number-valued fields replaced.
+
+    Raises
+    ------
+    ScenarioError
+        An unknown or non-numeric key, or a sole margin that leaves no sole.
+    """
+    defaults = WbcGains()
+    numbers = {
+        f.name
+        for f in fields(WbcGains)
+        if isinstance(getattr(defaults, f.name), float) or getattr(defaults, f.name) is None
+    }
+    given: dict[str, Any] = {n: table.get(n, float) for n in sorted(numbers) if table.has(n)}
+    table.finish()
+    if "sole_margin" in given:
+        try:
+            description.sole.corners(given["sole_margin"])
+        except InvalidInputError as error:
+            raise ScenarioError(f"[wbc] of {description.name}: {error}") from error
+    return replace(defaults, **given)
 
 
 def _merged(root: Table, name: str, overrides: Mapping[str, Any]) -> Table:
@@ -191,6 +219,7 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
         )
         clearance = control.get("clearance", float, 0.05)
         control.finish()
+        wbc_gains = _wbc_gains(_merged(root, "wbc", overrides), description)
         sensing_table = _merged(root, "sensing", overrides)
         sensing = Sensing(
             sensing_table.get("base_position_noise", float, 0.0),
@@ -212,6 +241,7 @@ def load_whole_body_scenario(source: str | Path, robot: str | None = None) -> Wh
             gait=gait,
             parameters=parameters,
             clearance=clearance,
+            wbc_gains=wbc_gains,
             sensing=sensing,
             perturbations=perturbations,
             duration=root.get("duration", float, footsteps[-1].touchdown_time + settle),
@@ -281,6 +311,7 @@ def build_walker(scenario: WholeBodyWalkScenario, robot: RobotModel) -> WholeBod
         scenario.parameters,
         scenario.terrain,
         scenario.clearance,
+        scenario.wbc_gains,
     )
 
 
