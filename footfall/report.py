@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -16,6 +17,16 @@ from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
 from footfall.scenarios.running import RunningResult
 from footfall.scenarios.walking import WalkingResult
 from footfall.scenarios.whole_body import WholeBodyWalkResult
+
+
+def _save(fig: Any, path: Path, dpi: int) -> Path:
+    """Lay out, write and close the figure; return its path."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
 
 
 def write_metrics(metrics: Mapping[str, object], out_dir: Path) -> Path:
@@ -71,11 +82,7 @@ def plot_orientation(result: OrientationTrackingResult, out_dir: Path) -> Path:
     axes[2].legend(ncol=3, loc="lower right")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    path = out_dir / "orientation_tracking.png"
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return _save(fig, out_dir / "orientation_tracking.png", 120)
 
 
 def write_log(series: Mapping[str, np.ndarray], out_dir: Path) -> Path:
@@ -117,10 +124,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(ncol=3, loc="upper left")
-    fig.tight_layout()
-    paths.append(out_dir / "dcm_ecmp.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "dcm_ecmp.png", 120))
 
     planned, placed = log["planned_footholds"], log["footholds"]
     n_placed = int(np.sum(log["touchdown_times"] <= t[-1] + 1e-9))
@@ -154,10 +158,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     top.set_ylabel("y [m]")
     top.set_xlabel("x [m]")
     top.set_aspect("equal", adjustable="datalim")
-    fig.tight_layout()
-    paths.append(out_dir / "terrain_views.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "terrain_views.png", 120))
 
     fig, ax = plt.subplots(figsize=(10.0, 3.5))
     for i, axis in enumerate("xyz"):
@@ -168,10 +169,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     ax.set_title(f"{result.scenario.name}: unknown force and its estimate (cf. Fig. 5.16)")
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=6, loc="upper right")
-    fig.tight_layout()
-    paths.append(out_dir / "force_estimate.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "force_estimate.png", 120))
     return paths
 
 
@@ -249,10 +247,7 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
         row[0].set_title(f"{run.variant.name}", loc="left")
     axes[0, 2].legend(loc="upper right", markerscale=8)
     fig.suptitle(f"{scenario.name}: phase plots (cf. Fig. 6.10; star: start)")
-    fig.tight_layout()
-    paths.append(out_dir / "running_phase.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "running_phase.png", 110))
 
     fig, (top, errors) = plt.subplots(2, 1, figsize=(11.0, 7.5))
     if isinstance(scenario.terrain, SteppingStonesTerrain):
@@ -279,10 +274,7 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
     errors.set_ylabel("foothold error [cm]")
     errors.grid(True, alpha=0.3)
     errors.legend()
-    fig.tight_layout()
-    paths.append(out_dir / "running_footholds.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "running_footholds.png", 110))
 
     steps = result.runs[0].steps
     fig, axes = plt.subplots(5, 1, figsize=(9.0, 9.0), sharex=True)
@@ -299,10 +291,7 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("touch-down time [s]")
     axes[0].set_title(f"{scenario.name} ({result.runs[0].variant.name}): gait per step")
-    fig.tight_layout()
-    paths.append(out_dir / "running_steps.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(_save(fig, out_dir / "running_steps.png", 110))
 
     deviation = result.runs[0].log.get("intersection_deviation")
     if deviation is not None and len(deviation):
@@ -315,10 +304,7 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
         ax.set_title(f"{scenario.name}: force-ray intersection about its mean (cf. Fig. 6.12)")
         ax.grid(True, alpha=0.3)
         ax.legend()
-        fig.tight_layout()
-        paths.append(out_dir / "force_focus.png")
-        fig.savefig(paths[-1], dpi=110)
-        plt.close(fig)
+        paths.append(_save(fig, out_dir / "force_focus.png", 110))
     return paths
 
 
@@ -354,11 +340,7 @@ def plot_transition(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> 
     for ax in (speed, height, top):
         ax.grid(True, alpha=0.3)
     speed.set_title(f"{name}: DCM walking → BID running → DCM walking")
-    fig.tight_layout()
-    path = out_dir / "transition.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, out_dir / "transition.png", 110)
 
 
 def plot_balance(result: BalanceResult, name: str, out_dir: Path) -> Path:
@@ -385,8 +367,4 @@ def plot_balance(result: BalanceResult, name: str, out_dir: Path) -> Path:
     feet.legend()
     for ax in (com, feet):
         ax.grid(True, alpha=0.3)
-    fig.tight_layout()
-    path = out_dir / "balance.png"
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return _save(fig, out_dir / "balance.png", 110)
