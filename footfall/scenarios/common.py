@@ -190,13 +190,7 @@ def gait_from(table: Table) -> Gait:
     if kind == "point_foot":
         gait = PointFootGait(table.get("final_duration", float, 0.5))
     else:
-        default = FiniteFootGait()
-        gait = FiniteFootGait(
-            table.get("double_support_duration", float, default.double_support_duration),
-            table.get("heel_offset", float, default.heel_offset),
-            table.get("toe_offset", float, default.toe_offset),
-            table.get("final_duration", float, default.final_duration),
-        )
+        gait = table.numbers_into(FiniteFootGait())
     table.finish()
     return gait
 

@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, TypeVar
+from dataclasses import fields, replace
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from footfall.errors import ScenarioError
 
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
 T = TypeVar("T")
+D = TypeVar("D", bound="DataclassInstance")
 _REQUIRED: Any = object()
 
 
@@ -78,6 +83,20 @@ class Table:
     def table(self, key: str) -> Table:
         """Return the sub-table ``key``."""
         return Table(self.get(key, dict), self._key(key))
+
+    def numbers_into(self, defaults: D) -> D:
+        """Return the dataclass ``defaults`` with its numbers replaced by this table's keys.
+
+        The numbers are the fields whose default is a float or None (an optional number);
+        each key present is read as a float, the other fields keep their defaults.
+        """
+        names = [
+            f.name
+            for f in fields(defaults)
+            if isinstance(getattr(defaults, f.name), float) or getattr(defaults, f.name) is None
+        ]
+        given: dict[str, Any] = {name: self.get(name, float) for name in names if self.has(name)}
+        return replace(defaults, **given)
 
     def finish(self) -> None:
         """Raise for keys that were never read."""

@@ -132,14 +132,7 @@ def _parameters(gait: Table, control: Table, model: Table) -> RunningParameters:
     design = None
     if gait.has("design"):
         d = gait.table("design")
-        base = GaitDesign()
-        design = GaitDesign(
-            d.get("flight_fraction", float, base.flight_fraction),
-            d.get("max_stride", float, base.max_stride),
-            d.get("max_touchdown_leg", float, base.max_touchdown_leg),
-            d.get("nominal_touchdown_height", float, base.nominal_touchdown_height),
-            d.get("nominal_apex_rise", float, base.nominal_apex_rise),
-        )
+        design = d.numbers_into(GaitDesign())
         d.finish()
     margin = control.get("cross_over_margin", float, 0.05)
     leg = control.get("max_touchdown_leg", float, 0.0)

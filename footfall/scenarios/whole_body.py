@@ -21,7 +21,7 @@ import os
 import time
 from collections.abc import Callable, Mapping
 from contextlib import ExitStack
-from dataclasses import dataclass, fields, replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -125,20 +125,14 @@ def _wbc_gains(table: Table, description: RobotDescription) -> WbcGains:
     ScenarioError
         An unknown or non-numeric key, or a sole margin that leaves no sole.
     """
-    defaults = WbcGains()
-    numbers = {
-        f.name
-        for f in fields(WbcGains)
-        if isinstance(getattr(defaults, f.name), float) or getattr(defaults, f.name) is None
-    }
-    given: dict[str, Any] = {n: table.get(n, float) for n in sorted(numbers) if table.has(n)}
+    gains = table.numbers_into(WbcGains())
     table.finish()
-    if "sole_margin" in given:
+    if gains.sole_margin is not None:
         try:
-            description.sole.corners(given["sole_margin"])
+            description.sole.corners(gains.sole_margin)
         except InvalidInputError as error:
             raise ScenarioError(f"[wbc] of {description.name}: {error}") from error
-    return replace(defaults, **given)
+    return gains
 
 
 def _merged(root: Table, name: str, overrides: Mapping[str, Any]) -> Table:
