@@ -28,37 +28,28 @@ from pathlib import Path
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.math import QuaternionPoint, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
 from footfall.scenarios.whole_body import build_walker, load_whole_body_scenario
 from footfall.sim.mujoco_sim import MujocoRobot
-from footfall.wbc import WbcReferences, WholeBodyController
+from footfall.wbc import hold_standing, standard_controller
 
 TICKS = 300
-
-
-def standing_references(robot: RobotModel) -> WbcReferences:
-    """Return the references of standing still on both feet in the current posture."""
-    torso = robot.frame_placement(robot.description.torso_frame).rotation
-    force = np.array([0.0, 0.0, robot.total_mass * 9.81])
-    point = QuaternionPoint(from_rotation_matrix(torso), np.zeros(4), np.zeros(4))
-    return WbcReferences(force, ("left", "right"), {}, point)
 
 
 def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray]:
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
-    controller = WholeBodyController(robot, backend=backend)
-    solver = controller.solver
+    wbc = standard_controller(robot, solver=backend)
+    controller, solver = wbc.controller, wbc.controller.solver
     robot.update(*sim.state())
-    references = standing_references(robot)
+    contacts = hold_standing(wbc)
     parts: dict[str, list[float]] = {"update": [], "assembly": [], "qp": [], "tick": []}
     for _ in range(TICKS):
         q, v = sim.state()
         t0 = time.perf_counter()
         robot.update(q, v)
         t1 = time.perf_counter()
-        problem = controller.build(references).problem
+        problem = controller.build(contacts).problem
         t2 = time.perf_counter()
         solution = solver.solve(problem)
         t3 = time.perf_counter()
@@ -106,14 +97,14 @@ def measure_frozen(description: RobotDescription) -> FloatArray:
     robot = RobotModel(description)
     q, v = MujocoRobot(description, robot).state()
     robot.update(q, v)
-    controller = WholeBodyController(robot)
-    references = standing_references(robot)
-    controller.solve(references)  # the first, cold QP solve is not timed
+    wbc = standard_controller(robot)
+    contacts = hold_standing(wbc)
+    wbc.controller.solve(contacts)  # the first, cold QP solve is not timed
     ticks = []
     for _ in range(WALK_TICKS):
         start = time.perf_counter()
         robot.update(q, v)
-        controller.solve(references)
+        wbc.controller.solve(contacts)
         ticks.append(time.perf_counter() - start)
     return 1e3 * np.array(ticks)
 

@@ -70,3 +70,7 @@ class RobotModelError(FootfallError):
 
 class SimulationDivergedError(FootfallError):
     """The physics simulation became unstable (MuJoCo reported bad accelerations)."""
+
+
+class SolverNotFoundError(InvalidInputError):
+    """No QP backend of that name is registered or installed."""

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 from footfall.robot import G1, TALOS
-from footfall.scenarios.balance import com_sine, foot_lifts, run_balance
+from footfall.scenarios.balance import run_balance
+from footfall.whole_body import com_sine, foot_lifts
 
 ROBOTS = {"talos": TALOS, "g1": G1}
 

@@ -3,9 +3,9 @@ import pytest
 
 from footfall.errors import InvalidInputError
 from footfall.footsteps import StairsTerrain
-from footfall.locomotion import SwingTrajectory, heading, yaw_quaternion
-from footfall.locomotion.swing import FROZEN_BEFORE_TOUCHDOWN
 from footfall.math import IDENTITY, rotation_angle, to_rotation_matrix
+from footfall.whole_body import SwingTrajectory, heading, yaw_quaternion
+from footfall.whole_body.swing import FROZEN_BEFORE_TOUCHDOWN
 
 START, TARGET = np.array([0.0, 0.1, 0.0]), np.array([0.6, 0.12, 0.12])
 

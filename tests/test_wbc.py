@@ -1,21 +1,22 @@
-from dataclasses import replace
-
 import numpy as np
 import pinocchio as pin
 import pytest
 
 from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
-from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
+from footfall.math import damped_pseudo_inverse
 from footfall.robot import G1, TALOS, RobotModel
 from footfall.wbc import (
-    QpSolver,
-    Task,
+    SolveStatus,
+    StandardWbc,
+    TaskRows,
     WbcGains,
-    WbcReferences,
-    WholeBodyController,
-    acceleration_task,
+    WbcResult,
+    acceleration_rows,
     assemble,
     contact_maps,
+    get_solver,
+    hold_standing,
+    standard_controller,
 )
 
 
@@ -24,15 +25,17 @@ def robot(request: pytest.FixtureRequest) -> RobotModel:
     return RobotModel(TALOS if request.param == "talos" else G1)
 
 
-def standing_references(robot: RobotModel, lateral_force: float = 0.0) -> WbcReferences:
-    torso = robot.frame_placement(robot.description.torso_frame).rotation
-    force = np.array([0.0, lateral_force, robot.total_mass * 9.81])
-    return WbcReferences(
-        force,
-        ("left", "right"),
-        {},
-        QuaternionPoint(from_rotation_matrix(torso), np.zeros(4), np.zeros(4)),
-    )
+LEFT, RIGHT = "footfall_left_sole", "footfall_right_sole"
+BOTH = (LEFT, RIGHT)
+
+
+def stand(wbc: StandardWbc, lateral_force: float = 0.0) -> None:
+    hold_standing(wbc, (0.0, lateral_force))
+
+
+def standing_solve(wbc: StandardWbc, lateral_force: float = 0.0) -> WbcResult:
+    stand(wbc, lateral_force)
+    return wbc.controller.solve(BOTH)
 
 
 def perturbed_state(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
@@ -47,10 +50,11 @@ def test_solution_accelerations_equal_forward_dynamics_with_the_contact_forces(
 ) -> None:
     q, v = perturbed_state(robot)
     robot.update(q, v)
-    controller = WholeBodyController(robot)
-    result = controller.solve(standing_references(robot, 30.0))
-    assert result.status == "optimal"
-    maps = contact_maps(robot, tuple(controller.contacts[s] for s in ("left", "right")))
+    wbc = standard_controller(robot)
+    controller = wbc.controller
+    result = standing_solve(wbc, 30.0)
+    assert result.status is SolveStatus.OPTIMAL
+    maps = contact_maps(robot, tuple(controller.contacts[s] for s in BOTH))
     tau = np.concatenate((np.zeros(6), result.torques)) + maps.generalized @ result.forces
     data = robot.model.createData()
     qdd = pin.aba(robot.model, data, q, v, tau)  # Pinocchio's forward dynamics
@@ -60,8 +64,9 @@ def test_solution_accelerations_equal_forward_dynamics_with_the_contact_forces(
 def test_friction_pyramids_and_torque_limits_hold(robot: RobotModel) -> None:
     q, v = perturbed_state(robot)
     robot.update(q, v)
-    controller = WholeBodyController(robot)
-    result = controller.solve(standing_references(robot, 0.25 * robot.total_mass * 9.81))
+    wbc = standard_controller(robot)
+    controller = wbc.controller
+    result = standing_solve(wbc, 0.25 * robot.total_mass * 9.81)
     assert np.all(np.abs(result.torques) <= robot.torque_limits + 1e-9)
     assert np.all(result.forces >= -1e-9)
     mu = controller.gains.friction
@@ -76,10 +81,11 @@ def test_friction_pyramids_and_torque_limits_hold(robot: RobotModel) -> None:
 def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: RobotModel) -> None:
     q = robot.reference_configuration
     robot.update(q, np.zeros(robot.nv))
-    controller = WholeBodyController(robot)
-    references = standing_references(robot)
-    tasks = controller.build(references).tasks
-    result = controller.solve(references)
+    wbc = standard_controller(robot)
+    controller = wbc.controller
+    stand(wbc)
+    tasks = controller.build(BOTH).tasks
+    result = controller.solve(BOTH)
     D = np.vstack([t.D for t in tasks])
     d = np.concatenate([t.d for t in tasks])
     W = np.concatenate([t.weights for t in tasks])
@@ -100,7 +106,7 @@ def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: 
 def test_contact_maps_equal_corner_jacobians_by_finite_differences(robot: RobotModel) -> None:
     q, v = perturbed_state(robot)
     robot.update(q, v)
-    contact = WholeBodyController(robot).contacts["left"]
+    contact = standard_controller(robot).controller.contacts[LEFT]
     maps = contact_maps(robot, (contact,))
     frame = robot.frame_id(contact.frame)
     data = robot.model.createData()
@@ -130,8 +136,8 @@ def test_contact_maps_equal_corner_jacobians_by_finite_differences(robot: RobotM
 def test_com_wrench_map_is_the_centroidal_momentum_rate_less_gravity(robot: RobotModel) -> None:
     q, v = perturbed_state(robot)
     robot.update(q, v)
-    controller = WholeBodyController(robot)
-    maps = contact_maps(robot, tuple(controller.contacts[s] for s in ("left", "right")))
+    controller = standard_controller(robot).controller
+    maps = contact_maps(robot, tuple(controller.contacts[s] for s in BOTH))
     rng = np.random.default_rng(2)
     rho = rng.uniform(0.0, 40.0, maps.generalized.shape[1])
     tau = np.concatenate((np.zeros(6), rng.normal(scale=5.0, size=robot.nv - 6)))
@@ -144,13 +150,12 @@ def test_com_wrench_map_is_the_centroidal_momentum_rate_less_gravity(robot: Robo
 
 
 def test_proxqp_warm_started_agrees_with_daqp(robot: RobotModel) -> None:
-    daqp, proxqp = WholeBodyController(robot), WholeBodyController(robot, backend="proxqp")
+    daqp, proxqp = standard_controller(robot), standard_controller(robot, solver="proxqp")
     q, v = perturbed_state(robot)
     for k in range(3):  # the second and third solves are warm-started
         robot.update(q, v * (1.0 + 0.1 * k))
-        references = standing_references(robot, 20.0 * k)
-        a, b = daqp.solve(references), proxqp.solve(references)
-        assert a.status == b.status == "optimal"
+        a, b = standing_solve(daqp, 20.0 * k), standing_solve(proxqp, 20.0 * k)
+        assert a.status is b.status is SolveStatus.OPTIMAL
         scale = np.abs(a.torques).max()
         # ProxQP stops at eps_abs = 1e-7 on its KKT residuals; with task weights spread over
         # ten decades that leaves relative torque errors up to ~5e-5 (DAQP solves exactly).
@@ -164,7 +169,9 @@ def test_upper_body_posture_weight_defaults_to_the_robots(robot: RobotModel) -> 
     robot.update(robot.reference_configuration, np.zeros(robot.nv))
 
     def posture_weights(gains: WbcGains) -> np.ndarray:
-        tasks = WholeBodyController(robot, gains).build(standing_references(robot)).tasks
+        wbc = standard_controller(robot, gains)
+        stand(wbc)
+        tasks = wbc.controller.build(BOTH).tasks
         return next(task.weights for task in tasks if task.name == "posture")
 
     default = posture_weights(WbcGains())
@@ -177,15 +184,16 @@ def test_upper_body_posture_weight_defaults_to_the_robots(robot: RobotModel) -> 
 
 def test_bad_task_weights_are_refused_by_name(robot: RobotModel) -> None:
     robot.update(robot.reference_configuration, np.zeros(robot.nv))
-    controller = WholeBodyController(robot)
-    dynamics = controller.build(standing_references(robot)).dynamics
-    J = robot.frame_jacobian(controller.contacts["left"].frame)
-    drift = robot.frame_drift(controller.contacts["left"].frame)
+    wbc = standard_controller(robot)
+    stand(wbc)
+    dynamics = wbc.controller.build(BOTH).dynamics
+    J = robot.frame_jacobian(LEFT)
+    drift = robot.frame_drift(LEFT)
     with pytest.raises(ShapeMismatchError, match=r"weight must have shape \(6,\)"):
-        acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.ones(5))
+        acceleration_rows("foot", J, drift, np.zeros(6), dynamics, np.ones(5))
     with pytest.raises(NonFiniteValueError, match="weight"):
-        acceleration_task("foot", J, drift, np.zeros(6), dynamics, float("nan"))
-    task = acceleration_task("foot", J, drift, np.zeros(6), dynamics, np.arange(1.0, 7.0))
+        acceleration_rows("foot", J, drift, np.zeros(6), dynamics, float("nan"))
+    task = acceleration_rows("foot", J, drift, np.zeros(6), dynamics, np.arange(1.0, 7.0))
     assert task.weights.shape == (6,)
 
 
@@ -195,20 +203,20 @@ def test_warm_started_daqp_agrees_with_cold_solves(robot: RobotModel) -> None:
     The stance goes from both feet to the left, the right (the same dimensions, another
     active set) and back to both.
     """
-    warm = WholeBodyController(robot)
+    warm = standard_controller(robot)
     q, v = perturbed_state(robot)
-    for k, stance in enumerate([("left", "right"), ("left",), ("right",), ("left", "right")]):
+    for k, stance in enumerate([BOTH, (LEFT,), (RIGHT,), BOTH]):
         robot.update(q, v * (1.0 - 0.2 * k))
-        references = replace(standing_references(robot, 15.0 * k), stance=stance)
-        problem = warm.build(references).problem
-        a, b = warm.solver.solve(problem), QpSolver().solve(problem)
+        stand(warm, 15.0 * k)
+        problem = warm.controller.build(stance).problem
+        a, b = warm.controller.solver.solve(problem), get_solver("daqp").solve(problem)
         assert a.u is not None
         assert b.u is not None
         np.testing.assert_allclose(a.u, b.u, rtol=1e-6, atol=1e-6 * np.abs(b.u).max())
 
 
 def test_assemble_refuses_a_regularization_that_is_not_positive() -> None:
-    task = Task("t", np.eye(2), np.ones(2), np.ones(2))
+    task = TaskRows("t", np.eye(2), np.ones(2), np.ones(2))
     bounds = (-np.ones(2), np.ones(2))
     with pytest.raises(InvalidInputError, match="positive weights"):
         assemble([task], np.array([1.0, 0.0]), *bounds)
@@ -218,7 +226,7 @@ def test_assemble_refuses_a_regularization_that_is_not_positive() -> None:
 
 def test_contact_corners_are_the_sole_inset_by_the_robots_margin(robot: RobotModel) -> None:
     sole = robot.description.sole
-    default = WholeBodyController(robot).contacts["left"].corners
+    default = standard_controller(robot).controller.contacts[LEFT].corners
     np.testing.assert_array_equal(default, sole.corners(robot.description.sole_margin))
-    given = WholeBodyController(robot, WbcGains(sole_margin=0.0)).contacts["left"].corners
+    given = standard_controller(robot, WbcGains(sole_margin=0.0)).controller.contacts[LEFT].corners
     np.testing.assert_array_equal(given, sole.corners())

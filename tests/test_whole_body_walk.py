@@ -5,10 +5,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from footfall.scenarios.catalog import load_scenario
 
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
-from footfall.scenarios.catalog import load_scenario
 from footfall.scenarios.whole_body import (
     WholeBodyWalkScenario,
     build_walker,
@@ -98,7 +98,7 @@ def test_bad_scenarios_are_refused_by_name(tmp_path: Path) -> None:
 
 
 def test_the_torso_heading_is_the_feet_mean_yaw_the_short_way_round() -> None:
-    from footfall.locomotion.walker import mean_yaw
+    from footfall.whole_body import mean_yaw
 
     assert mean_yaw(0.2, 0.6) == pytest.approx(0.4)
     assert abs(mean_yaw(3.0, -3.0)) == pytest.approx(math.pi)  # not 0: across ±π
@@ -154,7 +154,8 @@ def test_a_wbc_table_sets_whole_body_gains_per_robot(tmp_path: Path) -> None:
     assert g1.wbc_gains.upper_body_posture_weight == 0.5
     robot = RobotModel(get_robot("talos"))
     walker = build_walker(talos, robot)
-    np.testing.assert_array_equal(walker.wbc.contacts["left"].corners, TALOS.sole.corners())
+    contacts = walker.wbc.controller.contacts
+    np.testing.assert_array_equal(contacts["footfall_left_sole"].corners, TALOS.sole.corners())
 
 
 def test_bad_wbc_keys_are_refused_by_name(tmp_path: Path) -> None:

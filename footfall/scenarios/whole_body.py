@@ -30,7 +30,6 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, ScenarioError, SimulationDivergedError
 from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
-from footfall.locomotion import WholeBodyWalker, heading
 from footfall.robot import RobotModel, get_robot
 from footfall.robot.description import ROBOTS, RobotDescription
 from footfall.robot.model import sole_frame_name
@@ -53,7 +52,8 @@ from footfall.sim.perturbations import (
 )
 from footfall.sim.video import VideoRecorder, follow_robot, open_video
 from footfall.walking import StepAdjustment, WalkingParameters, dcm
-from footfall.wbc import WbcGains
+from footfall.wbc import SolveStatus, WbcGains
+from footfall.whole_body import WalkingAdapter, WholeBodyEmbedding, heading, walking_embedding
 
 FALL_HEIGHT_RATIO = 0.6
 """The robot has fallen when its CoM is below this share of its standing height."""
@@ -296,9 +296,11 @@ def open_viewer(sim: MujocoRobot) -> Any:
     return handle
 
 
-def build_walker(scenario: WholeBodyWalkScenario, robot: RobotModel) -> WholeBodyWalker:
+def build_walker(
+    scenario: WholeBodyWalkScenario, robot: RobotModel
+) -> WholeBodyEmbedding[WalkingAdapter]:
     """Return the scenario's walker on ``robot`` (its state current)."""
-    return WholeBodyWalker(
+    return walking_embedding(
         robot,
         scenario.footsteps,
         scenario.gait,
@@ -323,7 +325,7 @@ def _walk(
     noisy = bool(scenario.sensing.base_position or scenario.sensing.base_velocity)
     # The controller sees the noisy state; logs, metrics and the fall test the true one.
     truth = RobotModel(description) if noisy else robot
-    m, b = robot.total_mass, walker.walking.planner.b
+    m, b = robot.total_mass, walker.reduced.walking.planner.b
     standing_height = float(robot.com[2])
     frames = {side: sole_frame_name(description, side) for side in ("left", "right")}
     touchdowns = np.array([f.touchdown_time for f in scenario.footsteps])
@@ -383,7 +385,7 @@ def _walk(
             viewer.sync()
         if recorder is not None:
             recorder.capture()
-        diagnostics = tick.command.diagnostics
+        diagnostics = tick.command.centroidal.diagnostics
         measured = applied = sim.ground_reaction_force()  # the feet's force sensors
         placements = {s: truth.frame_placement(f) for s, f in frames.items()}
         soles = {s: placement.translation for s, placement in placements.items()}
@@ -401,7 +403,7 @@ def _walk(
             "perturbation": perturbation,
             "torque_ratio": np.array(np.max(np.abs(tick.result.torques) / robot.torque_limits)),
             "tick_s": np.array(elapsed),
-            "qp_ok": np.array(float(tick.result.status == "optimal")),
+            "qp_ok": np.array(float(tick.result.status is SolveStatus.OPTIMAL)),
             "left_sole": soles["left"],
             "right_sole": soles["right"],
             **{f"{s}_sole_yaw": np.array(heading(p.rotation)) for s, p in placements.items()},
@@ -417,7 +419,7 @@ def _walk(
             progress(k / steps)
     log = {key: np.array(values) for key, values in rows.items()}
     log["planned_footholds"] = np.array([f.position for f in scenario.footsteps])
-    log["footholds"] = walker.walking.footholds
+    log["footholds"] = walker.reduced.walking.footholds
     log["landed_footholds"] = landed
     log["touchdown_times"] = touchdowns
     return WholeBodyWalkResult(scenario, log, _metrics(scenario, log, fell))

@@ -12,6 +12,10 @@ rotation R, origin p and hybrid Jacobian J (linear rows first), the world basis 
 B_w = diag(R, R) B, the generalized forces are Jᵀ B_w (a force u at p + R c does the
 virtual work of the wrench [u; R c × u] at p), and the CoM wrench is B_w shifted from p to
 the CoM: moment rows plus (p − x_com) × u.
+
+A sole in contact also holds still: its rows ask for zero sole acceleration (4.21) at a
+high weight (footnote 4 of chapter 4), so a contact is a task too (:meth:`SoleContact.rows`),
+active while the contact is.
 """
 
 from __future__ import annotations
@@ -26,8 +30,12 @@ from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
 from footfall.math import skew
 from footfall.robot.model import RobotModel
+from footfall.wbc.tasks.base import TaskContext, TaskRows, acceleration_rows
 
 EDGES_PER_CORNER = 4
+
+_REST = np.zeros(6)
+_REST.flags.writeable = False  # a sole at rest: zero acceleration, shared by every tick
 
 
 def pyramid_edges(normal: FloatArray, tangent: FloatArray, friction: float) -> FloatArray:
@@ -60,6 +68,9 @@ class SoleContact:
         Corner positions in the sole frame [m], shape (4, 3).
     friction
         μ, the friction coefficient.
+    weight
+        Of its zero-acceleration rows, per unit of input change
+        (:mod:`footfall.wbc.tasks.base`).
     basis
         The wrench basis B about the sole origin in the sole frame, shape (6, n_ρ):
         column i is [u_i; c_i × u_i], corner by corner, edge by edge (derived).
@@ -68,11 +79,14 @@ class SoleContact:
     frame: str
     corners: FloatArray
     friction: float = 0.7
+    weight: float = 1e5
     basis: FloatArray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not (math.isfinite(self.friction) and self.friction > 0.0):
             raise InvalidGainError(f"friction must be positive, got {self.friction}")
+        if not (math.isfinite(self.weight) and self.weight > 0.0):
+            raise InvalidGainError(f"contact weight must be positive, got {self.weight}")
         corners = np.asarray(self.corners, dtype=np.float64).reshape(-1, 3)
         edges = pyramid_edges(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]), self.friction)
         u = np.tile(edges, (len(corners), 1))
@@ -81,9 +95,20 @@ class SoleContact:
         object.__setattr__(self, "basis", np.vstack((u.T, np.cross(c, u).T)))
 
     @property
+    def name(self) -> str:
+        """The contact's name: its frame's."""
+        return self.frame
+
+    @property
     def size(self) -> int:
         """Number of force magnitudes ρ of this contact."""
         return EDGES_PER_CORNER * len(self.corners)
+
+    def rows(self, context: TaskContext) -> TaskRows:
+        """Return the stance rows: zero hybrid acceleration of the sole frame (4.21)."""
+        robot = context.robot
+        J, drift = robot.frame_jacobian(self.frame), robot.frame_drift(self.frame)
+        return acceleration_rows(self.frame, J, drift, _REST, context.dynamics, self.weight)
 
 
 class ContactMaps(NamedTuple):

@@ -7,13 +7,15 @@ With u = [τ_act; ρ] (4.6), the equations of motion read M q̈ + h = τA_u u (4
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.robot.model import RobotModel
-from footfall.wbc.contacts import ContactMaps
+
+if TYPE_CHECKING:  # contacts import the tasks' base, which imports this module
+    from footfall.wbc.contacts import ContactMaps
 
 
 class InputDynamics(NamedTuple):

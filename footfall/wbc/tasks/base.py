@@ -1,7 +1,13 @@
-"""Whole-body tasks in the form d_des = D u (thesis Sec. 4.2, (4.8)).
+"""The task protocol and the row helpers (thesis Sec. 4.2, (4.8)).
 
-Each task carries its weights W (diagonal). The acceleration tasks all follow one pattern:
-a task acceleration a = J q̈ + J̇v with q̈ = q̈_MB + Q u (4.7) gives
+A task gives, each tick, its rows in the form d_des = D u with diagonal weights W
+(:class:`TaskRows`), from the robot's current state, the input dynamics (4.5)–(4.7) and
+the contact maps (4.1)–(4.4) (:class:`TaskContext`), and its own reference; ``None`` when
+it has nothing to ask this tick. The controller only stacks the rows. A new task kind is
+one class with a ``rows`` method, in a file of its own (:mod:`footfall.wbc.tasks`).
+
+The acceleration tasks all follow one pattern: a task acceleration a = J q̈ + J̇v with
+q̈ = q̈_MB + Q u (4.7) gives
 
     D = J Q,    d_des = a_des − J̇v − J q̈_MB,
 
@@ -20,7 +26,8 @@ Hessian's condition number reaches 1e15 and an active-set solver stalls.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from abc import ABC, abstractmethod
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -28,11 +35,15 @@ import numpy.typing as npt
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import ShapeMismatchError
+from footfall.robot.model import RobotModel
 from footfall.wbc.dynamics import InputDynamics
 
+if TYPE_CHECKING:  # contacts give their own rows: they import this module
+    from footfall.wbc.contacts import ContactMaps
 
-class Task(NamedTuple):
-    """d_des = D u with diagonal weights.
+
+class TaskRows(NamedTuple):
+    """d_des = D u with diagonal weights (4.8).
 
     Attributes
     ----------
@@ -52,8 +63,48 @@ class Task(NamedTuple):
     weights: FloatArray
 
 
-def _weights(weight: npt.ArrayLike, size: int) -> FloatArray:
-    """Return the diagonal of W: a scalar is repeated, a vector must have ``size`` entries."""
+class TaskContext(NamedTuple):
+    """What a task's rows are built from, one tick (after ``RobotModel.update``).
+
+    Attributes
+    ----------
+    robot
+        The model, its state current.
+    dynamics
+        q̈ = q̈_MB + Q u (4.5)–(4.7) for this tick's contacts.
+    maps
+        The maps of the active contacts' force magnitudes ρ (4.1)–(4.4), (4.12).
+    """
+
+    robot: RobotModel
+    dynamics: InputDynamics
+    maps: ContactMaps
+
+
+class Task(ABC):
+    """A whole-body task: rows d_des = D u (4.8) from the model and its reference.
+
+    Attributes
+    ----------
+    name
+        For logs, and to find the task in a list.
+    """
+
+    name: str
+
+    @abstractmethod
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        """Return this tick's rows, or None when the task is inactive this tick."""
+
+
+def task_weights(weight: npt.ArrayLike, size: int) -> FloatArray:
+    """Return the diagonal of W: a scalar is repeated, a vector must have ``size`` entries.
+
+    Raises
+    ------
+    ShapeMismatchError, NonFiniteValueError
+        A vector of another size, or NaN.
+    """
     if isinstance(weight, float | int) and math.isfinite(weight):  # the common case, fast
         return np.full(size, float(weight))
     array = as_array(weight, "weight")
@@ -64,17 +115,17 @@ def _weights(weight: npt.ArrayLike, size: int) -> FloatArray:
     return array
 
 
-def _task(
+def _rows(
     name: str, D: FloatArray, d: FloatArray, weight: npt.ArrayLike, per_input_change: bool
-) -> Task:
-    """Return the task with W per unit of input change (row i: w/‖D_i‖²) or as given."""
-    weights = _weights(weight, D.shape[0])
+) -> TaskRows:
+    """Return the rows with W per unit of input change (row i: w/‖D_i‖²) or as given."""
+    weights = task_weights(weight, D.shape[0])
     if per_input_change:
         weights = weights / np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
-    return Task(name, D, d, weights)
+    return TaskRows(name, D, d, weights)
 
 
-def acceleration_task(
+def acceleration_rows(
     name: str,
     jacobian: FloatArray,
     drift: FloatArray,
@@ -82,8 +133,8 @@ def acceleration_task(
     dynamics: InputDynamics,
     weight: npt.ArrayLike,
     per_input_change: bool = True,
-) -> Task:
-    """Return the task a_des = J q̈ + J̇v as D u = d (4.21), (4.24).
+) -> TaskRows:
+    """Return the rows of a_des = J q̈ + J̇v as D u = d (4.21), (4.24).
 
     ``weight`` is per unit of input change (see the module docstring), or, with
     ``per_input_change`` false, per squared unit of task acceleration.
@@ -91,38 +142,23 @@ def acceleration_task(
     a_des = as_array(desired, f"{name} desired acceleration", (jacobian.shape[0],))
     D = jacobian @ dynamics.Q
     d = a_des - drift - jacobian @ dynamics.multibody_acceleration
-    return _task(name, D, d, weight, per_input_change)
+    return _rows(name, D, d, weight, per_input_change)
 
 
-def joint_acceleration_task(
+def joint_acceleration_rows(
     name: str,
     desired: npt.ArrayLike,
     dynamics: InputDynamics,
     weight: npt.ArrayLike,
     per_input_change: bool = False,
-) -> Task:
-    """Return the task q̈_act,des = S_post q̈ (4.27): D = Q's joint rows, d = q̈_des − q̈_MB,act.
+) -> TaskRows:
+    """Return the rows of q̈_act,des = S_post q̈ (4.27): D = Q's joint rows, d = q̈_des − q̈_MB,act.
 
-    The posture task; ``weight`` as in :func:`acceleration_task`, by default per squared
-    joint acceleration [1/(rad/s²)²].
+    ``weight`` as in :func:`acceleration_rows`, by default per squared joint acceleration
+    [1/(rad/s²)²].
     """
     n_act = dynamics.n_act
     a_des = as_array(desired, f"{name} desired acceleration", (n_act,))
     joints = slice(dynamics.Q.shape[0] - n_act, None)  # after the base's six
     d = a_des - dynamics.multibody_acceleration[joints]
-    return _task(name, dynamics.Q[joints], d, weight, per_input_change)
-
-
-def com_wrench_task(
-    com_wrench_map: FloatArray,
-    external_force: npt.ArrayLike,
-    com_torque: npt.ArrayLike,
-    n_act: int,
-    weight: npt.ArrayLike,
-) -> Task:
-    """Return the CoM wrench task (4.11): [F_ext,des; τ_com,des] = [0, ^comA_ρ] u."""
-    D = np.hstack((np.zeros((6, n_act)), com_wrench_map))
-    d = np.concatenate(
-        (as_array(external_force, "external_force", (3,)), as_array(com_torque, "com_torque", (3,)))
-    )
-    return Task("com_wrench", D, d, _weights(weight, 6))
+    return _rows(name, dynamics.Q[joints], d, weight, per_input_change)

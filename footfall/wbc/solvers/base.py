@@ -1,0 +1,89 @@
+"""The QP backend protocol: solve a :class:`~footfall.wbc.qp.QpProblem`, report a status.
+
+A backend never raises for a numerical failure: :meth:`QpSolver.solve` catches what the
+solver raises, refuses non-finite results, times the call and returns a
+:class:`QpSolution` whose :class:`SolveStatus` says what happened. After a failure the
+backend's warm start is dropped (:meth:`QpSolver.reset`), so the next solve starts cold.
+"""
+
+from __future__ import annotations
+
+import time
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.wbc.qp import QpProblem
+
+
+class SolveStatus(Enum):
+    """How a QP solve ended."""
+
+    OPTIMAL = "optimal"
+    """Solved; the solution is used."""
+    FAILED = "failed"
+    """The solver reported no solution (infeasible, iteration limit, bad setup)."""
+    ERROR = "error"
+    """The solver raised an error."""
+    NON_FINITE = "non-finite"
+    """The solver returned NaN or infinity."""
+
+
+@dataclass(frozen=True)
+class QpSolution:
+    """Result of one QP solve.
+
+    Attributes
+    ----------
+    u
+        Optimal inputs, or None when the solve failed.
+    solve_time
+        Wall time of the solver call [s].
+    status
+        How it ended.
+    message
+        Why it failed, in the solver's words; empty when optimal.
+    """
+
+    u: FloatArray | None
+    solve_time: float
+    status: SolveStatus
+    message: str = ""
+
+
+class QpSolver(ABC):
+    """A QP backend, registered by name in :mod:`footfall.wbc.solvers`.
+
+    Attributes
+    ----------
+    name
+        Its registry name.
+    """
+
+    name: str
+
+    def solve(self, problem: QpProblem) -> QpSolution:
+        """Solve the problem; never raises for a numerical failure (see ``status``)."""
+        start = time.perf_counter()
+        try:
+            outcome = self._solve(problem)
+        except (ValueError, ArithmeticError, RuntimeError) as error:  # backend-level failure
+            outcome = SolveStatus.ERROR, f"solver error: {error}"
+        elapsed = time.perf_counter() - start
+        if not isinstance(outcome, tuple) and not np.all(np.isfinite(outcome)):
+            outcome = SolveStatus.NON_FINITE, "solver returned non-finite values"
+        if isinstance(outcome, tuple):
+            self.reset()  # the next solve starts cold
+            return QpSolution(None, elapsed, *outcome)
+        return QpSolution(outcome, elapsed, SolveStatus.OPTIMAL)
+
+    @abstractmethod
+    def _solve(self, problem: QpProblem) -> FloatArray | tuple[SolveStatus, str]:
+        """Return the optimal u, or the failure's status and message."""
+
+    @abstractmethod
+    def reset(self) -> None:
+        """Forget the warm start: the next solve starts cold."""

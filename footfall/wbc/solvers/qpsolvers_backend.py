@@ -1,0 +1,60 @@
+"""Any solver of the ``qpsolvers`` package, cold each tick: registry names ``"qpsolvers:NAME"``.
+
+``NAME`` is one of ``qpsolvers.available_solvers`` (those installed), e.g.
+``"qpsolvers:quadprog"``. The plain fallback for trying a solver: no workspace is kept and
+each problem is solved from scratch through ``qpsolvers.solve_problem``; the general rows
+a_lower ≤ A u ≤ a_upper become G u ≤ h with G = [A; −A], h = [a_upper; −a_lower] (rows
+with an infinite bound left out), the bounds ``lb``, ``ub``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.wbc.qp import QpProblem
+from footfall.wbc.solvers.base import QpSolver, SolveStatus
+
+PREFIX = "qpsolvers:"
+"""Registry names of this backend: the prefix, then the qpsolvers solver name."""
+
+
+def installed() -> tuple[str, ...]:
+    """Return the registry names of the installed qpsolvers solvers (none without qpsolvers)."""
+    try:
+        import qpsolvers
+    except ImportError:
+        return ()
+    return tuple(PREFIX + name for name in qpsolvers.available_solvers)
+
+
+class QpsolversSolver(QpSolver):
+    """One ``qpsolvers`` solver, cold each tick.
+
+    Parameters
+    ----------
+    solver
+        Its name in ``qpsolvers.available_solvers``.
+    """
+
+    def __init__(self, solver: str) -> None:
+        self.solver = solver
+        self.name = PREFIX + solver
+
+    def reset(self) -> None:
+        """Nothing to forget: every solve is cold."""
+
+    def _solve(self, p: QpProblem) -> FloatArray | tuple[SolveStatus, str]:
+        import qpsolvers
+
+        upper, lower = np.isfinite(p.a_upper), np.isfinite(p.a_lower)
+        G = np.vstack((p.A[upper], -p.A[lower]))
+        h = np.concatenate((p.a_upper[upper], -p.a_lower[lower]))
+        problem = qpsolvers.Problem(p.H, -p.f, G, h, lb=p.lower, ub=p.upper)
+        try:
+            solution = qpsolvers.solve_problem(problem, self.solver)
+        except qpsolvers.QPError as error:  # e.g. quadprog's "constraints are inconsistent"
+            return SolveStatus.FAILED, f"{self.name}: {error}"
+        if not solution.found or solution.x is None:
+            return SolveStatus.FAILED, f"{self.name} found no solution"
+        return np.asarray(solution.x, dtype=np.float64)

@@ -1,0 +1,151 @@
+"""A frame task for any frame by name: feet, hands, torso (thesis (4.14)–(4.25)).
+
+The frame's hybrid acceleration (origin's linear acceleration, angular acceleration, world
+axes) a = J q̈ + J̇v follows a reference by PD control with gains from pole placement
+(Sec. 3.2): linearly (4.16)
+
+    ẍ_des = ẍ_ref + k_p (x − x_ref) + k_d (ẋ − ẋ_ref)      (k_p, k_d < 0),
+
+and in orientation by quaternion tracking (3.31)–(3.38), ω̇_des by (3.42), which is (4.17)
+for a foot and (4.25) for the torso. The rows are those of :func:`acceleration_rows` (4.21),
+(4.24). A task may control all six rows (a swing foot), the position only (a hand reaching
+a point) or the orientation only (the torso, (4.22)–(4.25)).
+
+The reference is a frozen :class:`FrameReference`, replaced each tick; without one the
+task is inactive. A frame in contact is held by its contact's rows instead
+(:meth:`footfall.wbc.SoleContact.rows`): whoever sets the references leaves it unset then.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError
+from footfall.math import (
+    QuaternionGains,
+    QuaternionPoint,
+    angular_acceleration_command,
+    from_rotation_matrix,
+    pole_placement_gains,
+)
+from footfall.wbc.tasks.base import Task, TaskContext, TaskRows, acceleration_rows
+
+
+class FrameAxes(Enum):
+    """Which rows of a frame's hybrid acceleration a frame task controls."""
+
+    POSE = slice(0, 6)
+    """Position and orientation (6 rows, linear first)."""
+    POSITION = slice(0, 3)
+    """The origin's position (3 rows)."""
+    ORIENTATION = slice(3, 6)
+    """The orientation (3 rows)."""
+
+
+@dataclass(frozen=True)
+class FrameReference:
+    """A frame's reference at one instant (world).
+
+    Attributes
+    ----------
+    position
+        Of the frame origin [m], shape (3,); None for an orientation task.
+    velocity, acceleration
+        [m/s], [m/s²], shape (3,); None: zero.
+    orientation
+        Unit quaternion [η, ε] with its rates; None for a position task.
+    """
+
+    position: FloatArray | None = None
+    velocity: FloatArray | None = None
+    acceleration: FloatArray | None = None
+    orientation: QuaternionPoint | None = None
+
+
+class FrameTask(Task):
+    """Track a :class:`FrameReference` with one frame (4.14)–(4.25).
+
+    Parameters
+    ----------
+    frame
+        The frame's name in the robot model.
+    weight
+        Per unit of input change (:mod:`footfall.wbc.tasks.base`), a scalar or one per row.
+    poles
+        Closed-loop poles [1/s] of the position and orientation errors (both negative).
+    axes
+        The rows it controls.
+    name
+        For logs; default: the frame's.
+
+    Attributes
+    ----------
+    reference
+        Set each tick; None: inactive.
+    """
+
+    def __init__(
+        self,
+        frame: str,
+        weight: npt.ArrayLike,
+        poles: tuple[float, float],
+        axes: FrameAxes = FrameAxes.POSE,
+        name: str | None = None,
+    ) -> None:
+        self.name = frame if name is None else name
+        self.frame = frame
+        self.weight = weight
+        self.axes = axes
+        self._pd = pole_placement_gains(poles)  # negative gains, (4.16)
+        self._quaternion = QuaternionGains.from_poles(*poles)
+        self.reference: FrameReference | None = None
+
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        """Return the rows (4.21)/(4.24) towards the reference, or None without one.
+
+        Raises
+        ------
+        InvalidInputError
+            The reference lacks the position or orientation the task controls.
+        """
+        reference = self.reference
+        if reference is None:
+            return None
+        robot, axes = context.robot, self.axes.value
+        J = robot.frame_jacobian(self.frame)[axes]
+        placement = robot.frame_placement(self.frame)
+        velocity = J @ robot.v
+        parts = []
+        if self.axes is not FrameAxes.ORIENTATION:
+            parts.append(self._linear(placement.translation, velocity[:3], reference))
+        if self.axes is not FrameAxes.POSITION:
+            if reference.orientation is None:
+                raise InvalidInputError(f"{self.name}: the reference has no orientation")
+            zeta = from_rotation_matrix(placement.rotation, check=False)
+            parts.append(
+                angular_acceleration_command(
+                    zeta, velocity[-3:], reference.orientation, self._quaternion
+                )
+            )  # (4.17), (4.25)
+        desired = parts[0] if len(parts) == 1 else np.concatenate(parts)
+        drift = robot.frame_drift(self.frame)[axes]
+        return acceleration_rows(self.name, J, drift, desired, context.dynamics, self.weight)
+
+    def _linear(
+        self, position: FloatArray, velocity: FloatArray, reference: FrameReference
+    ) -> FloatArray:
+        """Return ẍ_des of (4.16) [m/s²]."""
+        if reference.position is None:
+            raise InvalidInputError(f"{self.name}: the reference has no position")
+        k_p, k_d = self._pd
+        acceleration = k_p * (position - reference.position)
+        if reference.acceleration is not None:
+            acceleration = reference.acceleration + acceleration
+        if reference.velocity is None:
+            return acceleration + k_d * velocity
+        return acceleration + k_d * (velocity - reference.velocity)

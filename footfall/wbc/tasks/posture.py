@@ -1,0 +1,64 @@
+"""The posture task (thesis (4.26)–(4.27)).
+
+The actuated joints follow a reference posture q_act,ref by PD control with gains from pole
+placement (Sec. 3.2), q̈_act,des = k_p (q_act − q_act,ref) + k_d q̇_act (4.26) with
+k_p, k_d < 0, as rows S_post q̈ = q̈_act,des (4.27). Its weights are per joint and per
+squared joint acceleration error [1/(rad/s²)²], so that legs and upper body can differ.
+"""
+
+from __future__ import annotations
+
+import numpy.typing as npt
+
+from footfall._checks import as_array
+from footfall.math import pole_placement_gains
+from footfall.wbc.tasks.base import (
+    Task,
+    TaskContext,
+    TaskRows,
+    joint_acceleration_rows,
+    task_weights,
+)
+
+
+class PostureTask(Task):
+    """Hold the joints at a reference posture (4.26)–(4.27).
+
+    Parameters
+    ----------
+    reference
+        q_act,ref [rad], shape (n_act,), in the model's joint order (copied).
+    weights
+        Per joint [1/(rad/s²)²], a scalar or shape (n_act,).
+    poles
+        Closed-loop poles [1/s] of each joint's error (both negative).
+    name
+        For logs.
+
+    Attributes
+    ----------
+    reference
+        q_act,ref [rad]; its entries may be changed (say, a joint's target beyond its limit).
+    """
+
+    def __init__(
+        self,
+        reference: npt.ArrayLike,
+        weights: npt.ArrayLike,
+        poles: tuple[float, float],
+        name: str = "posture",
+    ) -> None:
+        self.name = name
+        self.reference = as_array(reference, "posture reference", (None,)).copy()
+        self.weights = task_weights(weights, self.reference.size)
+        self.weights.flags.writeable = False  # shared with every tick's rows
+        self._pd = pole_placement_gains(poles)  # (4.26)
+
+    def rows(self, context: TaskContext) -> TaskRows:
+        """Return the rows of (4.27); the posture task is always active."""
+        robot = context.robot
+        k_p, k_d = self._pd
+        posture_acceleration = k_p * (robot.q[7:] - self.reference) + k_d * robot.v[6:]  # (4.26)
+        return joint_acceleration_rows(
+            self.name, posture_acceleration, context.dynamics, self.weights
+        )

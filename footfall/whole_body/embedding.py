@@ -1,0 +1,229 @@
+"""One embedding of any reduced-model controller in the whole-body QP (thesis Sec. 5.4.2).
+
+Each tick (after ``RobotModel.update``), :meth:`WholeBodyEmbedding.update`
+
+1. asks the reduced controller for its :class:`~footfall.whole_body.BodyCommand`, feeding
+   it the contact force applied since the last tick: measured (force sensors in the feet)
+   or, without a measurement, the contact force the QP asked for last tick;
+2. maps the feet (:class:`~footfall.footsteps.Side`) to the robot's sole frames by name
+   (``sole_frame_name`` of its description): a foot in stance is an active contact (its
+   zero-acceleration rows at the stance weight, footnote 4 of chapter 4); a swinging foot
+   follows a :class:`~footfall.whole_body.SwingTrajectory` (4.14)–(4.17), planned from
+   where the foot is when a new swing goal appears and re-targeted while the goal moves,
+   until it freezes shortly before touchdown, which the reduced controller is told when it
+   asks to be;
+3. turns the torso towards the commanded heading over each new swing, keeping its
+   orientation relative to the heading (a quaternion spline, tracked by (4.25));
+4. sets frame targets (hands, a foot lifted by a script, the torso) on the frame tasks of
+   those frames, and the CoM wrench task's F_ext,des;
+5. solves the whole-body QP (:mod:`footfall.wbc`) for the active contacts.
+
+It knows no gait: walking, balance and running are adapters
+(:class:`~footfall.whole_body.ReducedController`) in files of their own.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._checks import as_array
+from footfall._typing import FloatArray
+from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError
+from footfall.footsteps import Side, Terrain
+from footfall.math import QuaternionPoint, QuaternionSpline, from_rotation_matrix, multiply
+from footfall.robot import RobotModel
+from footfall.robot.model import sole_frame_name
+from footfall.wbc import (
+    FrameReference,
+    FrameTask,
+    QpSolver,
+    StandardWbc,
+    Task,
+    WbcGains,
+    WbcResult,
+    standard_controller,
+)
+from footfall.whole_body.command import BodyCommand, ReducedController, SwingGoal
+from footfall.whole_body.swing import SwingTrajectory, heading, yaw_quaternion
+
+Reduced = TypeVar("Reduced", bound=ReducedController)
+
+
+@dataclass(frozen=True)
+class BodyTick:
+    """One tick of the whole body: the command, what it became and the QP result.
+
+    Attributes
+    ----------
+    command
+        The reduced controller's command.
+    stance
+        Feet in contact (their soles the active contacts).
+    references
+        The frame references used, by frame name: swinging feet, torso, frame targets.
+    result
+        The whole-body QP's torques, forces, wrenches (by sole frame) and status.
+    """
+
+    command: BodyCommand
+    stance: tuple[Side, ...]
+    references: dict[str, FrameReference]
+    result: WbcResult
+
+
+class WholeBodyEmbedding(Generic[Reduced]):
+    """A reduced-model controller driving a robot through the whole-body QP.
+
+    Parameters
+    ----------
+    robot
+        The controller's model; its state must be current (``robot.update``) when the
+        embedding is built and before each :meth:`update`.
+    reduced
+        The reduced-model controller (reachable as ``reduced``, e.g. for its plan).
+    gains, solver
+        Whole-body controller weights and QP backend name
+        (:func:`~footfall.wbc.standard_controller`).
+    terrain
+        Ground for the swings' clearance (None: flat).
+    clearance
+        Swing height above the higher of lift-off and touchdown [m].
+    extra_tasks
+        Tasks beyond the standard ones (a hand's frame task, say); frame tasks among them
+        take ``frame_targets`` of their frame.
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        reduced: Reduced,
+        gains: WbcGains | None = None,
+        solver: str | QpSolver = "daqp",
+        *,
+        terrain: Terrain | None = None,
+        clearance: float = 0.05,
+        extra_tasks: Sequence[Task] = (),
+    ) -> None:
+        self.robot = robot
+        self.reduced = reduced
+        self.wbc: StandardWbc = standard_controller(robot, gains, solver, extra_tasks)
+        self.terrain = terrain
+        self.clearance = clearance
+        description = robot.description
+        self._soles = {side: sole_frame_name(description, side.value) for side in Side}
+        self._sole_corners = np.array(description.sole.corners())
+        self._frame_tasks: dict[str, FrameTask] = {
+            **self.wbc.feet,
+            description.torso_frame: self.wbc.torso,
+            **{t.frame: t for t in extra_tasks if isinstance(t, FrameTask)},
+        }
+        self._swings: dict[Side, tuple[int, SwingTrajectory]] = {}
+        rotation = robot.frame_placement(description.torso_frame).rotation
+        torso = from_rotation_matrix(rotation)
+        start = reduced.initial_heading
+        self._torso_upright = multiply(
+            yaw_quaternion(-(heading(rotation) if start is None else start)), torso
+        )  # the torso's orientation relative to the heading
+        self._torso: QuaternionSpline | QuaternionPoint
+        if start is None:  # hold the torso as it is
+            self._torso = QuaternionPoint(torso, np.zeros(4), np.zeros(4))
+        else:  # held until the first swing re-plans it
+            still = self._torso_quaternion(start)
+            self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
+        self._commanded_force: FloatArray | None = None
+
+    def update(self, t: float, measured_contact_force: npt.ArrayLike | None = None) -> BodyTick:
+        """Return the torques and everything that led to them for time ``t`` [s].
+
+        ``measured_contact_force`` [N] is the total ground reaction force since the last
+        update; without it the reduced controller is fed the contact forces the last QP
+        solution asked for.
+
+        Raises
+        ------
+        InvalidInputError
+            A frame target names a frame that has no frame task.
+        """
+        robot = self.robot
+        com = ComState(robot.com, robot.com_velocity)
+        applied = (
+            self._commanded_force
+            if measured_contact_force is None
+            else as_array(measured_contact_force, "measured_contact_force", (3,))
+        )
+        command = self.reduced.update(t, com, applied)
+        references: dict[str, FrameReference] = {}
+        for side in Side:
+            goal = command.swing.get(side)
+            if goal is None or side in command.stance:
+                self._swings.pop(side, None)
+                continue
+            reference = self._swing(t, side, goal, command.heading).reference(t)
+            references[self._soles[side]] = FrameReference(
+                reference.position,
+                reference.velocity,
+                reference.acceleration,
+                reference.orientation,
+            )
+        references[robot.description.torso_frame] = FrameReference(orientation=self._torso_at(t))
+        unknown = command.frame_targets.keys() - self._frame_tasks.keys()
+        if unknown:
+            raise InvalidInputError(f"no frame task for the targets of {sorted(unknown)}")
+        references.update(command.frame_targets)
+        for frame, task in self._frame_tasks.items():
+            task.reference = references.get(frame)
+        self.wbc.com_wrench.external_force = command.external_force
+        result = self.wbc.controller.solve(tuple(self._soles[side] for side in command.stance))
+        if result.wrenches:  # after a QP failure the last commanded force stands
+            self._commanded_force = np.sum([w[:3] for w in result.wrenches.values()], axis=0)
+        return BodyTick(command, command.stance, references, result)
+
+    def _swing(
+        self, t: float, side: Side, goal: SwingGoal, heading_yaw: float | None
+    ) -> SwingTrajectory:
+        """Return the swing of ``side``: planned for a new goal, re-targeted as it moves."""
+        planned = self._swings.get(side)
+        if planned is None or planned[0] != goal.step:
+            placement = self.robot.frame_placement(self._soles[side])
+            swing = (
+                placement.translation,
+                heading(placement.rotation),
+                goal.target,
+                goal.yaw,
+                t,
+                goal.touchdown_time - t,
+                self.clearance,
+            )
+            try:
+                trajectory = SwingTrajectory.plan(*swing, self.terrain, self._sole_corners)
+            except InvalidInputError:  # no apex clears the terrain: the plain profile
+                trajectory = SwingTrajectory.plan(*swing)
+            if heading_yaw is not None:
+                self._torso = QuaternionSpline(
+                    [t, goal.touchdown_time],
+                    [self._torso_at(t).zeta, self._torso_quaternion(heading_yaw)],
+                )
+        else:
+            trajectory = planned[1]
+            if float(np.linalg.norm(trajectory.target - goal.target)) > 1e-4:
+                trajectory = trajectory.retarget(t, goal.target)
+        if goal.report_frozen and trajectory.is_frozen(t):
+            self.reduced.swing_target_frozen(side, trajectory.target)  # where it will land
+        self._swings[side] = (goal.step, trajectory)
+        return trajectory
+
+    def _torso_at(self, t: float) -> QuaternionPoint:
+        """Return the torso's orientation reference at ``t`` [s]."""
+        if isinstance(self._torso, QuaternionPoint):
+            return self._torso
+        return self._torso.evaluate(t)
+
+    def _torso_quaternion(self, yaw: float) -> FloatArray:
+        """Return the torso orientation that faces ``yaw`` [rad], upright as at the start."""
+        return multiply(yaw_quaternion(yaw), self._torso_upright)

@@ -1,0 +1,115 @@
+"""DCM walking as a reduced controller of the whole-body embedding (thesis Sec. 5.4.2).
+
+:class:`WalkingAdapter` turns the DCM walking controller's :class:`CentroidalCommand`
+into a :class:`~footfall.whole_body.BodyCommand`: the feet of the footsteps in the support
+stand; a foot whose footstep has left the support swings to the next footstep of its side,
+at that footstep's (possibly adjusted) foothold, yaw and touchdown time; the torso turns
+to the mean yaw of the standing foot and that footstep over the swing. When the swing of
+the next footstep to be placed can no longer follow its target, the walking controller
+fixes that foothold where the foot will land (step adjustment leaves it alone then). The
+plan's internals (placed footsteps, their sides) stay here and in :mod:`footfall.walking`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from footfall._typing import FloatArray
+from footfall.centroidal import ComState
+from footfall.footsteps import Footstep, Gait, Side, Terrain
+from footfall.robot import RobotModel
+from footfall.walking import WalkingController, WalkingParameters
+from footfall.wbc import QpSolver, WbcGains
+from footfall.whole_body.command import BodyCommand, SwingGoal
+from footfall.whole_body.embedding import WholeBodyEmbedding
+
+
+def mean_yaw(a: float, b: float) -> float:
+    """Return the yaw [rad] halfway between yaws ``a`` and ``b`` the short way round."""
+    return float(np.arctan2(np.sin(a) + np.sin(b), np.cos(a) + np.cos(b)))
+
+
+class WalkingAdapter:
+    """DCM walking over a footstep plan, as a :class:`~footfall.whole_body.ReducedController`.
+
+    Parameters
+    ----------
+    walking
+        The DCM walking controller (reachable as ``walking``: footholds, planner).
+    """
+
+    def __init__(self, walking: WalkingController) -> None:
+        self.walking = walking
+        self.footsteps: tuple[Footstep, ...] = walking.planned
+        first, second = self.footsteps[:2]
+        self.initial_heading: float | None = mean_yaw(first.yaw, second.yaw)
+        self._heading: tuple[int, float] | None = None  # the last swing's, by footstep
+
+    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+        """Return the walking command at time ``t`` [s] (see the module docstring)."""
+        command = self.walking.update(t, com, applied_force)
+        in_support = {self.footsteps[i].side for i in command.support}
+        placed = self.walking.placed_count
+        swing: dict[Side, SwingGoal] = {}
+        heading = None
+        for side in Side:
+            if side in in_support:
+                continue
+            index = next(
+                (k for k in range(placed, len(self.footsteps)) if self.footsteps[k].side is side),
+                None,
+            )
+            if index is None:
+                continue  # no later footstep of this foot
+            footstep = self.footsteps[index]
+            swing[side] = SwingGoal(
+                command.footholds[index],
+                footstep.yaw,
+                footstep.touchdown_time,
+                index,
+                report_frozen=index == placed,
+            )
+            heading = self._swing_heading(index)
+        stance = tuple(side for side in Side if side in in_support)
+        return BodyCommand(command.external_force, stance, command, swing, heading=heading)
+
+    def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
+        """Fix the next foothold where its swing foot will land."""
+        self.walking.fix_next_foothold(position)
+
+    def _swing_heading(self, index: int) -> float:
+        """Return the torso yaw [rad] for the swing to footstep ``index``.
+
+        The mean of its yaw and the standing foot's, the footstep before it.
+        """
+        if self._heading is None or self._heading[0] != index:
+            yaw = mean_yaw(self.footsteps[index - 1].yaw, self.footsteps[index].yaw)
+            self._heading = (index, yaw)
+        return self._heading[1]
+
+
+def walking_embedding(
+    robot: RobotModel,
+    footsteps: tuple[Footstep, ...],
+    gait: Gait,
+    parameters: WalkingParameters,
+    terrain: Terrain | None = None,
+    clearance: float = 0.05,
+    wbc_gains: WbcGains | None = None,
+    solver: str | QpSolver = "daqp",
+) -> WholeBodyEmbedding[WalkingAdapter]:
+    """Return a robot walking a footstep plan with DCM control in the whole-body QP.
+
+    ``robot``'s state must be current. ``footsteps`` are sole centres on the ground [m],
+    yaws and touchdown times, the first two the feet where they stand; ``gait`` gives the
+    eCMP's transition phases, ``parameters`` the DCM controller's model and gains (mass:
+    the robot's); ``terrain`` is the ground for adjusted footholds and the swings'
+    clearance; ``clearance`` the swing height above the higher of lift-off and touchdown [m].
+    """
+    walking = WalkingController(
+        footsteps, gait, parameters, terrain, initial_velocity=robot.com_velocity
+    )
+    return WholeBodyEmbedding(
+        robot, WalkingAdapter(walking), wbc_gains, solver, terrain=terrain, clearance=clearance
+    )
