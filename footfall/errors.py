@@ -72,5 +72,13 @@ class SimulationDivergedError(FootfallError):
     """The physics simulation became unstable (MuJoCo reported bad accelerations)."""
 
 
+class RobotDescriptionError(RobotModelError, InvalidInputError):
+    """A robot description file is missing, malformed, or names an unknown or ill-typed key."""
+
+
+class InertiaError(RobotModelError):
+    """A URDF's link inertias describe no rigid body MuJoCo accepts (see footfall.robot.inertia)."""
+
+
 class SolverNotFoundError(InvalidInputError):
     """No QP backend of that name is registered or installed."""

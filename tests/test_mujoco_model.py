@@ -4,12 +4,10 @@ import pinocchio as pin
 import pytest
 
 from footfall.errors import NonFiniteValueError, RobotModelError, UnknownRobotError
-from footfall.robot.description import G1, TALOS, FootDescription, get_robot
+from footfall.robot.description import G1, ROBOTS, TALOS, FootDescription, get_robot
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
 from footfall.sim.mujoco_world import build_mujoco_model
-
-ROBOTS = {"talos": TALOS, "g1": G1}
 
 
 @pytest.fixture(scope="module", params=sorted(ROBOTS))
@@ -34,7 +32,8 @@ def test_total_mass_and_com_agree(pair) -> None:  # type: ignore[no-untyped-def]
     robot, mj_model, bridge = pair
     assert mj_model.body_mass.sum() == pytest.approx(robot.total_mass, rel=1e-9)
     assert robot.total_mass == pytest.approx(
-        {"talos": 90.272192, "g1": 33.341142}[robot.description.name], rel=1e-6
+        {"talos": 90.272192, "g1": 33.341142, "romeo": 40.52937}[robot.description.name],
+        rel=1e-6,
     )
     rng = np.random.default_rng(0)
     data = mujoco.MjData(mj_model)
@@ -113,12 +112,14 @@ def test_reference_posture_stands_on_the_floor_with_bent_knees(pair) -> None:  #
     for side in ("left", "right"):
         sole = robot.frame_placement(f"footfall_{side}_sole")
         assert sole.translation[2] == pytest.approx(0.0, abs=1e-9)
-    knee = "leg_left_4_joint" if robot.description.name == "talos" else "left_knee_joint"
+    knee = {"talos": "leg_left_4_joint", "g1": "left_knee_joint", "romeo": "LKneePitch"}[
+        robot.description.name
+    ]
     assert robot.reference_configuration[robot.model.idx_qs[robot.model.getJointId(knee)]] > 0.3
 
 
 def test_bad_robot_input_raises_named_errors() -> None:
-    with pytest.raises(UnknownRobotError, match="footfall knows g1, talos"):
+    with pytest.raises(UnknownRobotError, match="footfall knows g1, romeo, talos"):
         get_robot("atlas")
     from dataclasses import replace
 

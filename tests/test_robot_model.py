@@ -3,18 +3,19 @@ import pinocchio as pin
 import pytest
 
 from footfall.errors import InvalidInputError
-from footfall.robot.description import G1, TALOS
+from footfall.robot.description import ROBOTS, TALOS
 from footfall.robot.model import RobotModel
 
 FRAMES = {
     "talos": ("footfall_left_sole", "torso_2_link"),
     "g1": ("footfall_right_sole", "torso_link"),
+    "romeo": ("footfall_left_sole", "torso"),
 }
 
 
-@pytest.fixture(scope="module", params=["talos", "g1"])
+@pytest.fixture(scope="module", params=sorted(FRAMES))
 def robot(request: pytest.FixtureRequest) -> RobotModel:
-    return RobotModel(TALOS if request.param == "talos" else G1)
+    return RobotModel(ROBOTS[request.param])
 
 
 def state(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
@@ -122,9 +123,9 @@ def test_leg_joints_are_the_six_between_the_base_and_each_sole(robot: RobotModel
     names = [n for n, leg in zip(robot.joint_names, legs, strict=True) if leg]
     assert len(names) == 12
     words = ("leg", "hip", "knee", "ankle")
-    assert all(any(w in n for w in words) for n in names)
+    assert all(any(w in n.lower() for w in words) for n in names)
     others = [n for n, leg in zip(robot.joint_names, legs, strict=True) if not leg]
-    assert not any(any(w in n for w in words) for n in others)
+    assert not any(any(w in n.lower() for w in words) for n in others)
 
 
 def test_sole_corners_move_inwards_by_the_margin() -> None:

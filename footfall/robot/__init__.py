@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from footfall.robot.catalog import RobotSummary, robot_summaries, summarize
 from footfall.robot.description import (
     G1,
     ROBOTS,
@@ -10,20 +11,33 @@ from footfall.robot.description import (
     RobotDescription,
     SoleRectangle,
     get_robot,
+    load_description,
+    robot_file,
     robots_directory,
 )
-from footfall.robot.model import RobotModel, dynamics_urdf, sole_frame_name
+from footfall.robot.inertia import InertiaRepair, inertia_problems, repair_inertias
+from footfall.robot.model import RobotModel, sole_frame_name
+from footfall.robot.urdf import DynamicsUrdf, dynamics_urdf
 
 __all__ = [
     "G1",
     "ROBOTS",
     "TALOS",
+    "DynamicsUrdf",
     "FootDescription",
+    "InertiaRepair",
     "RobotDescription",
     "RobotModel",
+    "RobotSummary",
     "SoleRectangle",
     "dynamics_urdf",
     "get_robot",
+    "inertia_problems",
+    "load_description",
+    "repair_inertias",
+    "robot_file",
+    "robot_summaries",
     "robots_directory",
     "sole_frame_name",
+    "summarize",
 ]

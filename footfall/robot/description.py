@@ -1,16 +1,62 @@
-"""Robot descriptions as data: which URDF, which feet, which posture.
+"""Robot descriptions as data: which URDF, which feet, which posture, which defaults.
 
-Adding a robot means adding one :class:`RobotDescription` to :data:`ROBOTS`. The URDFs
-come from the ``example-robot-data`` package, installed as data (no network at run time).
+A :class:`RobotDescription` is the typed form; a description file is its TOML form, read
+by :func:`load_description`. The built-in robots are such files, shipped in
+``footfall/robot/data/`` (one per robot, its file name is its name); :data:`ROBOTS` holds
+them by name and :func:`get_robot` takes a built-in name or a file's path, so a new robot
+needs no edit to footfall. A description file holds, every key but the marked optional
+ones required::
+
+    name = "romeo"                  # optional: the file's stem
+    urdf = "romeo_description/urdf/romeo_small.urdf"
+    srdf = "romeo_description/srdf/romeo_small.srdf"   # optional
+    posture_name = "half_sitting"   # optional: a configuration of the SRDF
+    torso_frame = "torso"
+    repair_inertias = true          # optional, default false (see footfall.robot.inertia)
+
+    [left_foot]                     # and [right_foot]
+    parent_frame = "l_sole"         # a URDF frame the sole is fixed to
+    sole_offset = [0.0, 0.0, 0.0]   # optional: the sole centre in it [m]
+
+    [sole]                          # the contact rectangle in the sole frame [m]
+    front = 0.12
+    back = 0.07
+    half_width = 0.06
+
+    [posture]                       # optional: joint angles [rad] over the SRDF's
+    LKneePitch = 0.5
+
+    [controller]                    # optional: the controller defaults
+    upper_body_posture_weight = 1e-2
+    sole_margin = 0.0               # [m]
+    max_step_adjustment = 0.2       # [m]
+
+A relative ``urdf`` or ``srdf`` path is looked up beside the description file first, then
+in example-robot-data's ``robots`` folder (installed as data: no network at run time).
+Unknown keys are refused by name, with the nearest known key.
 """
 
 from __future__ import annotations
 
+import difflib
 import sys
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
+from typing import Any
 
-from footfall.errors import InvalidInputError, RobotModelError, UnknownRobotError
+from footfall.errors import (
+    InvalidInputError,
+    RobotDescriptionError,
+    RobotModelError,
+    UnknownRobotError,
+)
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 
 @dataclass(frozen=True)
@@ -71,7 +117,7 @@ class RobotDescription:
     name
         Registry name.
     urdf
-        Path below example-robot-data's ``robots`` folder.
+        The URDF: an absolute path, or one below example-robot-data's ``robots`` folder.
     left_foot, right_foot
         The soles.
     sole
@@ -79,7 +125,7 @@ class RobotDescription:
     torso_frame
         The frame whose orientation the torso task controls.
     srdf, posture_name
-        SRDF below ``robots`` and the name of its reference configuration, if any.
+        SRDF (a path as ``urdf``) and the name of its reference configuration, if any.
     posture
         Joint angles [rad] of the reference posture (bent knees), overriding the SRDF;
         joints not named stay at zero (or at the SRDF value).
@@ -90,6 +136,12 @@ class RobotDescription:
     sole_margin
         How far inside the sole's edges the whole-body controller keeps the contact forces'
         corners [m], the default of ``WbcGains.sole_margin``.
+    max_step_adjustment
+        The largest step adjustment the robot's reach allows [m]: how far a step may land
+        from its planned foothold.
+    repair_inertias
+        Whether to repair the URDF's link inertias MuJoCo would refuse (see
+        :mod:`footfall.robot.inertia`) rather than raise :class:`~footfall.errors.InertiaError`.
     """
 
     name: str
@@ -103,67 +155,8 @@ class RobotDescription:
     posture: dict[str, float] = field(default_factory=dict)
     upper_body_posture_weight: float = 1e-2
     sole_margin: float = 0.0
-
-
-TALOS = RobotDescription(
-    name="talos",
-    urdf="talos_data/robots/talos_reduced.urdf",
-    left_foot=FootDescription("left_sole_link"),
-    right_foot=FootDescription("right_sole_link"),
-    sole=SoleRectangle(front=0.10, back=0.11, half_width=0.069),
-    torso_frame="torso_2_link",
-    srdf="talos_data/srdf/talos.srdf",
-    posture_name="half_sitting",
-    # 100 times the legs': with the legs' weight the heavy arms serve the foot and torso
-    # tasks as reaction masses, swinging up to 1.8 rad with their torques at the limit a
-    # third of the time. (G1 keeps the legs' weight: its light arms and wrists, held this
-    # firmly, make the QP ill-conditioned and the robot fall.)
-    upper_body_posture_weight=1.0,
-    # With the corners on the edges, the QP puts the centre of pressure on the toe edge in
-    # early single support: the heel lifts and the stance foot twists by 15° and slides
-    # 3 cm every step of `walk`; 3 cm inside, by 3° and 1 cm. The price: pushes while
-    # walking survived drop by 12–40 % (README). (G1's 5.5 cm wide sole has
-    # no room for a margin: 1 cm made it fall in `lean`.)
-    sole_margin=0.03,
-)
-
-G1 = RobotDescription(
-    name="g1",
-    urdf="g1_description/urdf/g1_29dof_rev_1_0.urdf",
-    # The URDF has no sole link: its contact spheres sit 3 cm below the ankle roll link,
-    # from 5 cm behind to 12 cm ahead of it.
-    left_foot=FootDescription("left_ankle_roll_link", (0.035, 0.0, -0.035)),
-    right_foot=FootDescription("right_ankle_roll_link", (0.035, 0.0, -0.035)),
-    sole=SoleRectangle(front=0.085, back=0.085, half_width=0.0275),
-    torso_frame="torso_link",
-    posture={
-        **{f"{side}_hip_pitch_joint": -0.3 for side in ("left", "right")},
-        **{f"{side}_knee_joint": 0.6 for side in ("left", "right")},
-        **{f"{side}_ankle_pitch_joint": -0.3 for side in ("left", "right")},
-        "left_shoulder_roll_joint": 0.2,
-        "right_shoulder_roll_joint": -0.2,
-        **{f"{side}_elbow_joint": 1.0 for side in ("left", "right")},
-    },
-)
-
-ROBOTS = {description.name: description for description in (TALOS, G1)}
-"""The robot descriptions shipped with footfall, by name."""
-
-
-def get_robot(name: str) -> RobotDescription:
-    """Return the description of robot ``name``.
-
-    Raises
-    ------
-    UnknownRobotError
-        No such robot; the message lists the known ones.
-    """
-    try:
-        return ROBOTS[name]
-    except KeyError:
-        raise UnknownRobotError(
-            f"unknown robot {name!r}; footfall knows {', '.join(sorted(ROBOTS))}"
-        ) from None
+    max_step_adjustment: float = 0.2
+    repair_inertias: bool = False
 
 
 def robots_directory() -> Path:
@@ -181,4 +174,202 @@ def robots_directory() -> Path:
     raise RobotModelError(
         "example-robot-data is not installed (pip install example-robot-data): its robots "
         "folder was not found below any sys.path entry"
+    )
+
+
+def robot_file(path: str) -> Path:
+    """Return the file a description's ``urdf`` or ``srdf`` names (see :class:`RobotDescription`).
+
+    Raises
+    ------
+    RobotModelError
+        No such file.
+    """
+    resolved = Path(path) if Path(path).is_absolute() else robots_directory() / path
+    if not resolved.is_file():
+        raise RobotModelError(
+            f"no file {resolved} (a relative path in a description file is looked up beside "
+            "it, then in example-robot-data's robots folder)"
+        )
+    return resolved
+
+
+# A description file, key by key: a reader per value (value, dotted key → typed value).
+_Reader = Callable[[Any, str], Any]
+
+
+def _refuse(key: str, expected: str, value: Any) -> RobotDescriptionError:
+    return RobotDescriptionError(f"'{key}' must be {expected}, got {value!r}")
+
+
+def _text(value: Any, key: str) -> str:
+    if not isinstance(value, str):
+        raise _refuse(key, "a string", value)
+    return value
+
+
+def _flag(value: Any, key: str) -> bool:
+    if not isinstance(value, bool):
+        raise _refuse(key, "true or false", value)
+    return value
+
+
+def _number(value: Any, key: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise _refuse(key, "a number", value)
+    return float(value)
+
+
+def _point(value: Any, key: str) -> tuple[float, float, float]:
+    if not isinstance(value, list) or len(value) != 3:
+        raise _refuse(key, "a list of 3 numbers", value)
+    x, y, z = (_number(v, key) for v in value)
+    return (x, y, z)
+
+
+def _fields(
+    table: Any, path: str, readers: Mapping[str, _Reader], required: tuple[str, ...] = ()
+) -> dict[str, Any]:
+    """Return the table's values read by ``readers``; unknown and missing keys refused."""
+    if not isinstance(table, Mapping):
+        raise _refuse(path, "a table", table)
+    for key in table:
+        if key not in readers:
+            near = difflib.get_close_matches(key, list(readers), n=1)
+            hint = f" (did you mean '{near[0]}'?)" if near else f"; known: {', '.join(readers)}"
+            raise RobotDescriptionError(f"unknown key '{path}{key}'{hint}")
+    missing = [key for key in required if key not in table]
+    if missing:
+        raise RobotDescriptionError(f"missing key '{path}{missing[0]}'")
+    return {key: readers[key](value, f"{path}{key}") for key, value in table.items()}
+
+
+def _foot(value: Any, key: str) -> FootDescription:
+    readers = {"parent_frame": _text, "sole_offset": _point}
+    return FootDescription(**_fields(value, f"{key}.", readers, ("parent_frame",)))
+
+
+def _sole(value: Any, key: str) -> SoleRectangle:
+    edges = ("front", "back", "half_width")
+    return SoleRectangle(**_fields(value, f"{key}.", dict.fromkeys(edges, _number), edges))
+
+
+def _posture(value: Any, key: str) -> dict[str, float]:
+    joints = value if isinstance(value, Mapping) else ()  # any joint name; numbers only
+    return _fields(value, f"{key}.", dict.fromkeys(joints, _number))
+
+
+def _controller(value: Any, key: str) -> dict[str, float]:
+    defaults = ("upper_body_posture_weight", "sole_margin", "max_step_adjustment")
+    return _fields(value, f"{key}.", dict.fromkeys(defaults, _number))
+
+
+_TOP: dict[str, _Reader] = {
+    "name": _text,
+    "urdf": _text,
+    "srdf": _text,
+    "posture_name": _text,
+    "torso_frame": _text,
+    "repair_inertias": _flag,
+    "left_foot": _foot,
+    "right_foot": _foot,
+    "sole": _sole,
+    "posture": _posture,
+    "controller": _controller,
+}
+_REQUIRED = ("urdf", "left_foot", "right_foot", "sole", "torso_frame")
+
+
+def description_from_table(
+    table: Mapping[str, Any], name: str, folder: Path | None = None
+) -> RobotDescription:
+    """Return the description a parsed description file holds.
+
+    ``name`` is the robot's name unless the table gives one; relative ``urdf`` and ``srdf``
+    paths that name a file in ``folder`` become absolute paths to it.
+
+    Raises
+    ------
+    RobotDescriptionError
+        An unknown, missing or ill-typed key (named in the message), or a sole margin
+        that leaves no sole.
+    """
+    values = _fields(table, "", _TOP, _REQUIRED)
+    values.update(values.pop("controller", {}))
+    values.setdefault("name", name)
+    for key in ("urdf", "srdf"):
+        if key in values and folder is not None and (folder / values[key]).is_file():
+            values[key] = str((folder / values[key]).resolve())
+    description = RobotDescription(**values)
+    try:
+        description.sole.corners(description.sole_margin)
+    except InvalidInputError as error:
+        raise RobotDescriptionError(f"'controller.sole_margin' of {name}: {error}") from error
+    return description
+
+
+def load_description(path: str | Path) -> RobotDescription:
+    """Read a robot description file (TOML, see this module's docstring).
+
+    Raises
+    ------
+    RobotDescriptionError
+        The file is missing or not TOML, or a key is unknown, missing or ill-typed (the
+        message names it and the file).
+    """
+    path = Path(path)
+    try:
+        table = tomllib.loads(path.read_text())
+    except OSError as error:
+        raise RobotDescriptionError(f"cannot read the robot description {path}: {error}") from error
+    except tomllib.TOMLDecodeError as error:
+        raise RobotDescriptionError(f"{path} is not valid TOML: {error}") from error
+    try:
+        return description_from_table(table, path.stem, path.parent)
+    except RobotDescriptionError as error:
+        raise RobotDescriptionError(f"{path}: {error}") from None
+
+
+def _builtin_robots() -> dict[str, RobotDescription]:
+    folder = resources.files("footfall.robot") / "data"
+    robots = {}
+    for entry in sorted(folder.iterdir(), key=lambda entry: entry.name):
+        if entry.name.endswith(".toml"):
+            with resources.as_file(entry) as path:
+                description = load_description(path)
+            robots[description.name] = description
+    return robots
+
+
+ROBOTS = _builtin_robots()
+"""The robot descriptions shipped with footfall (``footfall/robot/data/*.toml``), by name."""
+
+TALOS = ROBOTS["talos"]
+"""PAL Robotics' Talos."""
+
+G1 = ROBOTS["g1"]
+"""Unitree's G1 (29 joints)."""
+
+
+def get_robot(name_or_path: str | Path) -> RobotDescription:
+    """Return the built-in robot of that name, or the description in that file.
+
+    A name that is not a built-in robot is read as a path when it ends in ``.toml`` or
+    names an existing file.
+
+    Raises
+    ------
+    UnknownRobotError
+        Neither a built-in robot nor a file; the message lists the built-in ones.
+    RobotDescriptionError
+        The file is not a valid description.
+    """
+    if isinstance(name_or_path, str) and name_or_path in ROBOTS:
+        return ROBOTS[name_or_path]
+    path = Path(name_or_path)
+    if path.suffix == ".toml" or path.is_file():
+        return load_description(path)
+    raise UnknownRobotError(
+        f"unknown robot {str(name_or_path)!r}; footfall knows {', '.join(sorted(ROBOTS))}"
+        " (or give a description file's path)"
     )

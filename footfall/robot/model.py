@@ -10,9 +10,6 @@ frame origin expressed in world axes, linear rows first.
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
-from pathlib import Path
-
 import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
@@ -20,34 +17,11 @@ import pinocchio as pin
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import RobotModelError
-from footfall.robot.description import FootDescription, RobotDescription, robots_directory
+from footfall.robot.description import FootDescription, RobotDescription, robot_file
+from footfall.robot.inertia import InertiaRepair
+from footfall.robot.urdf import dynamics_urdf
 
 HYBRID = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
-
-def dynamics_urdf(description: RobotDescription) -> str:
-    """Return the robot's URDF text without visual and collision elements.
-
-    The dynamics need only the links' inertias; dropping the meshes makes loading fast and
-    independent of mesh files.
-
-    Raises
-    ------
-    RobotModelError
-        The URDF is missing or not valid XML.
-    """
-    path = robots_directory() / description.urdf
-    try:
-        root = ET.fromstring(path.read_text())
-    except (OSError, ET.ParseError) as error:
-        raise RobotModelError(
-            f"cannot read the URDF of {description.name} at {path}: {error}"
-        ) from error
-    for link in root.findall("link"):
-        for tag in ("visual", "collision"):
-            for element in link.findall(tag):
-                link.remove(element)
-    return ET.tostring(root, encoding="unicode")
 
 
 def _frozen(array: npt.ArrayLike) -> FloatArray:
@@ -70,15 +44,25 @@ class RobotModel:
     description
         The robot.
 
+    Attributes
+    ----------
+    inertia_repairs
+        What was repaired in the URDF's inertias (``RobotDescription.repair_inertias``),
+        link by link; empty when nothing was.
+
     Raises
     ------
     RobotModelError
         The URDF lacks a frame the description names.
+    InertiaError
+        The URDF has inertias MuJoCo refuses and the description asks for no repair.
     """
 
     def __init__(self, description: RobotDescription) -> None:
         self.description = description
-        self.model = pin.buildModelFromXML(dynamics_urdf(description), pin.JointModelFreeFlyer())
+        urdf = dynamics_urdf(description)
+        self.inertia_repairs: tuple[InertiaRepair, ...] = urdf.repairs
+        self.model = pin.buildModelFromXML(urdf.text, pin.JointModelFreeFlyer())
         for side, foot in (("left", description.left_foot), ("right", description.right_foot)):
             self._add_sole(sole_frame_name(description, side), foot)
         self.data = self.model.createData()
@@ -111,7 +95,7 @@ class RobotModel:
         q = pin.neutral(self.model)
         d = self.description
         if d.srdf is not None and d.posture_name is not None:
-            srdf = Path(robots_directory() / d.srdf)
+            srdf = robot_file(d.srdf)
             pin.loadReferenceConfigurations(self.model, str(srdf))
             if d.posture_name not in self.model.referenceConfigurations:
                 raise RobotModelError(f"{srdf} has no configuration {d.posture_name!r}")

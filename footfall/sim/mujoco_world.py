@@ -25,7 +25,8 @@ import numpy as np
 from footfall.errors import InvalidInputError, RobotModelError
 from footfall.footsteps import FlatTerrain, StairsTerrain, Terrain
 from footfall.robot.description import RobotDescription
-from footfall.robot.model import dynamics_urdf, sole_frame_name
+from footfall.robot.model import sole_frame_name
+from footfall.robot.urdf import dynamics_urdf
 
 TIMESTEP = 1e-3
 """Simulation step [s]."""
@@ -144,7 +145,7 @@ def build_mujoco_model(
     InvalidInputError
         A terrain MuJoCo cannot show (see :func:`add_terrain`).
     """
-    urdf = re.sub(r"(<robot[^>]*>)", r"\1" + _COMPILER, dynamics_urdf(description), count=1)
+    urdf = re.sub(r"(<robot[^>]*>)", r"\1" + _COMPILER, dynamics_urdf(description).text, count=1)
     spec = mujoco.MjSpec.from_string(urdf)
     spec.option.timestep = timestep
     spec.worldbody.first_body().add_freejoint(name="root")
