@@ -5,10 +5,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from footfall.scenarios.catalog import load_scenario
 
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
+from footfall.scenarios.catalog import load_scenario
 from footfall.scenarios.whole_body import (
     WholeBodyWalkScenario,
     build_walker,

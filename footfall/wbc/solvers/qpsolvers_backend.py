@@ -4,10 +4,14 @@
 ``"qpsolvers:quadprog"``. The plain fallback for trying a solver: no workspace is kept and
 each problem is solved from scratch through ``qpsolvers.solve_problem``; the general rows
 a_lower ≤ A u ≤ a_upper become G u ≤ h with G = [A; −A], h = [a_upper; −a_lower] (rows
-with an infinite bound left out), the bounds ``lb``, ``ub``.
+with an infinite bound left out), the bounds ``lb``, ``ub``. Each solver runs at its own
+default tolerances (ProxQP's through qpsolvers stops at eps_abs = 1e-3, about 1 % of the
+torques of a standing QP); settings passed to :class:`QpsolversSolver` go to the solver.
 """
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 
@@ -35,11 +39,14 @@ class QpsolversSolver(QpSolver):
     ----------
     solver
         Its name in ``qpsolvers.available_solvers``.
+    settings
+        Keyword arguments for the solver (qpsolvers forwards them), e.g. ``eps_abs``.
     """
 
-    def __init__(self, solver: str) -> None:
+    def __init__(self, solver: str, **settings: Any) -> None:
         self.solver = solver
         self.name = PREFIX + solver
+        self.settings = settings
 
     def reset(self) -> None:
         """Nothing to forget: every solve is cold."""
@@ -52,7 +59,7 @@ class QpsolversSolver(QpSolver):
         h = np.concatenate((p.a_upper[upper], -p.a_lower[lower]))
         problem = qpsolvers.Problem(p.H, -p.f, G, h, lb=p.lower, ub=p.upper)
         try:
-            solution = qpsolvers.solve_problem(problem, self.solver)
+            solution = qpsolvers.solve_problem(problem, self.solver, **self.settings)
         except qpsolvers.QPError as error:  # e.g. quadprog's "constraints are inconsistent"
             return SolveStatus.FAILED, f"{self.name}: {error}"
         if not solution.found or solution.x is None:

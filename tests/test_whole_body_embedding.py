@@ -1,0 +1,107 @@
+"""The whole-body embedding with scripted reduced controllers (no gait, no simulator)."""
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+
+from footfall._typing import FloatArray
+from footfall.centroidal import CentroidalCommand, ComState
+from footfall.errors import InvalidInputError
+from footfall.footsteps import Side
+from footfall.math import from_rotation_matrix
+from footfall.robot import TALOS, RobotModel
+from footfall.wbc import FrameReference, SolveStatus
+from footfall.whole_body import BodyCommand, SwingGoal, WholeBodyEmbedding
+from footfall.whole_body.swing import FROZEN_BEFORE_TOUCHDOWN
+
+LEFT, RIGHT = "footfall_left_sole", "footfall_right_sole"
+TOUCHDOWN = 0.5  # [s]
+
+
+class Scripted:
+    """Both feet down until 0.01 s, then the right foot swings 10 cm forward."""
+
+    initial_heading: float | None = None
+
+    def __init__(self, robot: RobotModel) -> None:
+        self.weight = np.array([0.0, 0.0, robot.total_mass * 9.81])
+        self.target = robot.frame_placement(RIGHT).translation + np.array([0.1, 0.0, 0.0])
+        self.applied: list[FloatArray | None] = []
+        self.frozen: list[tuple[Side, FloatArray]] = []
+        self.frame_targets: dict[str, FrameReference] = {}
+
+    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+        self.applied.append(None if applied_force is None else np.asarray(applied_force))
+        centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
+        if t < 0.01:
+            return BodyCommand(self.weight, (Side.LEFT, Side.RIGHT), centroidal)
+        goal = SwingGoal(self.target, 0.0, TOUCHDOWN, step=1, report_frozen=True)
+        return BodyCommand(
+            self.weight,
+            (Side.LEFT,),
+            centroidal,
+            swing={Side.RIGHT: goal},
+            frame_targets=self.frame_targets,
+            heading=0.1,
+        )
+
+    def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
+        self.frozen.append((side, position))
+
+
+@pytest.fixture
+def robot() -> RobotModel:
+    robot = RobotModel(TALOS)
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    return robot
+
+
+def test_stance_feet_are_contacts_and_a_swing_goal_becomes_a_swing(robot: RobotModel) -> None:
+    reduced = Scripted(robot)
+    embedding = WholeBodyEmbedding(robot, reduced)
+    torso = robot.description.torso_frame
+    first = embedding.update(0.0)
+    assert first.result.status is SolveStatus.OPTIMAL
+    assert first.stance == (Side.LEFT, Side.RIGHT)
+    assert set(first.result.wrenches) == {LEFT, RIGHT}
+    assert set(first.references) == {torso}  # no swing: the torso only
+    # Without an initial heading the torso holds its orientation as it is.
+    held = from_rotation_matrix(robot.frame_placement(torso).rotation)
+    orientation = first.references[torso].orientation
+    assert orientation is not None
+    np.testing.assert_array_equal(orientation.zeta, held)
+    assert reduced.applied == [None]  # nothing applied before the first tick
+
+    second = embedding.update(0.02)
+    assert second.stance == (Side.LEFT,)
+    assert set(second.result.wrenches) == {LEFT}
+    assert embedding.wbc.feet[RIGHT].reference is second.references[RIGHT]
+    assert embedding.wbc.feet[LEFT].reference is None  # a standing foot is its contact
+    commanded = np.sum([w[:3] for w in first.result.wrenches.values()], axis=0)
+    assert reduced.applied[1] is not None
+    np.testing.assert_allclose(reduced.applied[1], commanded)  # fed back without a sensor
+    embedding.update(0.03, np.array([1.0, 2.0, 3.0]))
+    np.testing.assert_array_equal(reduced.applied[2], [1.0, 2.0, 3.0])  # or measured
+    assert reduced.frozen == []
+
+    late = TOUCHDOWN - FROZEN_BEFORE_TOUCHDOWN + 0.005
+    tick = embedding.update(late)
+    assert [side for side, _ in reduced.frozen] == [Side.RIGHT]
+    np.testing.assert_allclose(reduced.frozen[0][1], reduced.target)
+    swing = tick.references[RIGHT]
+    assert swing.position is not None
+    assert swing.position[0] == pytest.approx(reduced.target[0], abs=0.01)  # nearly there
+
+
+def test_frame_targets_reach_the_frame_tasks_and_unknown_frames_are_refused(
+    robot: RobotModel,
+) -> None:
+    reduced = Scripted(robot)
+    embedding = WholeBodyEmbedding(robot, reduced)
+    torso = robot.description.torso_frame
+    upright = FrameReference(orientation=embedding.update(0.0).references[torso].orientation)
+    reduced.frame_targets = {torso: upright}  # overrides the heading
+    assert embedding.update(0.02).references[torso] is upright
+    reduced.frame_targets = {"gripper_left_base_link": upright}
+    with pytest.raises(InvalidInputError, match="gripper_left_base_link"):
+        embedding.update(0.03)
