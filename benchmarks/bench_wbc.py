@@ -29,7 +29,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
-from footfall.scenarios.whole_body import build_walker, load_whole_body_scenario
+from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.wbc import hold_standing, standard_controller
 
@@ -69,12 +69,12 @@ WALK_TICKS = 3000
 
 def measure_walking(robot_name: str) -> FloatArray:
     """Return the walking tick times [ms]: DCM control, swing, QP, over 3 s of ``walk``."""
-    scenario = load_whole_body_scenario("walk", robot_name)
+    scenario = WholeBodyWalkScenario.from_file("walk", robot_name)
     description = get_robot(robot_name)
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot, scenario.terrain)
     robot.update(*sim.state())
-    walker = build_walker(scenario, robot)
+    walker = scenario.embedding(robot, scenario.settings.solver)
     ticks = []
     force = None
     for _ in range(WALK_TICKS):

@@ -7,13 +7,9 @@ import os
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
 
 from footfall import __version__
 from footfall.errors import FootfallError, ScenarioError
-
-if TYPE_CHECKING:  # numpy must not load before main() sets the BLAS threads
-    from footfall.scenarios.push_envelope import EnvelopeEntry, Walk
 
 
 def _progress(fraction: float) -> None:
@@ -60,78 +56,29 @@ def _print_steps(steps: dict[str, list[float]]) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from dataclasses import replace
+    from footfall.report import write_log, write_metrics
+    from footfall.scenarios.experiment import RunOptions
+    from footfall.scenarios.registry import load_scenario
 
-    from footfall.report import (
-        plot_balance,
-        plot_running,
-        plot_transition,
-        plot_walking,
-        write_log,
-        write_metrics,
-    )
-    from footfall.scenarios.catalog import load_scenario
-    from footfall.scenarios.running import RunningScenario, run_running_scenario
-    from footfall.scenarios.stand_push import BalanceScenario, run_balance_scenario
-    from footfall.scenarios.transition import TransitionScenario, run_transition_scenario
-    from footfall.scenarios.walking import run_walking_scenario
-    from footfall.scenarios.whole_body import WholeBodyWalkScenario, run_whole_body_walk
-
-    metrics: dict[str, Any]
     scenario = load_scenario(args.scenario, args.robot)
     if args.duration is not None:
-        scenario = replace(scenario, duration=args.duration)
+        scenario = scenario.with_duration(args.duration)
     print(f"footfall simulate {scenario.name}: {scenario.description}")
-    progress = None if args.quiet else _progress
-    out_dir = Path(args.out or f"out/{scenario.name}")
-    if isinstance(scenario, BalanceScenario):
-        print(f"  {scenario.robot} in MuJoCo, {scenario.duration:g} s at 1000 Hz", flush=True)
-        balance = run_balance_scenario(scenario)
-        metrics = dict(balance.metrics)
-        series = {
-            "time": balance.time,
-            "com": balance.com,
-            "com_reference": balance.com_reference,
-            "sole_heights": balance.sole_heights,
-            "joint_positions": balance.joint_positions,
-        }
-        plots = [] if args.no_plots else [plot_balance(balance, scenario.name, out_dir)]
-    elif isinstance(scenario, WholeBodyWalkScenario):
-        print(
-            f"  {scenario.robot} in MuJoCo: {len(scenario.footsteps) - 2} steps, "
-            f"{scenario.duration:g} s at 1000 Hz, {len(scenario.perturbations)} perturbation(s)",
-            flush=True,
-        )
-        video = None if args.no_video else out_dir / "walk.mp4"
-        walk = run_whole_body_walk(scenario, progress, args.viewer, video)
-        metrics, series = dict(walk.metrics), walk.log
-        plots = [] if args.no_plots else plot_walking(walk, out_dir)
-    elif isinstance(scenario, TransitionScenario):
-        print(f"  walk, run, walk: {scenario.duration:g} s at 1000 Hz", flush=True)
-        series, metrics = run_transition_scenario(scenario, progress)
-        plots = [] if args.no_plots else [plot_transition(series, scenario.name, out_dir)]
-    elif isinstance(scenario, RunningScenario):
-        print(
-            f"  {len(scenario.variants)} run(s) of {scenario.duration:g} s at "
-            f"{1.0 / scenario.dt:g} Hz",
-            flush=True,
-        )
-        running = run_running_scenario(scenario, progress)
-        metrics = running.metrics
-        series = {f"{r.variant.name}__{k}": v for r in running.runs for k, v in r.log.items()}
-        plots = [] if args.no_plots else plot_running(running, out_dir)
-    else:
-        print(
-            f"  {len(scenario.footsteps) - 1} steps, {scenario.duration:g} s at "
-            f"{1.0 / scenario.dt:g} Hz, {len(scenario.perturbations)} perturbation(s)",
-            flush=True,
-        )
-        walking = run_walking_scenario(scenario, progress)
-        metrics, series = dict(walking.metrics), walking.log
-        plots = [] if args.no_plots else plot_walking(walking, out_dir)
+    print(f"  {scenario.summary()}", flush=True)
+    out_dir = Path(args.out or f"out/{scenario.label}")
+    options = RunOptions(
+        progress=None if args.quiet else _progress,
+        viewer=args.viewer,
+        video=None if args.no_video else out_dir / f"{scenario.name}.mp4",
+        solver=args.solver,
+    )
+    result = scenario.run(options)
     if not args.quiet:
         print("\r  simulating ... done  ")
-    written = [write_metrics(metrics, out_dir), write_log(series, out_dir), *plots]
+    metrics = result.metrics
+    written = [write_metrics(metrics, out_dir), write_log(result.log, out_dir)]
+    if not args.no_plots:
+        written += result.figures(out_dir)
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
         _print_steps(metrics["per_step"])
@@ -140,147 +87,70 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _standing_envelope(args: argparse.Namespace) -> int:
-    from footfall.report import write_metrics
-    from footfall.robot import RobotModel, get_robot
-    from footfall.scenarios.stand_push import DIRECTIONS, standing_push_envelope
+def _push_envelope(args: argparse.Namespace) -> int:
+    from footfall.report import plot_push_envelope, write_metrics
+    from footfall.scenarios.bisection import EnvelopeEntry
+    from footfall.scenarios.experiment import PerturbedExperiment
+    from footfall.scenarios.push_envelope import directions, push_envelope
+    from footfall.scenarios.registry import load_scenario
 
-    description = get_robot(args.robot)
-    mass = RobotModel(description).total_mass
-    directions = args.directions.split(",") if args.directions else list(DIRECTIONS)
+    if args.scenario is None and args.robot is None:
+        raise ScenarioError("push-envelope needs a scenario or --robot (alone: standing)")
+    scenario = load_scenario(args.scenario or STANDING_SCENARIO, args.robot)
+    if not isinstance(scenario, PerturbedExperiment):
+        raise ScenarioError(f"{scenario.name} is a {scenario.kind} scenario, which takes no pushes")
+    phases = tuple(args.phases.split(",")) if args.phases else None
+    moments = scenario.push_moments(args.step, phases)
+    chosen = tuple(args.directions.split(",")) if args.directions else scenario.push_directions
+    max_speed = args.max_speed or scenario.max_push_speed
+    mass = scenario.mass
+    variants = scenario.envelope_variants()
     print(
-        f"footfall push-envelope --robot {args.robot}: standing, impulses on the pelvis, "
-        f"{args.iterations} bisection steps per direction"
-    )
-    limits = []
-    for direction in directions:  # one at a time, printed as it is found
-        (limit,) = standing_push_envelope(
-            description, iterations=args.iterations, directions=(direction,)
-        )
-        limits.append(limit)
-        more = "+" if limit.failed == float("inf") else ""
-        speed = limit.survived / mass
-        print(
-            f"  {limit.direction:10s} {limit.survived:7.1f}{more} N·s  ({speed:.2f} m/s), "
-            f"falls at {limit.failed:.1f} N·s",
-            flush=True,
-        )
-    out_dir = Path(args.out or f"out/{args.robot}-standing-push-envelope")
-    path = write_metrics({lim.direction: {"impulse_ns": lim.survived} for lim in limits}, out_dir)
-    print(f"  wrote {path}")
-    return 0
-
-
-def _bisected_envelope(
-    args: argparse.Namespace,
-    scenario: Walk,
-    directions: tuple[str, ...] | None,
-    phases: tuple[str, ...] | None,
-    max_speed: float,
-) -> list[EnvelopeEntry]:
-    """Run :func:`push_envelope` on ``scenario`` with the command line's settings."""
-    from footfall.scenarios.push_envelope import push_envelope
-
-    return push_envelope(
-        scenario,
-        step=args.step,
-        max_speed=max_speed,
-        iterations=args.iterations,
-        selected_directions=directions,
-        selected_phases=phases,
-        workers=args.workers,
-    )
-
-
-def _whole_body_envelope(args: argparse.Namespace) -> int:
-    from dataclasses import replace
-
-    from footfall.report import write_metrics
-    from footfall.scenarios.whole_body import load_whole_body_scenario
-    from footfall.walking import StepAdjustment
-
-    scenario = load_whole_body_scenario(args.scenario, args.robot)
-    directions = tuple(args.directions.split(",")) if args.directions else WHOLE_BODY_DIRECTIONS
-    phases = tuple(args.phases.split(",")) if args.phases else ("mid",)
-    max_speed = args.max_speed or 1.0
-    mass = scenario.parameters.mass
-    print(
-        f"footfall push-envelope {scenario.name} --robot {scenario.robot}: pushes on the "
-        f"pelvis while walking, bisected up to {max_speed:g} m/s ({mass * max_speed:.0f} N·s) "
-        f"in {args.iterations} steps, step adjustment on and off, on "
+        f"footfall push-envelope {scenario.name}: {scenario.summary()}; pushes bisected up to "
+        f"{max_speed:.3g} m/s ({mass * max_speed:.0f} N·s) in {args.iterations} steps"
+        f"{', ' + ' and '.join(variants) if len(variants) > 1 else ''}, on "
         f"{args.workers or 'all'} cores ...",
         flush=True,
     )
+    print(f"  {'variant':24s} {'direction':14s} {'phase':9s} {'Δv survived':>12s} {'impulse':>9s}")
     table: dict[str, dict[str, float]] = {}
-    for mode in (StepAdjustment.OFFSET, StepAdjustment.OFF):
-        variant = replace(scenario, parameters=replace(scenario.parameters, step_adjustment=mode))
-        entries = _bisected_envelope(args, variant, directions, phases, max_speed)
-        label = "on" if mode is StepAdjustment.OFFSET else "off"
-        for e in entries:
+    entries: list[EnvelopeEntry] = []
+    for label, variant in variants.items():
+        found = push_envelope(
+            variant, moments, max_speed, args.iterations, 3.0, chosen, args.workers
+        )
+        for e in found:
             more = "+" if e.failed == float("inf") else ""
             print(
-                f"  step adjustment {label:3s} {e.direction:8s} {e.phase:5s} "
-                f"{mass * e.survived:6.1f}{more:1s} N·s ({e.survived:.3f} m/s)",
+                f"  {label:24s} {e.direction:14s} {e.phase:9s} {e.survived:9.3f}{more:1s} m/s "
+                f"{mass * e.survived:6.1f} N·s",
                 flush=True,
             )
-            table.setdefault(f"{e.direction}/{e.phase}", {})[f"step_adjustment_{label}_ns"] = (
-                mass * e.survived
-            )
-    out_dir = Path(args.out or f"out/{scenario.name}-{scenario.robot}-push-envelope")
-    print(f"  wrote {write_metrics(table, out_dir)}")
-    return 0
-
-
-WHOLE_BODY_DIRECTIONS = ("forward", "back", "left", "right")
-"""Push directions of the whole-body walking envelope (all ten with --directions)."""
-
-
-def _push_envelope(args: argparse.Namespace) -> int:
-    from footfall.report import plot_push_envelope, write_metrics
-    from footfall.scenarios.catalog import scenario_kind
-    from footfall.scenarios.walking import load_walking_scenario
-
-    if args.scenario is None:
-        if args.robot is None:
-            raise ScenarioError("push-envelope needs a walking scenario or --robot")
-        return _standing_envelope(args)
-    if scenario_kind(args.scenario) == "whole-body-walk":
-        return _whole_body_envelope(args)
-    scenario = load_walking_scenario(args.scenario)
-    directions = tuple(args.directions.split(",")) if args.directions else None
-    phases = tuple(args.phases.split(",")) if args.phases else None
-    max_speed = args.max_speed or 3.0
-    print(
-        f"footfall push-envelope {scenario.name}: bisecting pushes up to {max_speed:g} m/s "
-        f"in {args.iterations} steps, on {args.workers or 'all'} cores ...",
-        flush=True,
-    )
-    entries = _bisected_envelope(args, scenario, directions, phases, max_speed)
-    mass = scenario.parameters.mass
-    print(f"  {'direction':14s} {'phase':6s} {'survived Δv':>12s} {'impulse':>10s}")
-    for e in entries:
-        more = "+" if e.failed == float("inf") else ""
-        print(
-            f"  {e.direction:14s} {e.phase:6s} {e.survived:9.3f}{more:1s} m/s "
-            f"{mass * e.survived:7.1f} N·s"
-        )
-    out_dir = Path(args.out or f"out/{scenario.name}-push-envelope")
-    table = {
-        f"{e.direction}/{e.phase}": {"survived_mps": e.survived, "impulse_ns": mass * e.survived}
-        for e in entries
-    }
-    written = [write_metrics(table, out_dir), plot_push_envelope(entries, scenario.name, out_dir)]
+            row = table.setdefault(f"{e.direction}/{e.phase}", {})
+            prefix = f"{label}_" if label else ""
+            row[f"{prefix}survived_mps"] = e.survived
+            row[f"{prefix}impulse_ns"] = mass * e.survived
+        entries = entries or found
+    out_dir = Path(args.out or f"out/{scenario.label}-push-envelope")
+    written = [
+        write_metrics(table, out_dir),
+        plot_push_envelope(entries, directions(), tuple(moments), scenario.name, out_dir),
+    ]
     for path in written:
         print(f"  wrote {path}")
     return 0
 
 
+STANDING_SCENARIO = "stand-push"
+"""The scenario whose standing robot ``push-envelope --robot NAME`` pushes."""
+
+
 def _max_down_force(args: argparse.Namespace) -> int:
     from footfall.report import write_metrics
     from footfall.scenarios.max_down_force import max_down_force
-    from footfall.scenarios.running import load_running_scenario
+    from footfall.scenarios.running import RunningScenario
 
-    scenario = load_running_scenario(args.scenario)
+    scenario = RunningScenario.from_file(args.scenario)
     if args.stance_time is not None:
         from dataclasses import replace
 
@@ -353,11 +223,17 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--duration", type=float, help="simulated time [s] (default: the plan's)")
         sub.add_argument("--no-plots", action="store_true", help="skip the figures")
         sub.add_argument("--quiet", action="store_true", help="no progress output")
-        sub.add_argument("--robot", help="robot of a whole-body scenario (talos, g1)")
+        sub.add_argument(
+            "--robot",
+            help="whole-body: a built-in robot (footfall robots) or a description file's path",
+        )
         sub.add_argument(
             "--viewer", action="store_true", help="whole-body: MuJoCo's interactive viewer"
         )
         sub.add_argument("--no-video", action="store_true", help="whole-body: no video")
+        sub.add_argument(
+            "--solver", help="whole-body: QP backend, replacing the scenario's [wbc] solver"
+        )
         sub.set_defaults(handler=_simulate)
         return sub
 
@@ -368,18 +244,23 @@ def build_parser() -> argparse.ArgumentParser:
     envelope = commands.add_parser(
         "push-envelope", help="largest push survived per direction and step phase"
     )
-    envelope.add_argument("scenario", nargs="?", help="walking scenario: name or .toml file")
     envelope.add_argument(
-        "--robot", help="robot of a whole-body scenario; alone: the standing envelope"
+        "scenario", nargs="?", help="walking or standing scenario: name or .toml file"
+    )
+    envelope.add_argument(
+        "--robot",
+        help="whole-body: built-in robot or description file; alone: standing (stand-push)",
     )
     envelope.add_argument("--out", help="output folder")
     envelope.add_argument("--step", type=int, help="footstep whose stance is pushed")
     envelope.add_argument(
-        "--max-speed", type=float, help="bisection bound [m/s] (3 point mass, 1 whole body)"
+        "--max-speed",
+        type=float,
+        help="bisection bound [m/s] (default: the scenario's; 3 point mass, 1 whole body)",
     )
     envelope.add_argument("--iterations", type=int, default=6, help="bisection steps")
     envelope.add_argument("--directions", help="comma-separated subset, e.g. left,forward")
-    envelope.add_argument("--phases", help="comma-separated subset of early,mid,late")
+    envelope.add_argument("--phases", help="walking: comma-separated subset of early,mid,late")
     envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
     envelope.set_defaults(handler=_push_envelope)
     down = commands.add_parser(
@@ -393,6 +274,10 @@ def build_parser() -> argparse.ArgumentParser:
     down.set_defaults(handler=_max_down_force)
     listing = commands.add_parser("scenarios", help="list the built-in scenarios")
     listing.set_defaults(handler=_list)
+    robots = commands.add_parser(
+        "robots", help="list the built-in robots (--robot takes these or a description file)"
+    )
+    robots.set_defaults(handler=_robots)
     orientation = commands.add_parser(
         "orientation", help="the chapter-3 toolbox: quaternion tracking on SO(3)"
     )
@@ -404,11 +289,21 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from footfall.scenarios.catalog import load_scenario, scenario_kind
     from footfall.scenarios.common import builtin_scenarios
+    from footfall.scenarios.registry import load_scenario
 
     for name in builtin_scenarios():
-        print(f"  {name:18s} {scenario_kind(name):16s} {load_scenario(name).description}")
+        scenario = load_scenario(name)
+        print(f"  {name:18s} {scenario.kind:16s} {scenario.description}")
+    return 0
+
+
+def _robots(args: argparse.Namespace) -> int:
+    from footfall.robot import robot_summaries
+
+    print("  name       mass    sole (length × width)  URDF (below example-robot-data's robots/)")
+    for summary in robot_summaries():
+        print(f"  {summary}")
     return 0
 
 

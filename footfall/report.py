@@ -1,22 +1,23 @@
-"""Result files: metrics as JSON, logs as NPZ, and figures."""
+"""Result files: metrics as JSON, logs as NPZ, and figures.
+
+The plots take logs and the few scenario facts they draw (name, terrain), not scenario
+types: each experiment kind calls the ones it needs from its ``figures``.
+"""
 
 from __future__ import annotations
 
 import json
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from footfall.footsteps import SteppingStonesTerrain
-from footfall.running import Joystick
-from footfall.scenarios.balance import BalanceResult
+from footfall.footsteps import SteppingStonesTerrain, Terrain
+from footfall.running import FootholdReference, Joystick
+from footfall.scenarios.bisection import EnvelopeEntry
+from footfall.scenarios.experiment import Run
 from footfall.scenarios.orientation import OrientationTrackingResult
-from footfall.scenarios.push_envelope import PHASES, EnvelopeEntry, directions
-from footfall.scenarios.running import RunningResult
-from footfall.scenarios.walking import WalkingResult
-from footfall.scenarios.whole_body import WholeBodyWalkResult
 
 
 def _save(fig: Any, path: Path, dpi: int) -> Path:
@@ -94,7 +95,9 @@ def write_log(series: Mapping[str, np.ndarray], out_dir: Path) -> Path:
     return path
 
 
-def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> list[Path]:
+def plot_walking(
+    log: Mapping[str, np.ndarray], name: str, terrain: Terrain, out_dir: Path
+) -> list[Path]:
     """Plot a walking run like Fig. 5.9, 5.11/5.13 and 5.16; return the PNG paths.
 
     Point-mass and whole-body runs log the same series (the whole-body log adds the
@@ -106,7 +109,6 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     import matplotlib.pyplot as plt
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    log = result.log
     t = log["time"]
     colours = ("tab:red", "tab:green", "tab:blue")
     paths = []
@@ -120,7 +122,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     axes[0].set_ylabel("DCM [m]\n(dashed: reference,\nleaning included)")
     axes[1].set_ylabel("eCMP [m]\n(dashed: planned foot)")
     axes[1].set_xlabel("time [s]")
-    axes[0].set_title(f"{result.scenario.name}: DCM and eCMP tracking (cf. Fig. 5.11)")
+    axes[0].set_title(f"{name}: DCM and eCMP tracking (cf. Fig. 5.11)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(ncol=3, loc="upper left")
@@ -136,7 +138,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
     )
     side.fill_between(
         xs,
-        result.scenario.terrain.height(xs, 0.0 * xs),
+        terrain.height(xs, 0.0 * xs),
         xs * 0 - 0.3,
         color="0.85",
         label="ground at y = 0",
@@ -153,7 +155,7 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
             ax.plot(landed[:, 0], landed[:, j], "g+", markersize=8, label="landed soles")
         ax.grid(True, alpha=0.3)
     side.set_ylabel("z [m]")
-    side.set_title(f"{result.scenario.name}: side and top view (cf. Fig. 5.9)")
+    side.set_title(f"{name}: side and top view (cf. Fig. 5.9)")
     side.legend(loc="upper left", ncol=3)
     top.set_ylabel("y [m]")
     top.set_xlabel("x [m]")
@@ -166,25 +168,33 @@ def plot_walking(result: WalkingResult | WholeBodyWalkResult, out_dir: Path) -> 
         ax.plot(t, log["force_estimate"][:, i], "--", color=colours[i], label=f"F̂_{axis}")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("force [N]\n(dashed: observer)")
-    ax.set_title(f"{result.scenario.name}: unknown force and its estimate (cf. Fig. 5.16)")
+    ax.set_title(f"{name}: unknown force and its estimate (cf. Fig. 5.16)")
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=6, loc="upper right")
     paths.append(_save(fig, out_dir / "force_estimate.png", 120))
     return paths
 
 
-def plot_push_envelope(entries: list[EnvelopeEntry], name: str, out_dir: Path) -> Path:
-    """Polar plot of the horizontal push envelope, one curve per step phase; return the PNG."""
+def plot_push_envelope(
+    entries: Sequence[EnvelopeEntry],
+    units: Mapping[str, np.ndarray],
+    phases: Sequence[str],
+    name: str,
+    out_dir: Path,
+) -> Path:
+    """Polar plot of the horizontal push envelope, one curve per step phase; return the PNG.
+
+    ``units`` maps each direction's name to its unit vector (x forward, y left, z up).
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    units = directions()
     fig = plt.figure(figsize=(6.5, 6.0))
     ax = fig.add_subplot(projection="polar")
-    for phase in PHASES:
+    for phase in phases:
         horizontal = [e for e in entries if e.phase == phase and units[e.direction][2] == 0.0]
         if not horizontal:
             continue
@@ -204,8 +214,19 @@ def plot_push_envelope(entries: list[EnvelopeEntry], name: str, out_dir: Path) -
     return path
 
 
-def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
-    """Plot a point-mass running run like Fig. 6.10–6.12; return the PNG paths."""
+def plot_running(
+    runs: Sequence[Run],
+    name: str,
+    terrain: Terrain,
+    reference: FootholdReference,
+    dt: float,
+    out_dir: Path,
+) -> list[Path]:
+    """Plot point-mass running runs like Fig. 6.10–6.12; return the PNG paths.
+
+    ``reference`` is the runs' footstep reference (a joystick's path is drawn against the
+    CoM), ``dt`` [s] their tick.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -213,24 +234,21 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
     from matplotlib.patches import Rectangle
 
     out_dir.mkdir(parents=True, exist_ok=True)
-    scenario = result.scenario
     paths: list[Path] = []
-    joystick = scenario.reference if isinstance(scenario.reference, Joystick) else None
+    joystick = reference if isinstance(reference, Joystick) else None
 
-    fig, axes = plt.subplots(
-        len(result.runs), 3, figsize=(12.0, 3.2 * len(result.runs)), squeeze=False
-    )
-    for row, run in zip(axes, result.runs, strict=True):
+    fig, axes = plt.subplots(len(runs), 3, figsize=(12.0, 3.2 * len(runs)), squeeze=False)
+    for row, run in zip(axes, runs, strict=True):
         log = run.log
         t, com, vel = log["time"], log["com"], log["com_velocity"]
-        reference = np.zeros((len(t), 2))
+        path = np.zeros((len(t), 2))  # the joystick's nominal CoM path, if any
         if joystick is not None:
-            reference = np.array([joystick.pose(float(ti))[:2] for ti in t])
+            path = np.array([joystick.pose(float(ti))[:2] for ti in t])
         stance = log["in_stance"][:, 0] > 0.5
         perturbed = np.linalg.norm(log["perturbation"], axis=1) > 0.0
         coords = [
-            (com[:, 0] - reference[:, 0], vel[:, 0], "Δx [m]", "ẋ [m/s]"),
-            (com[:, 1] - reference[:, 1], vel[:, 1], "Δy [m]", "ẏ [m/s]"),
+            (com[:, 0] - path[:, 0], vel[:, 0], "Δx [m]", "ẋ [m/s]"),
+            (com[:, 1] - path[:, 1], vel[:, 1], "Δy [m]", "ẏ [m/s]"),
             (com[:, 2], vel[:, 2], "z [m]", "ż [m/s]"),
         ]
         for ax, (a, b, xl, yl) in zip(row, coords, strict=True):
@@ -244,39 +262,39 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
             ax.set_xlabel(xl)
             ax.set_ylabel(yl)
             ax.grid(True, alpha=0.3)
-        row[0].set_title(f"{run.variant.name}", loc="left")
+        row[0].set_title(run.name, loc="left")
     axes[0, 2].legend(loc="upper right", markerscale=8)
-    fig.suptitle(f"{scenario.name}: phase plots (cf. Fig. 6.10; star: start)")
+    fig.suptitle(f"{name}: phase plots (cf. Fig. 6.10; star: start)")
     paths.append(_save(fig, out_dir / "running_phase.png", 110))
 
     fig, (top, errors) = plt.subplots(2, 1, figsize=(11.0, 7.5))
-    if isinstance(scenario.terrain, SteppingStonesTerrain):
-        for cx, cy, _, half in scenario.terrain.stones:
+    if isinstance(terrain, SteppingStonesTerrain):
+        for cx, cy, _, half in terrain.stones:
             top.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, color="0.85"))
-    for run in result.runs:
+    for run in runs:
         log = run.log
         (line,) = top.plot(
-            log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label=f"CoM ({run.variant.name})"
+            log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label=f"CoM ({run.name})"
         )
         top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "x", color=line.get_color())
         error = np.linalg.norm((log["footholds"] - log["desired_footholds"])[:, :2], axis=1)
         errors.plot(
-            np.arange(error.size), 100 * error, "o-", color=line.get_color(), label=run.variant.name
+            np.arange(error.size), 100 * error, "o-", color=line.get_color(), label=run.name
         )
-    desired = result.runs[0].log["desired_footholds"]
+    desired = runs[0].log["desired_footholds"]
     top.plot(desired[:, 0], desired[:, 1], "ko", markersize=3, label="desired footholds")
     top.set_aspect("equal", adjustable="datalim")
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
     top.legend(loc="best", fontsize=8)
-    top.set_title(f"{scenario.name}: CoM and footholds (x: placed)")
+    top.set_title(f"{name}: CoM and footholds (x: placed)")
     errors.set_xlabel("step")
     errors.set_ylabel("foothold error [cm]")
     errors.grid(True, alpha=0.3)
     errors.legend()
     paths.append(_save(fig, out_dir / "running_footholds.png", 110))
 
-    steps = result.runs[0].steps
+    steps = runs[0].metrics["per_step"]
     fig, axes = plt.subplots(5, 1, figsize=(9.0, 9.0), sharex=True)
     rows = [
         ("stance_time_s", "T_s [s]"),
@@ -290,18 +308,18 @@ def plot_running(result: RunningResult, out_dir: Path) -> list[Path]:
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     axes[-1].set_xlabel("touch-down time [s]")
-    axes[0].set_title(f"{scenario.name} ({result.runs[0].variant.name}): gait per step")
+    axes[0].set_title(f"{name} ({runs[0].name}): gait per step")
     paths.append(_save(fig, out_dir / "running_steps.png", 110))
 
-    deviation = result.runs[0].log.get("intersection_deviation")
+    deviation = runs[0].log.get("intersection_deviation")
     if deviation is not None and len(deviation):
         fig, ax = plt.subplots(figsize=(10.0, 3.5))
-        pieced = np.arange(len(deviation)) * scenario.dt  # stance phases pieced together
+        pieced = np.arange(len(deviation)) * dt  # stance phases pieced together
         ax.plot(pieced, 1000 * deviation[:, 1], label="x_int − mean")
         ax.plot(pieced, 1000 * deviation[:, 2], label="y_int − mean")
         ax.set_xlabel("time in stance, stances pieced together [s]")
         ax.set_ylabel("deviation [mm]")
-        ax.set_title(f"{scenario.name}: force-ray intersection about its mean (cf. Fig. 6.12)")
+        ax.set_title(f"{name}: force-ray intersection about its mean (cf. Fig. 6.12)")
         ax.grid(True, alpha=0.3)
         ax.legend()
         paths.append(_save(fig, out_dir / "force_focus.png", 110))
@@ -343,28 +361,59 @@ def plot_transition(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> 
     return _save(fig, out_dir / "transition.png", 110)
 
 
-def plot_balance(result: BalanceResult, name: str, out_dir: Path) -> Path:
-    """Plot the CoM against its reference and the sole heights of a balance run."""
+def plot_balance(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> Path:
+    """Plot the CoM against its reference and the sole heights of a balance run.
+
+    The log's ``time`` [s], ``com`` and ``com_ref`` [m] and ``left_sole`` and
+    ``right_sole`` positions [m] are drawn.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     out_dir.mkdir(parents=True, exist_ok=True)
+    t = log["time"]
     fig, (com, feet) = plt.subplots(2, 1, figsize=(10.0, 6.0), sharex=True)
     for i, axis in enumerate("xyz"):
-        (line,) = com.plot(result.time, result.com[:, i] - result.com[0, i], label=f"c_{axis}")
-        com.plot(
-            result.time, result.com_reference[:, i] - result.com[0, i], "--", color=line.get_color()
-        )
+        (line,) = com.plot(t, log["com"][:, i] - log["com"][0, i], label=f"c_{axis}")
+        com.plot(t, log["com_ref"][:, i] - log["com"][0, i], "--", color=line.get_color())
     com.set_ylabel("CoM − start [m]\n(dashed: reference)")
     com.legend(ncol=3)
     com.set_title(f"{name}: whole-body balance in MuJoCo")
-    for i, side in enumerate(("left", "right")):
-        feet.plot(result.time, result.sole_heights[:, i], label=f"{side} sole")
+    for side in ("left", "right"):
+        feet.plot(t, log[f"{side}_sole"][:, 2], label=f"{side} sole")
     feet.set_ylabel("sole height [m]")
     feet.set_xlabel("time [s]")
     feet.legend()
     for ax in (com, feet):
         ax.grid(True, alpha=0.3)
     return _save(fig, out_dir / "balance.png", 110)
+
+
+def plot_reach(log: Mapping[str, np.ndarray], frame: str, name: str, out_dir: Path) -> Path:
+    """Plot a hand's position against its reference, its error, and the CoM's drift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = log["time"]
+    hand, reference = log[f"{frame}_position"], log[f"{frame}_reference"]
+    fig, (position, error, com) = plt.subplots(3, 1, figsize=(10.0, 8.0), sharex=True)
+    for i, axis in enumerate("xyz"):
+        (line,) = position.plot(t, hand[:, i], label=f"{axis}")
+        position.plot(t, reference[:, i], "--", color=line.get_color())
+    position.set_ylabel(f"{frame} [m]\n(dashed: reference)")
+    position.legend(ncol=3)
+    position.set_title(f"{name}: a hand reaching while standing, whole body in MuJoCo")
+    error.semilogy(t, np.maximum(np.linalg.norm(hand - reference, axis=1), 1e-6))
+    error.axhline(0.01, color="k", linewidth=0.8, linestyle=":")
+    error.set_ylabel("hand error [m]\n(dotted: 1 cm)")
+    com.plot(t, 1000 * np.linalg.norm((log["com"] - log["com_ref"])[:, :2], axis=1))
+    com.set_ylabel("horizontal CoM error [mm]")
+    com.set_xlabel("time [s]")
+    for ax in (position, error, com):
+        ax.grid(True, alpha=0.3)
+    return _save(fig, out_dir / "reach.png", 110)

@@ -3,7 +3,7 @@
 import pytest
 
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel
-from footfall.scenarios.balance import run_balance
+from footfall.scenarios.stand import balance_metrics, simulate_standing
 
 
 @pytest.mark.parametrize(
@@ -17,9 +17,9 @@ def test_a_posture_beyond_the_limit_stops_at_the_limit(
     robot = RobotModel(description)
     index = robot.joint_index(joint)
     upper = float(robot.model.upperPositionLimit[7 + index])
-    result = run_balance(description, 2.0, posture={joint: upper + beyond})
-    assert result.metrics["fell"] is False
-    trajectory = result.joint_positions[:, index]
+    run = simulate_standing(description, 2.0, posture={joint: upper + beyond})
+    assert balance_metrics(run)["fell"] is False
+    trajectory = run.log["joint_positions"][:, index]
     # The joint reaches the limit (the attractor lets it approach asymptotically) ...
     assert trajectory.max() > upper - 0.02
     # ... and stays below it, but for the discretisation of a 1 ms step (3.3: the

@@ -6,10 +6,10 @@ import pytest
 
 from footfall.cli import main
 from footfall.errors import ScenarioError
-from footfall.scenarios.catalog import load_scenario, scenario_kind
 from footfall.scenarios.common import builtin_scenarios
-from footfall.scenarios.max_down_force import _survives, max_down_force
-from footfall.scenarios.running import load_running_scenario, run_running_scenario
+from footfall.scenarios.max_down_force import max_down_force, survives_down_force
+from footfall.scenarios.registry import load_scenario, scenario_kind
+from footfall.scenarios.running import RunningScenario
 
 DATA = Path(__file__).resolve().parents[1] / "footfall/scenarios/data"
 RUNNING = ("run-perturbed", "stepping-stones", "force-focus", "sharp-turn", "speed-ramp")
@@ -25,45 +25,45 @@ def test_running_scenarios_are_built_in() -> None:
 
 
 def test_stepping_stones_are_hit() -> None:
-    scenario = load_running_scenario("stepping-stones")
+    scenario = RunningScenario.from_file("stepping-stones")
     scenario = replace(scenario, variants=scenario.variants[:1], duration=3.5)
-    (run,) = run_running_scenario(scenario).runs
+    (run,) = scenario.run().runs
     assert run.metrics["fell"] is False
     assert run.metrics["foothold_error_max_m"] < 0.03  # [m], stones have a 10 cm half side
 
 
 def test_sharp_turn_legs_cross_only_without_avoidance() -> None:
-    result = run_running_scenario(load_running_scenario("sharp-turn"))
-    clearance = {run.variant.name: run.metrics["min_lateral_clearance_m"] for run in result.runs}
+    result = RunningScenario.from_file("sharp-turn").run()
+    clearance = {run.name: run.metrics["min_lateral_clearance_m"] for run in result.runs}
     assert all(run.metrics["fell"] is False for run in result.runs)
     assert clearance["avoidance"] > 0.0
     assert clearance["no-avoidance"] < 0.0
 
 
 def test_force_focus_reports_the_intersection_spread() -> None:
-    scenario = replace(load_running_scenario("force-focus"), duration=3.0)
-    (run,) = run_running_scenario(scenario).runs
+    scenario = replace(RunningScenario.from_file("force-focus"), duration=3.0)
+    (run,) = scenario.run().runs
     spread = run.metrics["intersection_spread_m"]
     assert 0.0 < spread["steady_state"] < 0.03  # [m]: forces focused on the foot
     assert run.log["intersection_deviation"].shape[1] == 3
 
 
 def test_run_perturbed_z_returns_to_its_limit_cycle(tmp_path: Path) -> None:
-    scenario = load_running_scenario("run-perturbed")
+    scenario = RunningScenario.from_file("run-perturbed")
     z_only = replace(scenario, variants=scenario.variants[2:], duration=9.0)
-    (run,) = run_running_scenario(z_only).runs
+    (run,) = z_only.run().runs
     assert run.metrics["fell"] is False
     assert run.metrics["recovery_steps"] is not None
     assert run.metrics["recovery_steps"] <= 2
 
 
 def test_max_down_force_bisection_brackets_a_fall() -> None:
-    scenario = load_running_scenario("run-perturbed")
+    scenario = RunningScenario.from_file("run-perturbed")
     short = replace(scenario, variants=scenario.variants[:1])
     result = max_down_force(short, upper=1600.0, iterations=2, start=1.0, hold=2.0)
     assert result.failed - result.survived == pytest.approx(400.0)
-    assert _survives(short, result.survived, 1.0, 2.0)
-    assert not _survives(short, result.failed, 1.0, 2.0)
+    assert survives_down_force(short, result.survived, 1.0, 2.0)
+    assert not survives_down_force(short, result.failed, 1.0, 2.0)
 
 
 def test_simulate_running_writes_plots(tmp_path: Path) -> None:
@@ -99,21 +99,22 @@ def test_malformed_running_scenarios_name_the_problem(
     path = tmp_path / "bad.toml"
     path.write_text((DATA / "run-perturbed.toml").read_text().replace(*edit, 1))
     with pytest.raises(ScenarioError, match=message):
-        load_running_scenario(path)
+        RunningScenario.from_file(path)
 
 
 def test_walking_loader_refuses_running_files() -> None:
-    from footfall.scenarios.walking import load_walking_scenario
+    from footfall.scenarios.walking import WalkingScenario
 
     with pytest.raises(ScenarioError, match="is a running scenario, not a walking one"):
-        load_walking_scenario("run-perturbed")
-    assert np.isfinite(load_running_scenario("speed-ramp").duration)
+        WalkingScenario.from_file("run-perturbed")
+    assert np.isfinite(RunningScenario.from_file("speed-ramp").duration)
 
 
 def test_walk_run_walk_transitions_without_a_fall() -> None:
-    from footfall.scenarios.transition import load_transition_scenario, run_transition_scenario
+    from footfall.scenarios.transition import TransitionScenario
 
-    log, metrics = run_transition_scenario(load_transition_scenario("walk-run-walk"))
+    result = TransitionScenario.from_file("walk-run-walk").run()
+    log, metrics = result.log, result.metrics
     assert metrics["fell"] is False
     assert len(metrics["switch_times_s"]) == 2  # walk → run → walk
     assert metrics["max_run_speed_mps"] > 2.0

@@ -1,16 +1,11 @@
-from dataclasses import replace
-
+import numpy as np
 import pytest
 
 from footfall.errors import ScenarioError
-from footfall.robot import TALOS, RobotModel
-from footfall.scenarios.catalog import load_scenario
-from footfall.scenarios.stand_push import (
-    BalanceScenario,
-    _survives,
-    run_balance_scenario,
-    standing_push_envelope,
-)
+from footfall.scenarios.push_envelope import push_envelope, survives
+from footfall.scenarios.registry import load_scenario
+from footfall.scenarios.stand import PUSH_TIME, BalanceScenario
+from footfall.sim import Push
 
 
 def test_stand_push_loads_for_both_robots_and_refuses_unknown_ones() -> None:
@@ -24,17 +19,29 @@ def test_stand_push_loads_for_both_robots_and_refuses_unknown_ones() -> None:
 
 
 def test_talos_survives_the_first_push() -> None:
-    scenario = load_scenario("stand-push", "talos")
-    assert isinstance(scenario, BalanceScenario)
-    result = run_balance_scenario(replace(scenario, duration=3.0))
-    assert result.metrics["fell"] is False
-    assert result.metrics["qp_failures"] == 0
-    assert result.metrics["com_error_max_m"] > 0.001  # the push did move the CoM
+    scenario = BalanceScenario.from_file("stand-push", "talos").with_duration(3.0)
+    metrics = scenario.run().metrics
+    assert metrics["fell"] is False
+    assert metrics["qp_failures"] == 0
+    assert metrics["com_error_max_m"] > 0.001  # the push did move the CoM
 
 
 def test_standing_envelope_brackets_a_fall() -> None:
-    (limit,) = standing_push_envelope(TALOS, upper=200.0, iterations=1, directions=("forward",))
-    assert limit.failed == pytest.approx(200.0) or limit.failed == pytest.approx(100.0)
-    mass = RobotModel(TALOS).total_mass
-    assert _survives(TALOS, mass, "forward", limit.survived) or limit.survived == 0.0
-    assert not _survives(TALOS, mass, "forward", limit.failed)
+    scenario = BalanceScenario.from_file("stand-push", "talos")
+    upper = 200.0 / scenario.mass  # [m/s]: a 200 N s impulse
+    (entry,) = push_envelope(
+        scenario,
+        scenario.push_moments(None, None),
+        max_speed=upper,
+        iterations=1,
+        selected_directions=("forward",),
+        workers=1,
+    )
+    assert entry.phase == "standing"
+    assert entry.failed == pytest.approx(upper) or entry.failed == pytest.approx(upper / 2)
+    clean = scenario.perturbed((), scenario.duration)
+    forward = np.array([1.0, 0.0, 0.0])
+    assert survives(clean, Push(PUSH_TIME, entry.survived * forward), 3.0) or (
+        entry.survived == 0.0
+    )
+    assert not survives(clean, Push(PUSH_TIME, entry.failed * forward), 3.0)

@@ -4,16 +4,16 @@ import pytest
 
 from footfall.cli import main
 from footfall.errors import ScenarioError
-from footfall.scenarios.catalog import load_scenario
 from footfall.scenarios.common import builtin_scenarios
-from footfall.scenarios.walking import load_walking_scenario, run_walking_scenario
+from footfall.scenarios.registry import load_scenario
+from footfall.scenarios.walking import WalkingScenario
 
 CRATER = (Path(__file__).resolve().parents[1] / "footfall/scenarios/data/crater.toml").read_text()
 
 
 @pytest.fixture(scope="module")
 def crater_metrics() -> dict[str, object]:
-    return dict(run_walking_scenario(load_walking_scenario("crater")).metrics)
+    return WalkingScenario.from_file("crater").run().metrics
 
 
 def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> None:
@@ -71,7 +71,7 @@ def test_malformed_scenarios_name_the_problem(
     tmp_path: Path, edit: tuple[str, str], message: str
 ) -> None:
     with pytest.raises(ScenarioError, match=message.replace("(", r"\(").replace(")", r"\)")):
-        load_walking_scenario(write(tmp_path, CRATER.replace(*edit, 1)))
+        WalkingScenario.from_file(write(tmp_path, CRATER.replace(*edit, 1)))
 
 
 def test_builtin_scenarios_load() -> None:
@@ -79,7 +79,7 @@ def test_builtin_scenarios_load() -> None:
     for name in builtin_scenarios():
         load_scenario(name)
     with pytest.raises(ScenarioError, match="unknown scenario"):
-        load_walking_scenario("no-such-walk")
+        WalkingScenario.from_file("no-such-walk")
 
 
 def test_push_envelope_brackets_the_survivable_push() -> None:
@@ -87,23 +87,22 @@ def test_push_envelope_brackets_the_survivable_push() -> None:
 
     import numpy as np
 
-    from footfall.scenarios.push_envelope import _survives, push_envelope
+    from footfall.scenarios.push_envelope import push_envelope, survives
     from footfall.sim import Push
 
-    scenario = replace(load_walking_scenario("point-mass-stairs"), duration=6.0)
+    scenario = replace(WalkingScenario.from_file("point-mass-stairs"), duration=6.0)
     (entry,) = push_envelope(
         scenario,
-        step=4,
+        scenario.push_moments(4, ("mid",)),
         max_speed=2.0,
         iterations=3,
         settle_time=2.0,
         selected_directions=("left",),
-        selected_phases=("mid",),
         workers=1,
     )
     assert 0.0 < entry.survived < entry.failed <= 2.0
     assert entry.failed - entry.survived == pytest.approx(2.0 / 2**3)
     push_time = 2.0 + 0.5 * 0.5
     left = np.array([0.0, 1.0, 0.0])
-    assert _survives(scenario, Push(push_time, entry.survived * left), 2.0)
-    assert not _survives(scenario, Push(push_time, entry.failed * left), 2.0)
+    assert survives(scenario, Push(push_time, entry.survived * left), 2.0)
+    assert not survives(scenario, Push(push_time, entry.failed * left), 2.0)

@@ -8,13 +8,8 @@ import pytest
 
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
-from footfall.scenarios.catalog import load_scenario
-from footfall.scenarios.whole_body import (
-    WholeBodyWalkScenario,
-    build_walker,
-    load_whole_body_scenario,
-    run_whole_body_walk,
-)
+from footfall.scenarios.registry import load_scenario
+from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario, stance_slip
 
 SHORT_WALK = """
 kind = "whole-body-walk"
@@ -46,11 +41,11 @@ step_length = 0.2
 def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Path) -> None:
     path = tmp_path / "short.toml"
     path.write_text(SHORT_WALK)
-    scenario = load_whole_body_scenario(path, robot)
+    scenario = WholeBodyWalkScenario.from_file(path, robot)
     assert scenario.footsteps[2].position[0] - scenario.footsteps[1].position[0] == (
         pytest.approx(0.3 if robot == "talos" else 0.2)
     )
-    metrics = run_whole_body_walk(scenario).metrics
+    metrics = scenario.run().metrics
     assert metrics["fell"] is False
     assert metrics["steps_taken"] == 4
     assert metrics["dcm_error_rms_m"] < 0.02
@@ -67,7 +62,7 @@ def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path
     path.write_text(
         SHORT_WALK + "\n[sensing]\nbase_position_noise = 0.002\nbase_velocity_noise = 0.02\n"
     )
-    result = run_whole_body_walk(load_whole_body_scenario(path, "talos"))
+    result = WholeBodyWalkScenario.from_file(path, "talos").run()
     assert result.metrics["fell"] is False
     # Measured from the true state: the DCM law feeds the noise back (b × 0.02 m/s is 6 mm
     # on the measured DCM), which roughly triples the noiseless 1 cm.
@@ -91,10 +86,10 @@ def test_bad_scenarios_are_refused_by_name(tmp_path: Path) -> None:
     path = tmp_path / "bad.toml"
     path.write_text(SHORT_WALK + "\n[robots.asimo.plan]\nsteps = 3\n")
     with pytest.raises(ScenarioError, match="unknown robots"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
     path.write_text(SHORT_WALK.replace("step_length = 0.3", "step_length = 0.3\nstride = 1"))
     with pytest.raises(ScenarioError, match="stride"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
 
 
 def test_the_torso_heading_is_the_feet_mean_yaw_the_short_way_round() -> None:
@@ -108,18 +103,16 @@ def test_terrain_and_overrides_are_checked_at_load_time(tmp_path: Path) -> None:
     path = tmp_path / "crater.toml"
     path.write_text(SHORT_WALK.replace('type = "flat"', 'type = "crater"'))
     with pytest.raises(ScenarioError, match="flat or stairs"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
     path.write_text(SHORT_WALK.replace('type = "flat"', 'type = "flat"\nelevation = 0.1'))
     with pytest.raises(ScenarioError, match="starts standing at z = 0"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
     path.write_text(SHORT_WALK + "\n[robots.g1.contrl]\ndcm_gain = 2.0\n")
     with pytest.raises(ScenarioError, match="contrl"):
-        load_whole_body_scenario(path, "g1")
+        WholeBodyWalkScenario.from_file(path, "g1")
 
 
 def test_stance_slip_is_the_largest_motion_of_a_standing_sole() -> None:
-    from footfall.scenarios.whole_body import _stance_slip
-
     n = 10
     left = np.zeros((n, 3))
     left[3:6, 0] = [0.0, 0.004, 0.010]  # stands from tick 3 to 5 and slides 1 cm
@@ -135,7 +128,7 @@ def test_stance_slip_is_the_largest_motion_of_a_standing_sole() -> None:
         "right_stance": np.ones(n),
     }
     log["right_sole_yaw"][5:] = -np.pi + 0.01  # wrapped: a 0.02 rad twist
-    metrics = _stance_slip(log)
+    metrics = stance_slip(log)
     assert metrics["stance_slip_max_m"] == pytest.approx(0.010)
     assert metrics["stance_twist_max_deg"] == pytest.approx(4.0)
 
@@ -147,13 +140,13 @@ def test_a_wbc_table_sets_whole_body_gains_per_robot(tmp_path: Path) -> None:
         + "\n[wbc]\nsole_margin = 0\nswing_weight = 2e3\n"
         + "\n[robots.g1.wbc]\nupper_body_posture_weight = 0.5\n"
     )
-    talos, g1 = (load_whole_body_scenario(path, robot) for robot in ("talos", "g1"))
-    assert talos.wbc_gains.sole_margin == 0.0
-    assert talos.wbc_gains.swing_weight == 2e3
-    assert talos.wbc_gains.upper_body_posture_weight is None  # the robot's
-    assert g1.wbc_gains.upper_body_posture_weight == 0.5
+    talos, g1 = (WholeBodyWalkScenario.from_file(path, robot) for robot in ("talos", "g1"))
+    assert talos.settings.wbc_gains.sole_margin == 0.0
+    assert talos.settings.wbc_gains.swing_weight == 2e3
+    assert talos.settings.wbc_gains.upper_body_posture_weight is None  # the robot's
+    assert g1.settings.wbc_gains.upper_body_posture_weight == 0.5
     robot = RobotModel(get_robot("talos"))
-    walker = build_walker(talos, robot)
+    walker = talos.embedding(robot, talos.settings.solver)
     contacts = walker.wbc.controller.contacts
     np.testing.assert_array_equal(contacts["footfall_left_sole"].corners, TALOS.sole.corners())
 
@@ -162,10 +155,10 @@ def test_bad_wbc_keys_are_refused_by_name(tmp_path: Path) -> None:
     path = tmp_path / "bad.toml"
     path.write_text(SHORT_WALK + "\n[wbc]\nswing_wieght = 1.0\n")
     with pytest.raises(ScenarioError, match="swing_wieght"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
     path.write_text(SHORT_WALK + "\n[wbc]\nsole_margin = 0.2\n")
     with pytest.raises(ScenarioError, match="sole margin"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)
     path.write_text(SHORT_WALK + '\n[wbc]\nfriction = "high"\n')
     with pytest.raises(ScenarioError, match="friction"):
-        load_whole_body_scenario(path)
+        WholeBodyWalkScenario.from_file(path)

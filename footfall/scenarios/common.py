@@ -1,4 +1,9 @@
-"""What scenario files share: reading, terrain, plans, gaits, perturbations, metrics."""
+"""What scenario files share: reading, terrain, plans, gaits, controller parameters, metrics.
+
+Each parameter set has one reader here, used by every kind that reads it, so a key means
+the same and defaults to the same wherever it appears; a kind's own defaults (a robot's
+mass, its reach) come in as the reader's ``base``.
+"""
 
 from __future__ import annotations
 
@@ -6,6 +11,7 @@ import math
 import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -29,16 +35,15 @@ from footfall.footsteps import (
     segmented_walk,
     turning_walk,
 )
+from footfall.running import GaitDesign, RunningParameters
 from footfall.scenarios.config import Table
 from footfall.sim import ForceRamp, ForceWindow, Perturbation, Push
+from footfall.walking import StepAdjustment, WalkingParameters
 
 if sys.version_info >= (3, 11):
     import tomllib
 else:  # pragma: no cover
     import tomli as tomllib
-
-KINDS = ("walking", "running", "transition", "balance", "whole-body-walk")
-"""The values of a scenario file's ``kind`` key (default walking)."""
 
 RECOVERY_TOLERANCE = 0.02
 """Foothold distance from the plan [m] below which a step counts as back on the plan."""
@@ -195,6 +200,70 @@ def gait_from(table: Table) -> Gait:
     return gait
 
 
+def walking_parameters_from(control: Table, base: WalkingParameters) -> WalkingParameters:
+    """Return the DCM walking parameters of a ``[control]`` table.
+
+    Keys: ``dcm_gain``, ``dcm_poles``, ``preview`` (0: no preview), ``observer_gain``,
+    ``observer_force_limit``, ``leaning``, ``step_adjustment``, ``max_adjustment``,
+    ``prediction_step``, ``adjustment_period``; each defaults to ``base``'s value (the
+    model's mass and Δz_vrp, and the kind's own defaults, e.g. a robot's reach).
+    """
+    preview = control.get("preview", int, base.preview or 0)
+    poles = control.vector("dcm_poles", 2) if control.has("dcm_poles") else base.dcm_poles
+    return replace(
+        base,
+        dcm_gain=control.get("dcm_gain", float, base.dcm_gain),
+        dcm_poles=poles,  # type: ignore[arg-type]
+        preview=None if preview == 0 else preview,
+        observer_gain=control.get("observer_gain", float, base.observer_gain),
+        observer_force_limit=control.get("observer_force_limit", float, base.observer_force_limit),
+        leaning=control.get("leaning", bool, base.leaning),
+        step_adjustment=StepAdjustment(
+            control.choice(
+                "step_adjustment",
+                tuple(s.value for s in StepAdjustment),
+                base.step_adjustment.value,
+            )
+        ),
+        max_adjustment=control.get("max_adjustment", float, base.max_adjustment),
+        prediction_step=control.get("prediction_step", float, base.prediction_step),
+        adjustment_period=control.get("adjustment_period", float, base.adjustment_period),
+    )
+
+
+def running_parameters_from(gait: Table, control: Table, mass: float) -> RunningParameters:
+    """Return the BID running parameters of a gait table and a control table.
+
+    Gait keys: ``stance_time``, ``touchdown_height``, ``apex_height``,
+    ``min_apex_clearance`` and a ``design`` sub-table for (6.47)–(6.52); control keys:
+    ``preview``, ``cross_over_margin`` and ``max_touchdown_leg`` (0: none),
+    ``leg_length_iterations``. The two may be one table.
+    """
+    default = RunningParameters(mass=mass)
+    design = None
+    if gait.has("design"):
+        table = gait.table("design")
+        design = table.numbers_into(GaitDesign())
+        table.finish()
+    margin = control.get("cross_over_margin", float, default.cross_over_margin or 0.0)
+    leg = control.get("max_touchdown_leg", float, default.max_touchdown_leg or 0.0)
+    return RunningParameters(
+        mass=mass,
+        stance_time=gait.get("stance_time", float, default.stance_time),
+        touchdown_height=gait.get("touchdown_height", float, default.touchdown_height),
+        apex_height=gait.get("apex_height", float, default.apex_height),
+        min_apex_clearance=gait.get("min_apex_clearance", float, default.min_apex_clearance),
+        # Scenario files preview four stances unless they say otherwise (the dataclass: 3).
+        preview=control.get("preview", int, 4),
+        cross_over_margin=None if margin <= 0.0 else margin,
+        max_touchdown_leg=None if leg <= 0.0 else leg,
+        leg_length_iterations=control.get(
+            "leg_length_iterations", int, default.leg_length_iterations
+        ),
+        gait_design=design,
+    )
+
+
 def recovery_steps(
     placed_times: FloatArray, errors: FloatArray, last_perturbation: float | None
 ) -> int | None:
@@ -208,22 +277,6 @@ def recovery_steps(
     if outside[-1] == after.size - 1:
         return None  # still off the plan at the end
     return int(outside[-1]) + 1
-
-
-def open_scenario(source: str | Path, kind: str) -> tuple[Table, Path | None]:
-    """Return the root table of a scenario of ``kind``, and the file's folder.
-
-    Raises
-    ------
-    ScenarioError
-        The file is missing, malformed or of another kind.
-    """
-    data, folder = read_scenario_file(source)
-    root = Table(data, "")
-    found = root.choice("kind", KINDS, "walking")
-    if found != kind:
-        raise ScenarioError(f"{source} is a {found} scenario, not a {kind} one")
-    return root, folder
 
 
 @contextmanager

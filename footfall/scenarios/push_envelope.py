@@ -1,29 +1,36 @@
-"""Push envelope: the largest push a walking scenario survives, per direction and phase.
+"""Push envelope: the largest push an experiment survives, per direction and moment.
 
-Beyond the thesis, for point-mass walking and for whole-body walking in MuJoCo alike. For
-each direction (8 horizontal ones and up/down) and each moment of a step (early, mid,
-late), the velocity change Δv of a push is bisected between one that the walker survives
-and one that it does not. A run counts as survived when the walker has not fallen
-``settle_time`` after the push. Runs are spread over the local cores.
+Beyond the thesis, for any experiment whose scenario lists perturbations: point-mass
+walking, whole-body walking and standing in MuJoCo alike. For each direction (8 horizontal
+ones and up/down) and each moment (a time; for walking, early, mid and late in a step),
+the velocity change Δv of a push is bisected (:func:`~footfall.scenarios.bisection.bisect_limit`)
+between one that the robot survives and one that it does not. A run counts as survived
+when the robot has not fallen ``settle_time`` after the push. Runs are spread over the
+local cores.
 """
 
 from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, replace
+from typing import TypeVar
 
 import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
-from footfall.scenarios.walking import WalkingScenario, run_walking_scenario
-from footfall.scenarios.whole_body import WholeBodyWalkScenario, run_whole_body_walk
+from footfall.footsteps import Footstep
+from footfall.scenarios.bisection import EnvelopeEntry, bisect_limit, check_bounds
+from footfall.scenarios.experiment import PerturbedExperiment
 from footfall.sim import Push
 
 PHASES = {"early": 0.2, "mid": 0.5, "late": 0.8}
-"""Moments of the step, as fractions of its duration."""
+"""Moments of a step, as fractions of its duration."""
+
+
+P = TypeVar("P", bound=PerturbedExperiment)
 
 
 def directions() -> dict[str, FloatArray]:
@@ -47,38 +54,39 @@ def directions() -> dict[str, FloatArray]:
     return result
 
 
-@dataclass(frozen=True)
-class EnvelopeEntry:
-    """The bisection result for one direction and phase.
+def step_moments(
+    footsteps: Sequence[Footstep], step: int | None, phases: Sequence[str] | None = None
+) -> dict[str, float]:
+    """Return the push times [s] of ``phases`` (default all) in the stance of footstep ``step``.
 
-    Attributes
-    ----------
-    survived
-        Largest velocity change survived [m/s].
-    failed
-        Smallest velocity change tried that was not survived [m/s]; inf if none failed.
+    ``step`` defaults to the middle footstep; its stance lasts until the next touchdown.
+
+    Raises
+    ------
+    InvalidInputError
+        A step without a following one, or an unknown phase.
     """
-
-    direction: str
-    phase: str
-    survived: float
-    failed: float
-
-
-Walk = WalkingScenario | WholeBodyWalkScenario
-"""A walking scenario on the point-mass model or on a whole robot in MuJoCo."""
-
-
-def _survives(scenario: Walk, push: Push, settle_time: float) -> bool:
-    duration = min(scenario.duration, push.time + settle_time)
-    trial = replace(scenario, perturbations=(*scenario.perturbations, push), duration=duration)
-    if isinstance(trial, WholeBodyWalkScenario):
-        return not run_whole_body_walk(trial).metrics["fell"]
-    return not run_walking_scenario(trial).metrics["fell"]
+    index = len(footsteps) // 2 if step is None else step
+    if not 0 <= index < len(footsteps) - 1:
+        raise InvalidInputError(f"step must lie in [0, {len(footsteps) - 2}], got {index}")
+    chosen = tuple(PHASES) if phases is None else tuple(phases)
+    for name in chosen:
+        if name not in PHASES:
+            raise InvalidInputError(f"unknown phase {name!r}; choose from {tuple(PHASES)}")
+    start = footsteps[index].touchdown_time
+    length = footsteps[index + 1].touchdown_time - start
+    return {name: start + PHASES[name] * length for name in chosen}
 
 
-def _bisect(
-    scenario: Walk,
+def survives(experiment: P, push: Push, settle_time: float) -> bool:
+    """Return whether the experiment, with ``push`` added, has not fallen ``settle_time`` later."""
+    duration = min(experiment.duration, push.time + settle_time)
+    trial = experiment.perturbed((*experiment.perturbations, push), duration)
+    return not trial.run().metrics["fell"]
+
+
+def _bracket(
+    experiment: P,
     direction: str,
     unit: FloatArray,
     phase: str,
@@ -87,64 +95,58 @@ def _bisect(
     iterations: int,
     settle_time: float,
 ) -> EnvelopeEntry:
-    low, high = 0.0, max_speed
-    if _survives(scenario, Push(push_time, max_speed * unit), settle_time):
-        return EnvelopeEntry(direction, phase, max_speed, math.inf)
-    for _ in range(iterations):
-        mid = 0.5 * (low + high)
-        if _survives(scenario, Push(push_time, mid * unit), settle_time):
-            low = mid
-        else:
-            high = mid
-    return EnvelopeEntry(direction, phase, low, high)
+    limit = bisect_limit(
+        lambda speed: survives(experiment, Push(push_time, speed * unit), settle_time),
+        max_speed,
+        iterations,
+    )
+    return EnvelopeEntry(direction, phase, limit.survived, limit.failed)
 
 
 def push_envelope(
-    scenario: Walk,
-    step: int | None = None,
+    experiment: P,
+    moments: Mapping[str, float],
     max_speed: float = 3.0,
     iterations: int = 6,
     settle_time: float = 3.0,
-    selected_directions: tuple[str, ...] | None = None,
-    selected_phases: tuple[str, ...] | None = None,
+    selected_directions: Sequence[str] | None = None,
     workers: int | None = None,
 ) -> list[EnvelopeEntry]:
-    """Return the push envelope of ``scenario`` without its own perturbations.
+    """Return the push envelope of ``experiment`` without its own perturbations.
 
     Parameters
     ----------
-    step
-        Index of the footstep during whose stance the push comes; default the middle one.
+    moments
+        Name → push time [s] (see :func:`step_moments`).
     max_speed
         Upper end of the bisection [m/s].
     iterations
         Bisection steps: the resolution is max_speed / 2^iterations.
     settle_time
-        How long after the push the walker must still stand [s].
+        How long after the push the robot must still stand [s].
+    selected_directions
+        Names from :func:`directions`; default all ten.
     workers
         Processes; default all cores.
+
+    Raises
+    ------
+    InvalidInputError
+        An unknown direction, or a bad bisection bound or iteration count.
     """
-    clean = replace(scenario, perturbations=())
-    footsteps = clean.footsteps
-    index = len(footsteps) // 2 if step is None else step
-    if not 0 <= index < len(footsteps) - 1:
-        raise InvalidInputError(f"step must lie in [0, {len(footsteps) - 2}], got {index}")
-    start = footsteps[index].touchdown_time
-    length = footsteps[index + 1].touchdown_time - start
+    clean = experiment.perturbed((), experiment.duration)
     units = directions()
-    chosen = selected_directions or tuple(units)
-    moments = selected_phases or tuple(PHASES)
+    chosen = tuple(selected_directions or units)
     for name in chosen:
         if name not in units:
             raise InvalidInputError(f"unknown direction {name!r}; choose from {tuple(units)}")
-    for name in moments:
-        if name not in PHASES:
-            raise InvalidInputError(f"unknown phase {name!r}; choose from {tuple(PHASES)}")
-    jobs = [
-        (clean, d, units[d], p, start + PHASES[p] * length, max_speed, iterations, settle_time)
-        for d in chosen
-        for p in moments
-    ]
+    check_bounds(max_speed, iterations)  # here, not in a worker
     with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-        futures = [pool.submit(_bisect, *job) for job in jobs]
+        futures = [
+            pool.submit(
+                _bracket, clean, d, units[d], phase, time, max_speed, iterations, settle_time
+            )
+            for d in chosen
+            for phase, time in moments.items()
+        ]
         return [future.result() for future in futures]

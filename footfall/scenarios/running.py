@@ -4,14 +4,14 @@ Tables: ``[model]``, ``[terrain]`` (as for walking, plus ``stones``), ``[referen
 (``joystick``, ``footholds`` or ``stones``), ``[gait]`` (optionally ``[gait.design]`` for
 (6.47)–(6.52)), ``[control]``, ``[initial]``, ``[[perturbation]]``, and ``[[variant]]``
 entries that rerun the scenario with other perturbations or control settings (one run
-each for x, y and z in ``run-perturbed``). :func:`run_running_scenario` returns the log and
-metrics of every variant.
+each for x, y and z in ``run-perturbed``). :meth:`RunningScenario.run` returns one
+:class:`~footfall.scenarios.experiment.Run` per variant.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -22,22 +22,30 @@ from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.errors import ScenarioError
 from footfall.footsteps import Footstep, Side, SteppingStonesTerrain, Terrain
+from footfall.report import plot_running
 from footfall.running import (
     FootholdList,
     FootholdReference,
-    GaitDesign,
     Joystick,
     RunningController,
     RunningParameters,
 )
 from footfall.scenarios.common import (
-    open_scenario,
     perturbations_from,
     recovery_steps,
-    scenario_errors,
+    running_parameters_from,
     terrain_from,
 )
 from footfall.scenarios.config import Table
+from footfall.scenarios.experiment import (
+    PLAIN,
+    Experiment,
+    ExperimentResult,
+    Progress,
+    Run,
+    RunOptions,
+    ScenarioFile,
+)
 from footfall.sim import FallCriteria, Perturbation
 from footfall.sim.perturbations import last_perturbation_time
 from footfall.sim.point_mass import simulate_point_mass
@@ -50,48 +58,6 @@ class RunningVariant:
     name: str
     perturbations: tuple[Perturbation, ...]
     parameters: RunningParameters
-
-
-@dataclass(frozen=True)
-class RunningScenario:
-    """A point-mass running experiment, as read from a scenario file."""
-
-    name: str
-    description: str
-    terrain: Terrain
-    reference: FootholdReference
-    variants: tuple[RunningVariant, ...]
-    project: bool
-    initial: ComState
-    duration: float
-    dt: float
-
-
-@dataclass(frozen=True)
-class RunningRun:
-    """Log (name → array), per-step table and metrics of one variant."""
-
-    variant: RunningVariant
-    log: dict[str, FloatArray]
-    steps: dict[str, list[float]]
-    metrics: dict[str, Any]
-
-
-@dataclass(frozen=True)
-class RunningResult:
-    """All variants of a scenario."""
-
-    scenario: RunningScenario
-    runs: tuple[RunningRun, ...]
-
-    @property
-    def metrics(self) -> dict[str, Any]:
-        """Metrics of the single run, or ``{variant: metrics}`` with ``fell`` = any."""
-        if len(self.runs) == 1:
-            return dict(self.runs[0].metrics)
-        result: dict[str, Any] = {"fell": any(r.metrics["fell"] for r in self.runs)}
-        result.update({r.variant.name: r.metrics for r in self.runs})
-        return result
 
 
 def _reference(table: Table, terrain: Terrain) -> FootholdReference:
@@ -127,88 +93,29 @@ def _reference(table: Table, terrain: Terrain) -> FootholdReference:
     return reference
 
 
-def _parameters(gait: Table, control: Table, model: Table) -> RunningParameters:
-    default = RunningParameters(mass=1.0)
-    design = None
-    if gait.has("design"):
-        d = gait.table("design")
-        design = d.numbers_into(GaitDesign())
-        d.finish()
-    margin = control.get("cross_over_margin", float, 0.05)
-    leg = control.get("max_touchdown_leg", float, 0.0)
-    parameters = RunningParameters(
-        mass=model.get("mass", float),
-        stance_time=gait.get("stance_time", float, default.stance_time),
-        touchdown_height=gait.get("touchdown_height", float, default.touchdown_height),
-        apex_height=gait.get("apex_height", float, default.apex_height),
-        min_apex_clearance=gait.get("min_apex_clearance", float, default.min_apex_clearance),
-        preview=control.get("preview", int, 4),
-        cross_over_margin=None if margin <= 0.0 else margin,
-        max_touchdown_leg=None if leg <= 0.0 else leg,
-        leg_length_iterations=control.get("leg_length_iterations", int, 3),
-        gait_design=design,
-    )
-    return parameters
-
-
-def load_running_scenario(source: str | Path) -> RunningScenario:
-    """Read a running scenario by built-in name or file path.
-
-    Raises
-    ------
-    ScenarioError
-        The file is missing or malformed; the message names the offending key.
-    """
-    root, folder = open_scenario(source, "running")
-    with scenario_errors(source):
-        terrain = terrain_from(root.table("terrain"), folder)
-        reference = _reference(root.table("reference"), terrain)
-        control = root.table("control")
-        project = control.get("project", bool, True)
-        model = root.table("model")
-        parameters = _parameters(root.table("gait"), control, model)
-        model.finish()
-        base = perturbations_from(root.get("perturbation", list, []))
-        variants = []
-        for i, item in enumerate(root.get("variant", list, [])):
-            table = Table(item, f"variant[{i}]")
-            name = table.get("name", str)
-            extra = table.get("perturbation", list, [])
-            perturbations = base + perturbations_from(extra, f"variant[{i}].perturbation")
-            overrides = table.table("control") if table.has("control") else None
-            variant_parameters = parameters
-            if overrides is not None:
-                margin = overrides.get(
-                    "cross_over_margin", float, parameters.cross_over_margin or 0.0
-                )
-                variant_parameters = replace(
-                    parameters,
-                    cross_over_margin=None if margin <= 0.0 else margin,
-                    preview=overrides.get("preview", int, parameters.preview),
-                )
-                overrides.finish()
-            table.finish()
-            variants.append(RunningVariant(name, perturbations, variant_parameters))
-        control.finish()
-        if not variants:
-            variants.append(RunningVariant("nominal", base, parameters))
-        initial_table = root.table("initial") if root.has("initial") else Table({}, "initial")
-        start = initial_table.vector("position", 3, (0.0, 0.0, parameters.apex_height))
-        velocity = initial_table.vector("velocity", 3, (0.0, 0.0, 0.0))
-        initial_table.finish()
-        scenario = RunningScenario(
-            name=root.get("name", str, Path(str(source)).stem),
-            description=root.get("description", str, ""),
-            terrain=terrain,
-            reference=reference,
-            variants=tuple(variants),
-            project=project,
-            initial=ComState(np.array(start), np.array(velocity)),
-            duration=root.get("duration", float),
-            dt=root.get("dt", float, 1e-3),
-        )
-        root.finish()
-    return scenario
+def _variants(
+    root: Table, parameters: RunningParameters, base: tuple[Perturbation, ...]
+) -> tuple[RunningVariant, ...]:
+    """Return the ``[[variant]]`` runs, or the one nominal run if there are none."""
+    variants = []
+    for i, item in enumerate(root.get("variant", list, [])):
+        table = Table(item, f"variant[{i}]")
+        name = table.get("name", str)
+        extra = table.get("perturbation", list, [])
+        perturbations = base + perturbations_from(extra, f"variant[{i}].perturbation")
+        variant_parameters = parameters
+        if table.has("control"):
+            overrides = table.table("control")
+            margin = overrides.get("cross_over_margin", float, parameters.cross_over_margin or 0.0)
+            variant_parameters = replace(
+                parameters,
+                cross_over_margin=None if margin <= 0.0 else margin,
+                preview=overrides.get("preview", int, parameters.preview),
+            )
+            overrides.finish()
+        table.finish()
+        variants.append(RunningVariant(name, perturbations, variant_parameters))
+    return tuple(variants) or (RunningVariant("nominal", base, parameters),)
 
 
 def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, list[float]]:
@@ -290,71 +197,119 @@ def _lateral_clearance(
     return min(clearances) if clearances else None
 
 
-def _run_variant(
-    scenario: RunningScenario, variant: RunningVariant, progress: Callable[[float], None] | None
-) -> RunningRun:
-    controller = RunningController(scenario.reference, variant.parameters)
-    p = variant.parameters
-    log = simulate_point_mass(
-        lambda t, com, _: controller.update(t, com),
-        scenario.initial,
-        p.mass,
-        scenario.terrain,
-        scenario.duration,
-        variant.perturbations,
-        scenario.dt,
-        scenario.project,
-        # As in the thesis, a runner falls when its CoM hits the ground (here: comes within
-        # 5 cm of it); a leg stretched beyond 1.6 Δz_TD or an infeasible plan also counts.
-        FallCriteria(min_height=0.05, max_leg_length=1.6 * p.touchdown_height),
-        progress,
-    )
-    series = log.arrays()
-    feet = log.footholds
-    steps = _step_table(series, feet)
-    touchdowns = _touchdown_times(series)
-    desired = np.array(
-        [scenario.reference.foothold(k, float(touchdowns[k])).position for k in range(len(feet))]
-    ).reshape(-1, 3)
-    error = np.linalg.norm((feet - desired)[:, :2], axis=1)
-    series["desired_footholds"] = desired
-    metrics: dict[str, Any] = {
-        "fell": log.fell,
-        "fall_reason": log.fall_reason or None,
-        "duration_s": float(series["time"][-1]),
-        "dcm_error_rms_m": None,  # no DCM in running
-        "dcm_error_max_m": None,
-        "foothold_error_max_m": float(error[1:].max()) if error.size > 1 else None,
-        "foothold_error_rms_m": float(np.sqrt(np.mean(error[1:] ** 2))) if error.size > 1 else None,
-        "recovery_steps": recovery_steps(
-            touchdowns[1 : len(error)], error[1:], last_perturbation_time(variant.perturbations)
-        ),
-        "steps_taken": len(feet),
-        "min_lateral_clearance_m": _lateral_clearance(scenario.reference, feet, touchdowns),
-        "per_step": steps,  # stance and flight time, apex, touch-down height and leg
-    }
-    if not scenario.project:
-        spreads, deviations = _intersection_spread(series)
-        series["intersection_deviation"] = deviations
-        if spreads:
-            metrics["intersection_spread_m"] = {
-                "initial": max(spreads[:2]),
-                "steady_state": float(np.median(spreads[-5:])),
-            }
-    return RunningRun(variant, series, steps, metrics)
+@dataclass(frozen=True)
+class RunningScenario(Experiment):
+    """A point-mass running experiment, as read from a scenario file."""
 
+    kind = "running"
 
-def run_running_scenario(
-    scenario: RunningScenario, progress: Callable[[float], None] | None = None
-) -> RunningResult:
-    """Simulate every variant of the scenario on the point-mass runner."""
-    runs = []
-    for i, variant in enumerate(scenario.variants):
-        share = None
-        if progress is not None:
+    terrain: Terrain
+    reference: FootholdReference
+    variants: tuple[RunningVariant, ...]
+    project: bool
+    initial: ComState
+    dt: float
 
-            def share(f: float, i: int = i) -> None:
-                progress((i + f) / len(scenario.variants))
+    @classmethod
+    def load(cls, file: ScenarioFile, robot: str | None) -> RunningScenario:
+        """Read the tables of a point-mass running scenario."""
+        root = file.root
+        terrain = terrain_from(root.table("terrain"), file.folder)
+        reference = _reference(root.table("reference"), terrain)
+        control, model = root.table("control"), root.table("model")
+        project = control.get("project", bool, True)
+        parameters = running_parameters_from(root.table("gait"), control, model.get("mass", float))
+        model.finish()
+        variants = _variants(
+            root, parameters, perturbations_from(root.get("perturbation", list, []))
+        )
+        control.finish()
+        initial = root.table("initial") if root.has("initial") else Table({}, "initial")
+        start = initial.vector("position", 3, (0.0, 0.0, parameters.apex_height))
+        velocity = initial.vector("velocity", 3, (0.0, 0.0, 0.0))
+        initial.finish()
+        return cls(
+            *file.header(),
+            terrain=terrain,
+            reference=reference,
+            variants=variants,
+            project=project,
+            initial=ComState(np.array(start), np.array(velocity)),
+            duration=root.get("duration", float),
+            dt=root.get("dt", float, 1e-3),
+        )
 
-        runs.append(_run_variant(scenario, variant, share))
-    return RunningResult(scenario, tuple(runs))
+    def summary(self) -> str:
+        """Return the number of runs, their duration and rate."""
+        return f"{len(self.variants)} run(s) of {self.duration:g} s at {1.0 / self.dt:g} Hz"
+
+    def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
+        """Simulate every variant of the scenario on the point-mass runner."""
+        runs = []
+        progress = options.progress
+        for i, variant in enumerate(self.variants):
+            share = None
+            if progress is not None:
+
+                def share(f: float, i: int = i) -> None:
+                    progress((i + f) / len(self.variants))
+
+            runs.append(self._run_variant(variant, share))
+        return ExperimentResult(self, tuple(runs))
+
+    def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
+        """Draw Fig. 6.10–6.12-like plots of every run."""
+        return plot_running(result.runs, self.name, self.terrain, self.reference, self.dt, out_dir)
+
+    def _run_variant(self, variant: RunningVariant, progress: Progress | None) -> Run:
+        controller = RunningController(self.reference, variant.parameters)
+        p = variant.parameters
+        log = simulate_point_mass(
+            lambda t, com, _: controller.update(t, com),
+            self.initial,
+            p.mass,
+            self.terrain,
+            self.duration,
+            variant.perturbations,
+            self.dt,
+            self.project,
+            # As in the thesis, a runner falls when its CoM hits the ground (here: comes within
+            # 5 cm of it); a leg stretched beyond 1.6 Δz_TD or an infeasible plan also counts.
+            FallCriteria(min_height=0.05, max_leg_length=1.6 * p.touchdown_height),
+            progress,
+        )
+        series = log.arrays()
+        feet = log.footholds
+        steps = _step_table(series, feet)
+        touchdowns = _touchdown_times(series)
+        desired = np.array(
+            [self.reference.foothold(k, float(touchdowns[k])).position for k in range(len(feet))]
+        ).reshape(-1, 3)
+        error = np.linalg.norm((feet - desired)[:, :2], axis=1)
+        series["desired_footholds"] = desired
+        metrics: dict[str, Any] = {
+            "fell": log.fell,
+            "fall_reason": log.fall_reason or None,
+            "duration_s": float(series["time"][-1]),
+            "dcm_error_rms_m": None,  # no DCM in running
+            "dcm_error_max_m": None,
+            "foothold_error_max_m": float(error[1:].max()) if error.size > 1 else None,
+            "foothold_error_rms_m": float(np.sqrt(np.mean(error[1:] ** 2)))
+            if error.size > 1
+            else None,
+            "recovery_steps": recovery_steps(
+                touchdowns[1 : len(error)], error[1:], last_perturbation_time(variant.perturbations)
+            ),
+            "steps_taken": len(feet),
+            "min_lateral_clearance_m": _lateral_clearance(self.reference, feet, touchdowns),
+            "per_step": steps,  # stance and flight time, apex, touch-down height and leg
+        }
+        if not self.project:
+            spreads, deviations = _intersection_spread(series)
+            series["intersection_deviation"] = deviations
+            if spreads:
+                metrics["intersection_spread_m"] = {
+                    "initial": max(spreads[:2]),
+                    "steady_state": float(np.median(spreads[-5:])),
+                }
+        return Run(variant.name, series, metrics)

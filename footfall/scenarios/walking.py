@@ -1,165 +1,141 @@
-"""Point-mass walking scenarios: TOML files naming model, terrain, plan, gains, perturbations.
+"""Point-mass walking scenarios (``kind = "walking"``, the default kind).
 
 A scenario file has the tables ``[model]``, ``[terrain]``, ``[plan]``, ``[gait]``,
-``[control]`` and an array ``[[perturbation]]``; see the built-in files in
-``footfall/scenarios/data`` for every key. :func:`load_walking_scenario` reads one (by
-built-in name or path) and refuses unknown keys; :func:`run_walking_scenario` simulates it
-in the point-mass simulator and computes the metrics.
+``[control]`` (read by :func:`~footfall.scenarios.common.walking_parameters_from`) and an
+array ``[[perturbation]]``; see the built-in files in ``footfall/scenarios/data`` for every
+key. :class:`WalkingScenario` reads one (refusing unknown keys) and simulates it in the
+point-mass simulator.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from footfall._typing import FloatArray
 from footfall.centroidal import ComState
-from footfall.footsteps import (
-    Footstep,
-    Gait,
-    Terrain,
-)
+from footfall.footsteps import Footstep, Gait, Terrain
+from footfall.report import plot_walking
 from footfall.scenarios.common import (
     gait_from,
-    open_scenario,
     perturbations_from,
     plan_from,
     recovery_steps,
-    scenario_errors,
     terrain_from,
+    walking_parameters_from,
 )
-from footfall.scenarios.config import Table
+from footfall.scenarios.experiment import (
+    PLAIN,
+    ExperimentResult,
+    PerturbedExperiment,
+    Run,
+    RunOptions,
+    ScenarioFile,
+)
+from footfall.scenarios.push_envelope import step_moments
 from footfall.sim import FallCriteria, Perturbation
 from footfall.sim.perturbations import last_perturbation_time
 from footfall.sim.point_mass import simulate_point_mass
-from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
+from footfall.walking import WalkingController, WalkingParameters
 
 
 @dataclass(frozen=True)
-class WalkingScenario:
+class WalkingScenario(PerturbedExperiment):
     """A point-mass walking experiment, as read from a scenario file."""
 
-    name: str
-    description: str
+    kind = "walking"
+
     terrain: Terrain
     footsteps: tuple[Footstep, ...]
     gait: Gait
     parameters: WalkingParameters
     perturbations: tuple[Perturbation, ...]
-    duration: float
     dt: float
 
-
-@dataclass(frozen=True)
-class WalkingResult:
-    """Log (name → array) and metrics of one run."""
-
-    scenario: WalkingScenario
-    log: dict[str, FloatArray]
-    metrics: dict[str, float | int | bool | None]
-
-
-def _parameters(control: Table, model: Table) -> WalkingParameters:
-    default = WalkingParameters(mass=1.0, dz_vrp=1.0)
-    preview = control.get("preview", int, 4)
-    poles = control.vector("dcm_poles", 2) if control.has("dcm_poles") else None
-    parameters = WalkingParameters(
-        mass=model.get("mass", float),
-        dz_vrp=model.get("dz_vrp", float),
-        dcm_gain=control.get("dcm_gain", float, default.dcm_gain),
-        dcm_poles=poles,  # type: ignore[arg-type]
-        preview=None if preview == 0 else preview,
-        observer_gain=control.get("observer_gain", float, default.observer_gain),
-        observer_force_limit=control.get("observer_force_limit", float, math.inf),
-        leaning=control.get("leaning", bool, default.leaning),
-        step_adjustment=StepAdjustment(
-            control.choice("step_adjustment", tuple(s.value for s in StepAdjustment), "off")
-        ),
-        max_adjustment=control.get("max_adjustment", float, default.max_adjustment),
-        prediction_step=control.get("prediction_step", float, default.prediction_step),
-        adjustment_period=control.get("adjustment_period", float, default.adjustment_period),
-    )
-    model.finish()
-    control.finish()
-    return parameters
-
-
-def load_walking_scenario(source: str | Path) -> WalkingScenario:
-    """Read a walking scenario by built-in name or file path.
-
-    Raises
-    ------
-    ScenarioError
-        The file is missing or malformed; the message names the offending key.
-    """
-    root, folder = open_scenario(source, "walking")
-    with scenario_errors(source):
-        terrain = terrain_from(root.table("terrain"), folder)
+    @classmethod
+    def load(cls, file: ScenarioFile, robot: str | None) -> WalkingScenario:
+        """Read the tables of a point-mass walking scenario."""
+        root = file.root
+        terrain = terrain_from(root.table("terrain"), file.folder)
         footsteps = plan_from(root.table("plan"), terrain)
         gait = gait_from(root.table("gait"))
-        parameters = _parameters(root.table("control"), root.table("model"))
-        perturbations = perturbations_from(root.get("perturbation", list, []))
-        plan_end = gait.sequence(footsteps).end_time
-        scenario = WalkingScenario(
-            name=root.get("name", str, Path(str(source)).stem),
-            description=root.get("description", str, ""),
+        model, control = root.table("model"), root.table("control")
+        base = WalkingParameters(mass=model.get("mass", float), dz_vrp=model.get("dz_vrp", float))
+        parameters = walking_parameters_from(control, base)
+        model.finish()
+        control.finish()
+        return cls(
+            *file.header(),
             terrain=terrain,
             footsteps=footsteps,
             gait=gait,
             parameters=parameters,
-            perturbations=perturbations,
-            duration=root.get("duration", float, plan_end),
+            perturbations=perturbations_from(root.get("perturbation", list, [])),
+            duration=root.get("duration", float, gait.sequence(footsteps).end_time),
             dt=root.get("dt", float, 1e-3),
         )
-        root.finish()
-    return scenario
 
+    @property
+    def mass(self) -> float:
+        """Return the point mass [kg]."""
+        return self.parameters.mass
 
-def run_walking_scenario(
-    scenario: WalkingScenario, progress: Callable[[float], None] | None = None
-) -> WalkingResult:
-    """Simulate the scenario on the point-mass model and compute its metrics."""
-    p = scenario.parameters
-    controller = WalkingController(scenario.footsteps, scenario.gait, p, scenario.terrain)
-    start = controller.planner.reference(controller.sequence(), 0.0)
-    initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
-    log = simulate_point_mass(
-        controller.update,
-        initial,
-        p.mass,
-        scenario.terrain,
-        scenario.duration,
-        scenario.perturbations,
-        scenario.dt,
-        falls=FallCriteria(min_height=0.35 * p.dz_vrp, max_leg_length=2.0 * p.dz_vrp),
-        progress=progress,
-    )
-    series = log.arrays()
-    b = controller.planner.b
-    series["ecmp_realised"] = series["com"] - b**2 / p.mass * series["applied_force"]  # (5.27)
-    # Against the reference the robot should track: shifted by (5.79) when leaning.
-    error = np.linalg.norm(series["dcm"] - series["dcm_target"], axis=1)
-    planned = np.array([f.position for f in scenario.footsteps])
-    touchdowns = np.array([f.touchdown_time for f in scenario.footsteps])
-    placed = series["footholds"].shape[0]
-    foothold_error = np.linalg.norm(series["footholds"] - planned[:placed], axis=1)
-    series["planned_footholds"] = planned
-    series["touchdown_times"] = touchdowns
-    metrics: dict[str, float | int | bool | None] = {
-        "fell": log.fell,
-        "duration_s": float(series["time"][-1]),
-        "dcm_error_rms_m": float(np.sqrt(np.mean(error**2))),
-        "dcm_error_max_m": float(error.max()),
-        "foothold_error_max_m": float(foothold_error.max()),
-        "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
-        "recovery_steps": recovery_steps(
-            touchdowns[:placed], foothold_error, last_perturbation_time(scenario.perturbations)
-        ),
-        "steps_taken": placed - 1,
-        "force_estimate_final_n": [float(v) for v in series["force_estimate"][-1]],  # type: ignore[dict-item]
-    }
-    return WalkingResult(scenario, series, metrics)
+    def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
+        """Return early, mid and late in footstep ``step``'s stance (default the middle one)."""
+        return step_moments(self.footsteps, step, phases)
+
+    def summary(self) -> str:
+        """Return the steps, duration, rate and perturbations of the run."""
+        return (
+            f"{len(self.footsteps) - 1} steps, {self.duration:g} s at {1.0 / self.dt:g} Hz, "
+            f"{len(self.perturbations)} perturbation(s)"
+        )
+
+    def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
+        """Simulate the scenario on the point-mass model and compute its metrics."""
+        p = self.parameters
+        controller = WalkingController(self.footsteps, self.gait, p, self.terrain)
+        start = controller.planner.reference(controller.sequence(), 0.0)
+        initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
+        log = simulate_point_mass(
+            controller.update,
+            initial,
+            p.mass,
+            self.terrain,
+            self.duration,
+            self.perturbations,
+            self.dt,
+            falls=FallCriteria(min_height=0.35 * p.dz_vrp, max_leg_length=2.0 * p.dz_vrp),
+            progress=options.progress,
+        )
+        series = log.arrays()
+        b = controller.planner.b
+        series["ecmp_realised"] = series["com"] - b**2 / p.mass * series["applied_force"]  # (5.27)
+        # Against the reference the robot should track: shifted by (5.79) when leaning.
+        error = np.linalg.norm(series["dcm"] - series["dcm_target"], axis=1)
+        planned = np.array([f.position for f in self.footsteps])
+        touchdowns = np.array([f.touchdown_time for f in self.footsteps])
+        placed = series["footholds"].shape[0]
+        foothold_error = np.linalg.norm(series["footholds"] - planned[:placed], axis=1)
+        series["planned_footholds"] = planned
+        series["touchdown_times"] = touchdowns
+        metrics = {
+            "fell": log.fell,
+            "duration_s": float(series["time"][-1]),
+            "dcm_error_rms_m": float(np.sqrt(np.mean(error**2))),
+            "dcm_error_max_m": float(error.max()),
+            "foothold_error_max_m": float(foothold_error.max()),
+            "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
+            "recovery_steps": recovery_steps(
+                touchdowns[:placed], foothold_error, last_perturbation_time(self.perturbations)
+            ),
+            "steps_taken": placed - 1,
+            "force_estimate_final_n": [float(v) for v in series["force_estimate"][-1]],
+        }
+        return ExperimentResult(self, (Run(self.name, series, metrics),))
+
+    def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
+        """Draw Fig. 5.9-, 5.11- and 5.16-like plots of the run."""
+        return plot_walking(result.log, self.name, self.terrain, out_dir)

@@ -1,0 +1,285 @@
+"""The one closed loop of every MuJoCo experiment: robot, controller, world, log.
+
+Each 1 ms tick, :func:`run_whole_body`
+
+1. applies the perturbations of the schedule to the root body (pelvis/base), unknown to
+   the controller: forces at its CoM, and pushes as impulses m Δv that change the CoM
+   velocity by Δv;
+2. reads MuJoCo's state through the bridge; with sensing noise, only the controller sees
+   it (Gaussian on the base position and velocity), while the log, the metrics and the
+   fall check read a second model updated with the true state;
+3. updates the controller's model and asks the controller (any
+   :class:`~footfall.whole_body.WholeBodyEmbedding`) for torques, feeding it the ground
+   reaction force of the last step (what force sensors in the feet measure), and times
+   the tick;
+4. steps MuJoCo, refreshes the viewer and the video;
+5. logs one row and stops at a fall (the CoM below ``FALL_HEIGHT_RATIO`` of its standing
+   height above the ground) or when MuJoCo diverges.
+
+The log holds, per tick: ``time`` [s], the true ``com`` [m] and ``com_velocity`` [m/s],
+``applied_force`` (the measured ground reaction force [N]), ``perturbation`` [N],
+``torque_ratio`` (max |τ|/τ_max), ``tick_s`` (controller time [s]), ``qp_ok``, the true
+``joint_positions`` [rad] and ``joint_velocities`` [rad/s] and the commanded
+``joint_torques`` [N m] (the model's joint order), per foot
+``{side}_sole`` [m], ``{side}_sole_yaw`` [rad] and ``{side}_stance`` (1 in contact), and the
+reduced controller's diagnostics under their own names.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Callable, Sequence
+from contextlib import ExitStack
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError, SimulationDivergedError
+from footfall.footsteps import Side, Terrain
+from footfall.robot import RobotDescription, RobotModel
+from footfall.robot.model import sole_frame_name
+from footfall.sim.mujoco_sim import MujocoRobot
+from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
+from footfall.sim.video import VideoRecorder, follow_robot, open_video
+from footfall.wbc import SolveStatus
+from footfall.whole_body import BodyTick, WholeBodyEmbedding, heading
+
+FALL_HEIGHT_RATIO = 0.6
+"""The robot has fallen when its CoM is below this share of its standing height."""
+
+PROGRESS_PERIOD = 0.5
+"""Simulated time between progress reports [s]."""
+
+_UNKNOWN = np.full(3, np.nan)
+_UNKNOWN.flags.writeable = False
+
+
+@dataclass(frozen=True)
+class Sensing:
+    """Noise on the measured base state (standard deviations, Gaussian, per axis).
+
+    Attributes
+    ----------
+    base_position
+        [m] on the base position.
+    base_velocity
+        [m/s, rad/s] on the base's linear and angular velocity.
+    seed
+        Of the random generator.
+    """
+
+    base_position: float = 0.0
+    base_velocity: float = 0.0
+    seed: int = 0
+
+    @property
+    def noisy(self) -> bool:
+        """Whether any noise is added."""
+        return bool(self.base_position or self.base_velocity)
+
+
+EXACT = Sensing()
+"""No sensing noise: the controller reads MuJoCo's state as it is."""
+
+
+@dataclass(frozen=True)
+class ClosedLoopRun:
+    """What a closed-loop run leaves: its log, whether the robot fell, the controller used.
+
+    Attributes
+    ----------
+    log
+        Name → array, one row per tick (see the module docstring).
+    fell
+        The CoM dropped below the fall height, or MuJoCo diverged (the log ends there).
+    controller
+        The embedding that drove the robot (its reduced controller holds the plan's state).
+    video
+        The MP4 written, if any.
+    """
+
+    log: dict[str, FloatArray]
+    fell: bool
+    controller: WholeBodyEmbedding[Any]
+    video: Path | None
+
+
+def open_viewer(sim: MujocoRobot) -> Any:
+    """Return MuJoCo's passive viewer on the simulation (a context manager).
+
+    Its camera follows the robot.
+
+    Raises
+    ------
+    InvalidInputError
+        There is no display to open it on.
+    """
+    if not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+        raise InvalidInputError("--viewer needs a display (DISPLAY is not set)")
+    import mujoco.viewer
+
+    handle = mujoco.viewer.launch_passive(sim.model, sim.data)
+    with handle.lock():
+        follow_robot(handle.cam)
+    return handle
+
+
+def run_whole_body(
+    description: RobotDescription,
+    controller: Callable[[RobotModel], WholeBodyEmbedding[Any]],
+    duration: float,
+    terrain: Terrain | None = None,
+    perturbations: Sequence[Perturbation] = (),
+    sensing: Sensing = EXACT,
+    progress: Callable[[float], None] | None = None,
+    viewer: bool = False,
+    video: Path | None = None,
+    frames: Sequence[str] = (),
+) -> ClosedLoopRun:
+    """Simulate ``description`` in MuJoCo for ``duration`` [s] under ``controller``.
+
+    ``controller`` builds the embedding from the controller's model, whose state is the
+    robot's start (its reference posture, standing at z = 0). ``progress`` is told the share
+    done about every simulated 0.5 s. ``viewer`` opens MuJoCo's interactive viewer (needs a
+    display); ``video`` records an MP4 there when an offscreen renderer exists (see
+    :mod:`footfall.sim.video`). Each of ``frames`` (a hand, say) is logged as
+    ``{frame}_position``, its true origin [m], and ``{frame}_reference``, the position its
+    frame task tracked (NaN while it had none).
+
+    Raises
+    ------
+    InvalidInputError
+        ``viewer`` without a display.
+    """
+    robot = RobotModel(description)
+    sim = MujocoRobot(description, robot, terrain)
+    robot.update(*sim.state())
+    embedding = controller(robot)
+    with ExitStack() as stack:
+        handle = stack.enter_context(open_viewer(sim)) if viewer else None
+        recorder = open_video(sim.model, sim.data, video) if video is not None else None
+        if recorder is not None:
+            stack.callback(recorder.close)
+        log, fell = _loop(
+            sim,
+            robot,
+            embedding,
+            duration,
+            terrain,
+            perturbations,
+            sensing,
+            progress,
+            handle,
+            recorder,
+            frames,
+        )
+    return ClosedLoopRun(log, fell, embedding, None if recorder is None else recorder.path)
+
+
+def _loop(
+    sim: MujocoRobot,
+    robot: RobotModel,
+    embedding: WholeBodyEmbedding[Any],
+    duration: float,
+    terrain: Terrain | None,
+    perturbations: Sequence[Perturbation],
+    sensing: Sensing,
+    progress: Callable[[float], None] | None,
+    viewer: Any,
+    recorder: VideoRecorder | None,
+    frames: Sequence[str],
+) -> tuple[dict[str, FloatArray], bool]:
+    """Run the ticks; return the log and whether the robot fell."""
+    rng = np.random.default_rng(sensing.seed)
+    # The controller sees the noisy state; logs, metrics and the fall test the true one.
+    truth = RobotModel(robot.description) if sensing.noisy else robot
+    mass, standing_height = robot.total_mass, float(robot.com[2])
+    soles = {side.value: sole_frame_name(robot.description, side.value) for side in Side}
+    rows: dict[str, list[FloatArray]] = {}
+    fell = False
+    measured: FloatArray | None = None  # the ground reaction force of the last step
+    steps = round(duration / sim.dt)
+    report_every = max(1, round(PROGRESS_PERIOD / sim.dt))
+    for k in range(steps):
+        t = sim.time
+        velocity_change = pushes_between(perturbations, t, t + sim.dt)
+        if velocity_change.any():
+            sim.impulse(sim.root_body, mass * velocity_change)
+        perturbation = perturbation_force(perturbations, t)
+        sim.push(sim.root_body, perturbation)
+        q, v = sim.state()
+        if sensing.noisy:
+            truth.update(q, v)
+            q[:3] += rng.normal(scale=sensing.base_position, size=3)
+            v[:6] += rng.normal(scale=sensing.base_velocity, size=6)
+        begin = time.perf_counter()
+        robot.update(q, v)
+        tick = embedding.update(t, measured)
+        elapsed = time.perf_counter() - begin
+        try:
+            sim.step(tick.result.torques)
+        except SimulationDivergedError:
+            fell = True  # the robot was lost; the log ends here
+            break
+        if viewer is not None:
+            viewer.sync()
+        if recorder is not None:
+            recorder.capture()
+        measured = sim.ground_reaction_force()  # the feet's force sensors
+        row = _row(t, truth, tick, soles, frames, measured, perturbation, elapsed)
+        for key, value in row.items():
+            rows.setdefault(key, []).append(value)
+        ground = 0.0 if terrain is None else terrain.height_at(*map(float, truth.com[:2]))
+        if truth.com[2] - ground < FALL_HEIGHT_RATIO * standing_height:
+            fell = True
+            break
+        if progress is not None and k % report_every == 0:
+            progress(k / steps)
+    return {key: np.array(values) for key, values in rows.items()}, fell
+
+
+def _row(
+    t: float,
+    truth: RobotModel,
+    tick: BodyTick,
+    soles: dict[str, str],
+    frames: Sequence[str],
+    measured: FloatArray,
+    perturbation: FloatArray,
+    elapsed: float,
+) -> dict[str, FloatArray]:
+    """Return one tick's log row (see the module docstring)."""
+    result = tick.result
+    stance = {side.value for side in tick.stance}
+    row = dict(tick.command.centroidal.diagnostics)
+    row.update(
+        {
+            "time": np.array(t),
+            "com": truth.com.copy(),
+            "com_velocity": truth.com_velocity.copy(),
+            "applied_force": measured,
+            "perturbation": perturbation,
+            "torque_ratio": np.array(np.max(np.abs(result.torques) / truth.torque_limits)),
+            "tick_s": np.array(elapsed),
+            "qp_ok": np.array(float(result.status is SolveStatus.OPTIMAL)),
+            "joint_positions": truth.q[7:].copy(),
+            "joint_velocities": truth.v[6:].copy(),
+            "joint_torques": result.torques.copy(),
+        }
+    )
+    for side, frame in soles.items():
+        placement = truth.frame_placement(frame)
+        row[f"{side}_sole"] = placement.translation
+        row[f"{side}_sole_yaw"] = np.array(heading(placement.rotation))
+        row[f"{side}_stance"] = np.array(float(side in stance))
+    for frame in frames:
+        reference = tick.references.get(frame)
+        row[f"{frame}_position"] = truth.frame_placement(frame).translation
+        row[f"{frame}_reference"] = (
+            _UNKNOWN if reference is None or reference.position is None else reference.position
+        )
+    return row
