@@ -172,10 +172,11 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 reference.orientation,
             )
         references[robot.description.torso_frame] = FrameReference(orientation=self._torso_at(t))
-        unknown = command.frame_targets.keys() - self._frame_tasks.keys()
-        if unknown:
-            raise InvalidInputError(f"no frame task for the targets of {sorted(unknown)}")
-        references.update(command.frame_targets)
+        if command.frame_targets:
+            unknown = command.frame_targets.keys() - self._frame_tasks.keys()
+            if unknown:
+                raise InvalidInputError(f"no frame task for the targets of {sorted(unknown)}")
+            references.update(command.frame_targets)
         for frame, task in self._frame_tasks.items():
             task.reference = references.get(frame)
         self.wbc.com_wrench.external_force = command.external_force
