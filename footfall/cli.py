@@ -61,6 +61,11 @@ def _simulate(args: argparse.Namespace) -> int:
     from footfall.scenarios.registry import load_scenario
 
     scenario = load_scenario(args.scenario, args.robot)
+    if not scenario.takes_robot and (args.solver or args.viewer):
+        raise ScenarioError(
+            f"--solver and --viewer are for whole-body scenarios; {scenario.name} is a "
+            f"{scenario.kind} one"
+        )
     if args.duration is not None:
         scenario = scenario.with_duration(args.duration)
     print(f"footfall simulate {scenario.name}: {scenario.description}")
@@ -89,9 +94,9 @@ def _simulate(args: argparse.Namespace) -> int:
 
 def _push_envelope(args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
-    from footfall.scenarios.bisection import EnvelopeEntry
+    from footfall.scenarios.bisection import check_bounds
     from footfall.scenarios.experiment import PerturbedExperiment
-    from footfall.scenarios.push_envelope import directions, push_envelope
+    from footfall.scenarios.push_envelope import check_directions, directions, push_envelope
     from footfall.scenarios.registry import load_scenario
 
     if args.scenario is None and args.robot is None:
@@ -102,11 +107,14 @@ def _push_envelope(args: argparse.Namespace) -> int:
     phases = tuple(args.phases.split(",")) if args.phases else None
     moments = scenario.push_moments(args.step, phases)
     chosen = tuple(args.directions.split(",")) if args.directions else scenario.push_directions
+    check_directions(chosen)
     max_speed = args.max_speed or scenario.max_push_speed
+    check_bounds(max_speed, args.iterations)
     mass = scenario.mass
     variants = scenario.envelope_variants()
+    clean = scenario.perturbed((), scenario.duration)  # what each trial adds its push to
     print(
-        f"footfall push-envelope {scenario.name}: {scenario.summary()}; pushes bisected up to "
+        f"footfall push-envelope {scenario.name}: {clean.summary()}; pushes bisected up to "
         f"{max_speed:.3g} m/s ({mass * max_speed:.0f} N·s) in {args.iterations} steps"
         f"{', ' + ' and '.join(variants) if len(variants) > 1 else ''}, on "
         f"{args.workers or 'all'} cores ...",
@@ -114,7 +122,8 @@ def _push_envelope(args: argparse.Namespace) -> int:
     )
     print(f"  {'variant':24s} {'direction':14s} {'phase':9s} {'Δv survived':>12s} {'impulse':>9s}")
     table: dict[str, dict[str, float]] = {}
-    entries: list[EnvelopeEntry] = []
+    out_dir = Path(args.out or f"out/{scenario.label}-push-envelope")
+    plots = []
     for label, variant in variants.items():
         found = push_envelope(
             variant, moments, max_speed, args.iterations, 3.0, chosen, args.workers
@@ -130,13 +139,9 @@ def _push_envelope(args: argparse.Namespace) -> int:
             prefix = f"{label}_" if label else ""
             row[f"{prefix}survived_mps"] = e.survived
             row[f"{prefix}impulse_ns"] = mass * e.survived
-        entries = entries or found
-    out_dir = Path(args.out or f"out/{scenario.label}-push-envelope")
-    written = [
-        write_metrics(table, out_dir),
-        plot_push_envelope(entries, directions(), tuple(moments), scenario.name, out_dir),
-    ]
-    for path in written:
+        title = f"{scenario.label}, {label.replace('_', ' ')}" if label else scenario.label
+        plots.append(plot_push_envelope(found, directions(), tuple(moments), title, out_dir, label))
+    for path in (write_metrics(table, out_dir), *plots):
         print(f"  wrote {path}")
     return 0
 
@@ -219,7 +224,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     def add_simulate(name: str, help_text: str) -> argparse.ArgumentParser:
         sub = commands.add_parser(name, help=help_text)
-        sub.add_argument("--out", help="output folder (default: out/<scenario>)")
+        sub.add_argument(
+            "--out",
+            help="output folder (default: out/<scenario>, whole body out/<scenario>-<robot>)",
+        )
         sub.add_argument("--duration", type=float, help="simulated time [s] (default: the plan's)")
         sub.add_argument("--no-plots", action="store_true", help="skip the figures")
         sub.add_argument("--quiet", action="store_true", help="no progress output")
@@ -237,7 +245,7 @@ def build_parser() -> argparse.ArgumentParser:
         sub.set_defaults(handler=_simulate)
         return sub
 
-    simulate = add_simulate("simulate", "run a walking or running scenario: name or TOML file")
+    simulate = add_simulate("simulate", "run a scenario of any kind: built-in name or TOML file")
     simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
     demo = add_simulate("demo", "the main job: Talos walks 20 steps in MuJoCo (scenario 'walk')")
     demo.set_defaults(scenario="walk")
@@ -301,7 +309,10 @@ def _list(args: argparse.Namespace) -> int:
 def _robots(args: argparse.Namespace) -> int:
     from footfall.robot import robot_summaries
 
-    print("  name       mass    sole (length × width)  URDF (below example-robot-data's robots/)")
+    header = (
+        f"{'name':8s} {'mass':>9s}  {'sole l × w':15s}  URDF (below example-robot-data's robots/)"
+    )
+    print(f"  {header}")
     for summary in robot_summaries():
         print(f"  {summary}")
     return 0

@@ -25,6 +25,7 @@ from footfall.scenarios.experiment import (
     ScenarioFile,
 )
 from footfall.scenarios.registry import KINDS, load_scenario, scenario_kind
+from footfall.scenarios.stand import BalanceScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.walking import WalkingParameters
 
@@ -147,3 +148,51 @@ def test_results_of_several_runs_merge_their_metrics_and_logs() -> None:
     single = ExperimentResult(experiment, runs[:1])
     assert single.metrics == {"fell": False}
     assert set(single.log) == {"x"}
+
+
+def test_the_qp_solver_is_chosen_by_name_in_the_scenario_or_on_the_command_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "stand.toml"
+    text = Path(registry.__file__).parent.joinpath("data/stand-push.toml").read_text()
+    path.write_text(text + '\n[wbc]\nsolver = "qpsolvers:quadprog"\n')
+    scenario = load_scenario(path, "g1")
+    assert isinstance(scenario, BalanceScenario)
+    assert scenario.settings.solver == "qpsolvers:quadprog"
+    path.write_text(text + '\n[wbc]\nsolver = "gurobo"\n')
+    with pytest.raises(ScenarioError, match="unknown QP solver 'gurobo'; known: daqp, proxqp"):
+        load_scenario(path)
+    out = tmp_path / "out"
+    args = ["simulate", "stand-push", "--robot", "g1", "--duration", "0.1", "--quiet"]
+    args += ["--no-video", "--no-plots", "--out", str(out)]
+    assert main([*args, "--solver", "proxqp"]) == 0
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["fell"] is False
+    assert metrics["qp_failures"] == 0
+    assert main([*args, "--solver", "gurobo"]) == 2
+    assert "unknown QP solver 'gurobo'" in capsys.readouterr().err
+
+
+def test_a_robot_lost_at_the_first_tick_is_a_fall_not_a_crash(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from footfall.errors import SimulationDivergedError
+    from footfall.sim.mujoco_sim import MujocoRobot
+
+    def diverge(self: MujocoRobot, joint_torques: object) -> None:
+        raise SimulationDivergedError("diverged")
+
+    monkeypatch.setattr(MujocoRobot, "step", diverge)
+    result = WholeBodyWalkScenario.from_file("walk", "g1").run()
+    assert result.metrics == {"robot": "g1", "fell": True, "duration_s": 0.0, "steps_taken": 0}
+    assert result.figures(tmp_path) == []
+
+
+def test_a_standing_envelope_refuses_steps_and_phases() -> None:
+    scenario = load_scenario("stand-push", "g1")
+    assert isinstance(scenario, BalanceScenario)
+    assert scenario.push_moments(None, None) == {"standing": 0.5}
+    with pytest.raises(ScenarioError, match="no steps or step phases"):
+        scenario.push_moments(3, None)
+    with pytest.raises(ScenarioError, match="no steps or step phases"):
+        scenario.push_moments(None, ("early",))

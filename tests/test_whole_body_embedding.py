@@ -105,3 +105,16 @@ def test_frame_targets_reach_the_frame_tasks_and_unknown_frames_are_refused(
     reduced.frame_targets = {"gripper_left_base_link": upright}
     with pytest.raises(InvalidInputError, match="gripper_left_base_link"):
         embedding.update(0.03)
+
+
+def test_a_second_frame_task_on_a_frame_is_refused(robot: RobotModel) -> None:
+    from footfall.wbc import FrameAxes, FrameTask
+
+    torso = robot.description.torso_frame
+    for frame in (LEFT, torso):
+        twin = FrameTask(frame, 1.0, (-10.0, -10.0), FrameAxes.POSITION)
+        with pytest.raises(InvalidInputError, match="has a frame task already"):
+            WholeBodyEmbedding(robot, Scripted(robot), extra_tasks=(twin,))
+    hand = FrameTask("gripper_left_base_link", 1.0, (-10.0, -10.0), FrameAxes.POSITION)
+    with pytest.raises(InvalidInputError, match="has a frame task already"):
+        WholeBodyEmbedding(robot, Scripted(robot), extra_tasks=(hand, hand))

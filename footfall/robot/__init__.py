@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from footfall.robot.catalog import RobotSummary, robot_summaries, summarize
 from footfall.robot.description import (
     G1,
     ROBOTS,
@@ -17,6 +16,7 @@ from footfall.robot.description import (
 )
 from footfall.robot.inertia import InertiaRepair, inertia_problems, repair_inertias
 from footfall.robot.model import RobotModel, sole_frame_name
+from footfall.robot.summary import RobotSummary, robot_summaries, summarize
 from footfall.robot.urdf import DynamicsUrdf, dynamics_urdf
 
 __all__ = [

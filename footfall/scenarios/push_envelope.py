@@ -78,6 +78,14 @@ def step_moments(
     return {name: start + PHASES[name] * length for name in chosen}
 
 
+def check_directions(names: Sequence[str] | None) -> None:
+    """Raise for a name that is not one of :func:`directions` (None: all of them)."""
+    units = directions()
+    for name in names or ():
+        if name not in units:
+            raise InvalidInputError(f"unknown direction {name!r}; choose from {tuple(units)}")
+
+
 def survives(experiment: P, push: Push, settle_time: float) -> bool:
     """Return whether the experiment, with ``push`` added, has not fallen ``settle_time`` later."""
     duration = min(experiment.duration, push.time + settle_time)
@@ -136,10 +144,8 @@ def push_envelope(
     """
     clean = experiment.perturbed((), experiment.duration)
     units = directions()
+    check_directions(selected_directions)
     chosen = tuple(selected_directions or units)
-    for name in chosen:
-        if name not in units:
-            raise InvalidInputError(f"unknown direction {name!r}; choose from {tuple(units)}")
     check_bounds(max_speed, iterations)  # here, not in a worker
     with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
         futures = [

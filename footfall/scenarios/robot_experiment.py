@@ -12,20 +12,18 @@ robot's controller, not to a scenario, are its description's.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
 from footfall.errors import InvalidInputError, ScenarioError
-from footfall.footsteps import Terrain
 from footfall.robot import ROBOTS, RobotDescription, RobotModel, get_robot
 from footfall.scenarios.common import perturbations_from
 from footfall.scenarios.config import Table
 from footfall.scenarios.experiment import PerturbedExperiment, RunOptions
 from footfall.sim import Perturbation
-from footfall.sim.loop import ClosedLoopRun, Sensing, run_whole_body
+from footfall.sim.loop import Sensing
 from footfall.wbc import WbcGains, get_solver
-from footfall.whole_body import WholeBodyEmbedding
 
 DEFAULT_ROBOT = "talos"
 """The robot of a scenario file that names none."""
@@ -149,15 +147,15 @@ class WholeBodySettings:
     sensing: Sensing
 
     @classmethod
-    def read(cls, tables: RobotTables) -> WholeBodySettings:
-        """Read the settings of ``tables``' robot."""
+    def read(cls, tables: RobotTables, model: RobotModel | None = None) -> WholeBodySettings:
+        """Read the settings of ``tables``' robot (``model``: its model, if built already)."""
         gains, solver = tables.wbc()
-        mass = RobotModel(tables.description).total_mass
+        mass = (model or RobotModel(tables.description)).total_mass
         return cls(tables.description, mass, gains, solver, tables.sensing())
 
 
 class WholeBodyExperiment(PerturbedExperiment):
-    """A robot in MuJoCo under the one closed loop (:mod:`footfall.sim.loop`).
+    """A robot in MuJoCo, run by the one closed loop (:func:`footfall.sim.loop.run_whole_body`).
 
     Subclasses are frozen dataclasses with the fields of
     :class:`~footfall.scenarios.experiment.PerturbedExperiment` and ``settings``; they list
@@ -184,25 +182,6 @@ class WholeBodyExperiment(PerturbedExperiment):
     def label(self) -> str:
         """Return ``<scenario>-<robot>``: runs on other robots write elsewhere."""
         return f"{self.name}-{self.robot}"
-
-    def simulate(
-        self,
-        controller: Callable[[RobotModel], WholeBodyEmbedding[Any]],
-        options: RunOptions,
-        terrain: Terrain | None = None,
-    ) -> ClosedLoopRun:
-        """Run the closed loop with the embedding ``controller`` builds for the robot."""
-        return run_whole_body(
-            self.settings.robot,
-            controller,
-            self.duration,
-            terrain,
-            self.perturbations,
-            self.settings.sensing,
-            options.progress,
-            options.viewer,
-            options.video,
-        )
 
     def solver(self, options: RunOptions) -> str:
         """Return the QP backend's name: the run's, else the scenario's."""

@@ -11,7 +11,7 @@ each for x, y and z in ``run-perturbed``). :meth:`RunningScenario.run` returns o
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
@@ -22,7 +22,7 @@ from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.errors import ScenarioError
 from footfall.footsteps import Footstep, Side, SteppingStonesTerrain, Terrain
-from footfall.report import plot_running
+from footfall.report import save_figure
 from footfall.running import (
     FootholdList,
     FootholdReference,
@@ -313,3 +313,115 @@ class RunningScenario(Experiment):
                     "steady_state": float(np.median(spreads[-5:])),
                 }
         return Run(variant.name, series, metrics)
+
+
+def plot_running(
+    runs: Sequence[Run],
+    name: str,
+    terrain: Terrain,
+    reference: FootholdReference,
+    dt: float,
+    out_dir: Path,
+) -> list[Path]:
+    """Plot point-mass running runs like Fig. 6.10–6.12; return the PNG paths.
+
+    ``reference`` is the runs' footstep reference (a joystick's path is drawn against the
+    CoM), ``dt`` [s] their tick.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths: list[Path] = []
+    joystick = reference if isinstance(reference, Joystick) else None
+
+    fig, axes = plt.subplots(len(runs), 3, figsize=(12.0, 3.2 * len(runs)), squeeze=False)
+    for row, run in zip(axes, runs, strict=True):
+        log = run.log
+        t, com, vel = log["time"], log["com"], log["com_velocity"]
+        path = np.zeros((len(t), 2))  # the joystick's nominal CoM path, if any
+        if joystick is not None:
+            path = np.array([joystick.pose(float(ti))[:2] for ti in t])
+        stance = log["in_stance"][:, 0] > 0.5
+        perturbed = np.linalg.norm(log["perturbation"], axis=1) > 0.0
+        coords = [
+            (com[:, 0] - path[:, 0], vel[:, 0], "Δx [m]", "ẋ [m/s]"),
+            (com[:, 1] - path[:, 1], vel[:, 1], "Δy [m]", "ẏ [m/s]"),
+            (com[:, 2], vel[:, 2], "z [m]", "ż [m/s]"),
+        ]
+        for ax, (a, b, xl, yl) in zip(row, coords, strict=True):
+            for mask, colour, label in (
+                (~stance, "tab:blue", "flight"),
+                (stance & ~perturbed, "tab:green", "stance"),
+                (stance & perturbed, "tab:red", "stance, force on"),
+            ):
+                ax.plot(a[mask], b[mask], ".", markersize=1.0, color=colour, label=label)
+            ax.plot(a[0], b[0], "k*", markersize=9)
+            ax.set_xlabel(xl)
+            ax.set_ylabel(yl)
+            ax.grid(True, alpha=0.3)
+        row[0].set_title(run.name, loc="left")
+    axes[0, 2].legend(loc="upper right", markerscale=8)
+    fig.suptitle(f"{name}: phase plots (cf. Fig. 6.10; star: start)")
+    paths.append(save_figure(fig, out_dir / "running_phase.png", 110))
+
+    fig, (top, errors) = plt.subplots(2, 1, figsize=(11.0, 7.5))
+    if isinstance(terrain, SteppingStonesTerrain):
+        for cx, cy, _, half in terrain.stones:
+            top.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, color="0.85"))
+    for run in runs:
+        log = run.log
+        (line,) = top.plot(
+            log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label=f"CoM ({run.name})"
+        )
+        top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "x", color=line.get_color())
+        error = np.linalg.norm((log["footholds"] - log["desired_footholds"])[:, :2], axis=1)
+        errors.plot(
+            np.arange(error.size), 100 * error, "o-", color=line.get_color(), label=run.name
+        )
+    desired = runs[0].log["desired_footholds"]
+    top.plot(desired[:, 0], desired[:, 1], "ko", markersize=3, label="desired footholds")
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.legend(loc="best", fontsize=8)
+    top.set_title(f"{name}: CoM and footholds (x: placed)")
+    errors.set_xlabel("step")
+    errors.set_ylabel("foothold error [cm]")
+    errors.grid(True, alpha=0.3)
+    errors.legend()
+    paths.append(save_figure(fig, out_dir / "running_footholds.png", 110))
+
+    steps = runs[0].metrics["per_step"]
+    fig, axes = plt.subplots(5, 1, figsize=(9.0, 9.0), sharex=True)
+    rows = [
+        ("stance_time_s", "T_s [s]"),
+        ("flight_time_s", "T_f [s]"),
+        ("apex_height_m", "apex [m]"),
+        ("touchdown_height_m", "Δz_TD [m]"),
+        ("touchdown_leg_m", "leg at TD [m]"),
+    ]
+    for ax, (key, label) in zip(axes, rows, strict=True):
+        ax.plot(steps["touchdown_time_s"], steps[key], "o-", markersize=3)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("touch-down time [s]")
+    axes[0].set_title(f"{name} ({runs[0].name}): gait per step")
+    paths.append(save_figure(fig, out_dir / "running_steps.png", 110))
+
+    deviation = runs[0].log.get("intersection_deviation")
+    if deviation is not None and len(deviation):
+        fig, ax = plt.subplots(figsize=(10.0, 3.5))
+        pieced = np.arange(len(deviation)) * dt  # stance phases pieced together
+        ax.plot(pieced, 1000 * deviation[:, 1], label="x_int − mean")
+        ax.plot(pieced, 1000 * deviation[:, 2], label="y_int − mean")
+        ax.set_xlabel("time in stance, stances pieced together [s]")
+        ax.set_ylabel("deviation [mm]")
+        ax.set_title(f"{name}: force-ray intersection about its mean (cf. Fig. 6.12)")
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+        paths.append(save_figure(fig, out_dir / "force_focus.png", 110))
+    return paths

@@ -17,7 +17,8 @@ from typing import Any
 
 import numpy as np
 
-from footfall.report import plot_balance
+from footfall.errors import ScenarioError
+from footfall.report import save_figure
 from footfall.robot import RobotDescription, RobotModel
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
@@ -109,8 +110,24 @@ def balance_metrics(run: ClosedLoopRun) -> dict[str, Any]:
     }
 
 
+class StandingExperiment(WholeBodyExperiment):
+    """A whole-body experiment in which the robot stands: pushed at ``PUSH_TIME``."""
+
+    def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
+        """Return one moment, standing, at ``PUSH_TIME``.
+
+        Raises
+        ------
+        ScenarioError
+            A step or phases are asked for: a standing robot takes no steps.
+        """
+        if step is not None or phases:
+            raise ScenarioError(f"{self.name}: a standing robot has no steps or step phases")
+        return {"standing": PUSH_TIME}
+
+
 @dataclass(frozen=True)
-class BalanceScenario(WholeBodyExperiment):
+class BalanceScenario(StandingExperiment):
     """A robot standing in MuJoCo, perturbed."""
 
     kind = "balance"
@@ -136,10 +153,6 @@ class BalanceScenario(WholeBodyExperiment):
             f"{len(self.perturbations)} perturbation(s)"
         )
 
-    def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
-        """Return one moment, standing, at ``PUSH_TIME`` (no steps, no phases)."""
-        return {"standing": PUSH_TIME}
-
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the robot standing under the perturbations."""
         run = simulate_standing(
@@ -157,3 +170,33 @@ class BalanceScenario(WholeBodyExperiment):
     def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
         """Plot the CoM against its reference and the sole heights."""
         return [plot_balance(result.log, self.name, out_dir)] if result.log else []
+
+
+def plot_balance(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> Path:
+    """Plot the CoM against its reference and the sole heights of a balance run.
+
+    The log's ``time`` [s], ``com`` and ``com_ref`` [m] and ``left_sole`` and
+    ``right_sole`` positions [m] are drawn.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = log["time"]
+    fig, (com, feet) = plt.subplots(2, 1, figsize=(10.0, 6.0), sharex=True)
+    for i, axis in enumerate("xyz"):
+        (line,) = com.plot(t, log["com"][:, i] - log["com"][0, i], label=f"c_{axis}")
+        com.plot(t, log["com_ref"][:, i] - log["com"][0, i], "--", color=line.get_color())
+    com.set_ylabel("CoM − start [m]\n(dashed: reference)")
+    com.legend(ncol=3)
+    com.set_title(f"{name}: whole-body balance in MuJoCo")
+    for side in ("left", "right"):
+        feet.plot(t, log[f"{side}_sole"][:, 2], label=f"{side} sole")
+    feet.set_ylabel("sole height [m]")
+    feet.set_xlabel("time [s]")
+    feet.legend()
+    for ax in (com, feet):
+        ax.grid(True, alpha=0.3)
+    return save_figure(fig, out_dir / "balance.png", 110)

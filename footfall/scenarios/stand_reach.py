@@ -17,7 +17,7 @@ metrics add, per target, the hand's distance from it at the end of its hold
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,15 +27,18 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.errors import ScenarioError
 from footfall.math import TrajectoryPoint, quintic_blend
-from footfall.report import plot_reach
+from footfall.report import save_figure
 from footfall.robot import RobotModel
 from footfall.scenarios.config import Table
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
-from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
-from footfall.scenarios.stand import PUSH_TIME, balance_metrics, simulate_standing
+from footfall.scenarios.robot_experiment import RobotTables, WholeBodySettings
+from footfall.scenarios.stand import StandingExperiment, balance_metrics, simulate_standing
 from footfall.sim import Perturbation
 from footfall.wbc import FrameAxes, FrameReference, FrameTask, Task
 from footfall.whole_body import BalanceReference, BalanceScript, heading
+
+REACH_START = 1.0
+"""When the hand starts to move [s]: after the robot has settled on its feet."""
 
 
 @dataclass(frozen=True)
@@ -125,7 +128,7 @@ class Reach:
 
 
 @dataclass(frozen=True)
-class StandReachScenario(WholeBodyExperiment):
+class StandReachScenario(StandingExperiment):
     """A robot standing in MuJoCo while one hand reaches targets in turn."""
 
     kind = "stand-reach"
@@ -139,16 +142,23 @@ class StandReachScenario(WholeBodyExperiment):
     def load(cls, file: ScenarioFile, robot: str | None) -> StandReachScenario:
         """Read the robot, the reach and the perturbations."""
         tables = RobotTables.read(file.root, robot, cls.robot_tables)
-        reach = Reach.read(tables.table("reach"))
+        name = tables.description.name
+        table = tables.table("reach")
+        if not table.has("frame"):
+            raise ScenarioError(
+                f"'reach.frame' is not set for {name}: name its hand's frame in"
+                f" [robots.{name}.reach]"
+            )
+        reach = Reach.read(table)
         model = RobotModel(tables.description)
         if not model.model.existFrame(reach.frame):
             raise ScenarioError(
-                f"'reach.frame' = {reach.frame!r} is not a frame of {tables.description.name}"
-                f" (set it in [robots.{tables.description.name}.reach])"
+                f"'reach.frame' = {reach.frame!r} is not a frame of {name}"
+                f" (set it in [robots.{name}.reach])"
             )
         return cls(
             *file.header(),
-            settings=WholeBodySettings.read(tables),
+            settings=WholeBodySettings.read(tables, model),
             reach=reach,
             perturbations=tables.perturbations(),
             duration=file.root.get(
@@ -162,10 +172,6 @@ class StandReachScenario(WholeBodyExperiment):
             f"{self.robot} in MuJoCo: {self.reach.frame} reaches {len(self.reach.targets)} "
             f"target(s), {self.duration:g} s at 1000 Hz"
         )
-
-    def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
-        """Return one moment, standing, before the reach starts."""
-        return {"standing": PUSH_TIME}
 
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the reach and measure each target's error at the end of its hold."""
@@ -207,5 +213,29 @@ class StandReachScenario(WholeBodyExperiment):
         return [plot_reach(result.log, self.reach.frame, self.name, out_dir)]
 
 
-REACH_START = 1.0
-"""When the hand starts to move [s]: after the robot has settled on its feet."""
+def plot_reach(log: Mapping[str, np.ndarray], frame: str, name: str, out_dir: Path) -> Path:
+    """Plot a hand's position against its reference, its error, and the CoM's drift."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = log["time"]
+    hand, reference = log[f"{frame}_position"], log[f"{frame}_reference"]
+    fig, (position, error, com) = plt.subplots(3, 1, figsize=(10.0, 8.0), sharex=True)
+    for i, axis in enumerate("xyz"):
+        (line,) = position.plot(t, hand[:, i], label=f"{axis}")
+        position.plot(t, reference[:, i], "--", color=line.get_color())
+    position.set_ylabel(f"{frame} [m]\n(dashed: reference)")
+    position.legend(ncol=3)
+    position.set_title(f"{name}: a hand reaching while standing, whole body in MuJoCo")
+    error.semilogy(t, np.maximum(np.linalg.norm(hand - reference, axis=1), 1e-6))
+    error.axhline(0.01, color="k", linewidth=0.8, linestyle=":")
+    error.set_ylabel("hand error [m]\n(dotted: 1 cm)")
+    com.plot(t, 1000 * np.linalg.norm((log["com"] - log["com_ref"])[:, :2], axis=1))
+    com.set_ylabel("horizontal CoM error [mm]")
+    com.set_xlabel("time [s]")
+    for ax in (position, error, com):
+        ax.grid(True, alpha=0.3)
+    return save_figure(fig, out_dir / "reach.png", 110)

@@ -10,6 +10,7 @@ the whole run.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from footfall.footsteps import FlatTerrain
-from footfall.report import plot_transition
+from footfall.report import save_figure
 from footfall.running.transition import GaitTransitionController, TransitionPlan
 from footfall.scenarios.common import running_parameters_from
 from footfall.scenarios.experiment import (
@@ -110,3 +111,38 @@ class TransitionScenario(Experiment):
     def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
         """Plot speed, height and footholds."""
         return [plot_transition(result.log, self.name, out_dir)]
+
+
+def plot_transition(log: Mapping[str, np.ndarray], name: str, out_dir: Path) -> Path:
+    """Plot speed, height and footholds of a walk-run-walk run; return the PNG path."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t, mode = log["time"], log["mode"][:, 0]
+    fig, (speed, height, top) = plt.subplots(3, 1, figsize=(10.0, 8.0))
+    for value, colour, label in (
+        (0, "tab:green", "walk"),
+        (1, "tab:red", "run"),
+        (2, "tab:blue", "walk again"),
+    ):
+        mask = mode == value
+        speed.plot(
+            t[mask], log["com_velocity"][mask, 0], ".", markersize=1.5, color=colour, label=label
+        )
+        height.plot(t[mask], log["com"][mask, 2], ".", markersize=1.5, color=colour)
+    speed.set_ylabel("ẋ [m/s]")
+    speed.legend(markerscale=8)
+    height.set_ylabel("CoM height [m]")
+    height.set_xlabel("time [s]")
+    top.plot(log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label="CoM")
+    top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "kx", label="footholds")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.legend()
+    for ax in (speed, height, top):
+        ax.grid(True, alpha=0.3)
+    speed.set_title(f"{name}: DCM walking → BID running → DCM walking")
+    return save_figure(fig, out_dir / "transition.png", 110)

@@ -25,7 +25,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import ScenarioError
-from footfall.footsteps import FlatTerrain, Footstep, Gait, StairsTerrain, Terrain
+from footfall.footsteps import FlatTerrain, Footstep, Gait, Side, StairsTerrain, Terrain
 from footfall.report import plot_walking
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
@@ -40,6 +40,7 @@ from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptio
 from footfall.scenarios.push_envelope import step_moments
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
 from footfall.sim import Perturbation
+from footfall.sim.loop import run_whole_body
 from footfall.sim.perturbations import last_perturbation_time
 from footfall.walking import StepAdjustment, WalkingParameters, dcm
 from footfall.whole_body import WalkingAdapter, WholeBodyEmbedding, walking_embedding
@@ -51,8 +52,8 @@ SETTLE_TIME = 1.0
 def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
     """Return the left and right sole centres [m] of the robot in its reference posture."""
     left, right = (
-        robot.frame_placement(sole_frame_name(robot.description, side)).translation
-        for side in ("left", "right")
+        robot.frame_placement(sole_frame_name(robot.description, side.value)).translation
+        for side in (Side.LEFT, Side.RIGHT)
     )
     return left, right
 
@@ -112,7 +113,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
         control.finish()
         return cls(
             *file.header(),
-            settings=WholeBodySettings.read(tables),
+            settings=WholeBodySettings.read(tables, model),
             terrain=terrain,
             footsteps=footsteps,
             gait=gait_from(tables.table("gait")),
@@ -162,14 +163,24 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the scenario in MuJoCo and compute its metrics."""
         solver = self.solver(options)
-        run = self.simulate(lambda robot: self.embedding(robot, solver), options, self.terrain)
+        run = run_whole_body(
+            self.settings.robot,
+            lambda robot: self.embedding(robot, solver),
+            self.duration,
+            self.terrain,
+            self.perturbations,
+            self.settings.sensing,
+            options.progress,
+            options.viewer,
+            options.video,
+        )
         walking = run.controller.reduced.walking
         log = dict(run.log)
-        log["planned_footholds"] = np.array([f.position for f in self.footsteps])
-        log["footholds"] = walking.footholds
-        log["touchdown_times"] = np.array([f.touchdown_time for f in self.footsteps])
         metrics: dict[str, Any] = {"robot": self.robot}
-        if log["time"].size:
+        if log:
+            log["planned_footholds"] = np.array([f.position for f in self.footsteps])
+            log["footholds"] = walking.footholds
+            log["touchdown_times"] = np.array([f.touchdown_time for f in self.footsteps])
             m, b = self.settings.mass, walking.planner.b
             log["dcm"] = dcm(log["com"], log["com_velocity"], b)  # the true DCM (5.20)
             log["ecmp_realised"] = log["com"] - b**2 / m * log["applied_force"]  # (5.27)
@@ -182,8 +193,8 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
         return ExperimentResult(self, (Run(self.name, log, metrics),))
 
     def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
-        """Draw Fig. 5.9-, 5.11- and 5.16-like plots of the walk."""
-        return plot_walking(result.log, self.name, self.terrain, out_dir)
+        """Draw Fig. 5.9-, 5.11- and 5.16-like plots of the walk (none if it had no tick)."""
+        return plot_walking(result.log, self.name, self.terrain, out_dir) if result.log else []
 
     def _landed(self, log: Mapping[str, FloatArray]) -> FloatArray:
         """Return where each footstep's sole stood at its touchdown time [m] (NaN: not yet).
@@ -249,7 +260,7 @@ def stance_slip(log: Mapping[str, FloatArray]) -> dict[str, float]:
     motion in the air as slip.
     """
     slip, twist = 0.0, 0.0
-    for side in ("left", "right"):
+    for side in (foot.value for foot in Side):
         stance = log[f"{side}_stance"] > 0.5
         starts = np.flatnonzero(stance & ~np.concatenate(([False], stance[:-1])))
         ends = np.flatnonzero(stance & ~np.concatenate((stance[1:], [False])))

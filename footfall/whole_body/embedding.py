@@ -97,6 +97,11 @@ class WholeBodyEmbedding(Generic[Reduced]):
     extra_tasks
         Tasks beyond the standard ones (a hand's frame task, say); frame tasks among them
         take ``frame_targets`` of their frame.
+
+    Raises
+    ------
+    InvalidInputError
+        An extra frame task on a frame that has one (a sole, the torso, another extra).
     """
 
     def __init__(
@@ -121,8 +126,12 @@ class WholeBodyEmbedding(Generic[Reduced]):
         self._frame_tasks: dict[str, FrameTask] = {
             **self.wbc.feet,
             description.torso_frame: self.wbc.torso,
-            **{t.frame: t for t in extra_tasks if isinstance(t, FrameTask)},
         }
+        for task in extra_tasks:
+            if isinstance(task, FrameTask):
+                if task.frame in self._frame_tasks:  # two tasks, one reference: refuse
+                    raise InvalidInputError(f"the frame {task.frame!r} has a frame task already")
+                self._frame_tasks[task.frame] = task
         self._swings: dict[Side, tuple[int, SwingTrajectory]] = {}
         rotation = robot.frame_placement(description.torso_frame).rotation
         torso = from_rotation_matrix(rotation)

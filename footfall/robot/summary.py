@@ -36,7 +36,7 @@ class RobotSummary:
     def __str__(self) -> str:
         repaired = f", {self.repaired_links} inertias repaired" if self.repaired_links else ""
         return (
-            f"{self.name:8s} {self.mass:6.1f} kg  sole {self.sole_length:.3f} × "
+            f"{self.name:8s} {self.mass:6.1f} kg  {self.sole_length:.3f} × "
             f"{self.sole_width:.3f} m  {self.urdf}{repaired}"
         )
 
