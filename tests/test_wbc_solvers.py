@@ -147,3 +147,25 @@ def test_after_a_failure_the_controller_sends_the_last_torques_clipped(robot: Ro
     np.testing.assert_array_equal(again.torques, good.torques)  # within the limits already
     assert again.wrenches == {}
     np.testing.assert_array_equal(again.forces, 0.0)
+
+
+def test_a_new_backend_is_a_subclass_and_nothing_else() -> None:
+    from footfall.wbc.qp import QpProblem
+    from footfall.wbc.solvers import QpSolver, available_solvers, get_solver
+    from footfall.wbc.solvers.base import SolveStatus as Status
+
+    class Refusing(QpSolver):
+        """A backend that never solves, defined here: no registry edit."""
+
+        name = "test-refusing"
+
+        def _solve(self, problem: QpProblem) -> tuple[Status, str]:
+            return Status.FAILED, "refuses everything"
+
+        def reset(self) -> None:
+            """Nothing to forget."""
+
+    assert "test-refusing" in available_solvers()
+    backend = get_solver("test-refusing")
+    assert isinstance(backend, Refusing)
+    assert get_solver("test-refusing") is not backend  # a fresh one each time

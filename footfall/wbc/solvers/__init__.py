@@ -10,40 +10,32 @@ name                    backend
 
 :func:`get_solver` builds a fresh backend (each keeps its own warm start, so one per
 controller); :func:`available_solvers` lists the names that work here. A new backend is one
-file with a :class:`QpSolver` subclass and one line in ``_BACKENDS``: the part of a name
-before ``":"`` picks the entry, the part after it is passed on.
+file in this package with a :class:`QpSolver` subclass: every module here is imported and
+each subclass answers to its :meth:`~QpSolver.registry_names`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import NamedTuple
+import importlib
+import pkgutil
 
 from footfall.errors import SolverNotFoundError
 from footfall.wbc.solvers.base import QpSolution, QpSolver, SolveStatus
 from footfall.wbc.solvers.daqp import DaqpSolver
 from footfall.wbc.solvers.proxqp import ProxqpSolver
-from footfall.wbc.solvers.qpsolvers_backend import QpsolversSolver, installed
+from footfall.wbc.solvers.qpsolvers_backend import QpsolversSolver
 
 
-class _Backend(NamedTuple):
-    """A registry entry: how to build it from the name's part after ``":"``, and its names."""
-
-    create: Callable[[str], QpSolver]
-    names: Callable[[], tuple[str, ...]]
-
-
-_BACKENDS = {
-    "daqp": _Backend(lambda _: DaqpSolver(), lambda: ("daqp",)),
-    "proxqp": _Backend(lambda _: ProxqpSolver(), lambda: ("proxqp",)),
-    "qpsolvers": _Backend(QpsolversSolver, installed),
-}
-"""Backend families by the part of a name before ``":"``."""
+def _backends() -> tuple[type[QpSolver], ...]:
+    """Return the backends: the QpSolver subclasses of this package's modules, by module."""
+    for module in pkgutil.iter_modules(__path__):
+        importlib.import_module(f"{__name__}.{module.name}")
+    return tuple(sorted(QpSolver.__subclasses__(), key=lambda cls: cls.__module__))
 
 
 def available_solvers() -> tuple[str, ...]:
     """Return the names :func:`get_solver` accepts here."""
-    return tuple(name for backend in _BACKENDS.values() for name in backend.names())
+    return tuple(name for backend in _backends() for name in backend.registry_names())
 
 
 def get_solver(name: str) -> QpSolver:
@@ -54,12 +46,11 @@ def get_solver(name: str) -> QpSolver:
     SolverNotFoundError
         No backend of that name is registered or installed; the message lists those that are.
     """
-    family, _, argument = name.partition(":")
-    backend = _BACKENDS.get(family)
-    if backend is None or name not in backend.names():
-        known = ", ".join(available_solvers())
-        raise SolverNotFoundError(f"unknown QP solver {name!r}; known: {known}")
-    return backend.create(argument)
+    for backend in _backends():
+        if name in backend.registry_names():
+            return backend.from_name(name)
+    known = ", ".join(available_solvers())
+    raise SolverNotFoundError(f"unknown QP solver {name!r}; known: {known}")
 
 
 __all__ = [

@@ -57,6 +57,9 @@ class QpSolution:
 class QpSolver(ABC):
     """A QP backend, registered by name in :mod:`footfall.wbc.solvers`.
 
+    Every subclass is registered (those in that package's modules are imported there): it
+    answers to :meth:`registry_names` and is built by :meth:`from_name`.
+
     Attributes
     ----------
     name
@@ -64,6 +67,16 @@ class QpSolver(ABC):
     """
 
     name: str
+
+    @classmethod
+    def registry_names(cls) -> tuple[str, ...]:
+        """Return the names this backend is found by (default: its ``name``)."""
+        return (cls.name,)
+
+    @classmethod
+    def from_name(cls, name: str) -> QpSolver:
+        """Return a new backend for one of its :meth:`registry_names` (default: ``cls()``)."""
+        return cls()
 
     def solve(self, problem: QpProblem) -> QpSolution:
         """Solve the problem; never raises for a numerical failure (see ``status``)."""

@@ -48,6 +48,16 @@ class QpsolversSolver(QpSolver):
         self.name = PREFIX + solver
         self.settings = settings
 
+    @classmethod
+    def registry_names(cls) -> tuple[str, ...]:
+        """Return ``"qpsolvers:NAME"`` for each installed solver."""
+        return installed()
+
+    @classmethod
+    def from_name(cls, name: str) -> QpSolver:
+        """Return the backend of ``"qpsolvers:NAME"`` at the solver's default settings."""
+        return cls(name.removeprefix(PREFIX))
+
     def reset(self) -> None:
         """Nothing to forget: every solve is cold."""
 
