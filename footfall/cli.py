@@ -84,6 +84,8 @@ def _simulate(args: argparse.Namespace) -> int:
     written = [write_metrics(metrics, out_dir), write_log(result.log, out_dir)]
     if not args.no_plots:
         written += result.figures(out_dir)
+    if isinstance(metrics.get("video"), str):  # recorded where a renderer exists
+        written.append(Path(metrics["video"]))
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
         _print_steps(metrics["per_step"])

@@ -93,10 +93,14 @@ def simulate_standing(
 
 
 def balance_metrics(run: ClosedLoopRun) -> dict[str, Any]:
-    """Return the fall, CoM tracking (horizontal), torque, QP and tick metrics of a run."""
+    """Return the fall, CoM tracking (horizontal), torque, QP and tick metrics of a run.
+
+    The video's path is added if one was recorded.
+    """
     log = run.log
+    video = {} if run.video is None else {"video": str(run.video)}
     if not log:
-        return {"fell": True, "duration_s": 0.0}
+        return {"fell": True, "duration_s": 0.0, **video}
     error = np.linalg.norm((log["com"] - log["com_ref"])[:, :2], axis=1)
     return {
         "fell": run.fell,
@@ -107,6 +111,7 @@ def balance_metrics(run: ClosedLoopRun) -> dict[str, Any]:
         "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
         "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
         "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
+        **video,
     }
 
 

@@ -1,4 +1,4 @@
-"""Simulators: the point-mass walker and runner (and, later, MuJoCo whole-body)."""
+"""Simulators: the point-mass walker and runner, and robots in MuJoCo under one closed loop."""
 
 from __future__ import annotations
 
