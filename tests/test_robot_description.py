@@ -127,3 +127,30 @@ def test_get_robot_refuses_what_is_neither_a_name_nor_a_file(tmp_path: Path) -> 
         get_robot("atlas")
     with pytest.raises(RobotDescriptionError, match="cannot read"):
         get_robot(str(tmp_path / "missing.toml"))
+
+
+def test_a_description_carries_its_own_whole_body_gains_below_the_scenarios(
+    tmp_path: Path,
+) -> None:
+    from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
+    from footfall.wbc import WbcGains
+
+    package = Path(__file__).resolve().parents[1] / "footfall"
+    talos = (package / "robot/data/talos.toml").read_text()  # its URDF: example-robot-data's
+    path = tmp_path / "heavy_swing.toml"
+    path.write_text(talos + "\n[wbc]\nswing_weight = 5e3\ntorso_weight = 20\n")
+    description = get_robot(str(path))
+    gains = WbcGains.for_robot(description)
+    assert (gains.swing_weight, gains.torso_weight) == (5e3, 20.0)
+    assert gains.stance_weight == WbcGains().stance_weight  # the rest as by default
+    walk = tmp_path / "walk.toml"
+    walk.write_text(
+        (package / "scenarios/data/walk.toml").read_text()
+        + f"\n[robots.{description.name}.wbc]\ntorso_weight = 30\n"
+    )
+    scenario = WholeBodyWalkScenario.from_file(walk, str(path))
+    assert scenario.settings.wbc_gains.swing_weight == 5e3  # the robot's
+    assert scenario.settings.wbc_gains.torso_weight == 30.0  # the scenario's, over it
+    path.write_text(talos + "\n[wbc]\nswing_wieght = 5e3\n")
+    with pytest.raises(RobotDescriptionError, match="did you mean 'swing_weight'"):
+        WbcGains.for_robot(get_robot(str(path)))

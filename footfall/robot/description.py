@@ -31,6 +31,9 @@ ones required::
     sole_margin = 0.0               # [m]
     max_step_adjustment = 0.2       # [m]
 
+    [wbc]                           # optional: any number field of footfall.wbc.WbcGains
+    swing_weight = 5e3              # the robot's own, below a scenario's [wbc]
+
 A relative ``urdf`` or ``srdf`` path is looked up beside the description file first, then
 in example-robot-data's ``robots`` folder (installed as data: no network at run time).
 Unknown keys are refused by name, with the nearest known key.
@@ -142,6 +145,11 @@ class RobotDescription:
     repair_inertias
         Whether to repair the URDF's link inertias MuJoCo would refuse (see
         :mod:`footfall.robot.inertia`) rather than raise :class:`~footfall.errors.InertiaError`.
+    wbc_gains
+        Number fields of :class:`~footfall.wbc.WbcGains` this robot's whole-body controller
+        starts from (a description file's ``[wbc]`` table), below a scenario's ``[wbc]``;
+        their names are checked where the gains are formed
+        (:meth:`~footfall.wbc.WbcGains.for_robot`).
     """
 
     name: str
@@ -157,6 +165,7 @@ class RobotDescription:
     sole_margin: float = 0.0
     max_step_adjustment: float = 0.2
     repair_inertias: bool = False
+    wbc_gains: dict[str, float] = field(default_factory=dict)
 
 
 def robots_directory() -> Path:
@@ -259,6 +268,11 @@ def _posture(value: Any, key: str) -> dict[str, float]:
     return _fields(value, f"{key}.", dict.fromkeys(joints, _number))
 
 
+def _gains(value: Any, key: str) -> dict[str, float]:
+    names = value if isinstance(value, Mapping) else ()  # WbcGains checks the names
+    return _fields(value, f"{key}.", dict.fromkeys(names, _number))
+
+
 def _controller(value: Any, key: str) -> dict[str, float]:
     defaults = ("upper_body_posture_weight", "sole_margin", "max_step_adjustment")
     return _fields(value, f"{key}.", dict.fromkeys(defaults, _number))
@@ -276,6 +290,7 @@ _TOP: dict[str, _Reader] = {
     "sole": _sole,
     "posture": _posture,
     "controller": _controller,
+    "wbc": _gains,
 }
 _REQUIRED = ("urdf", "left_foot", "right_foot", "sole", "torso_frame")
 
@@ -296,6 +311,8 @@ def description_from_table(
     """
     values = _fields(table, "", _TOP, _REQUIRED)
     values.update(values.pop("controller", {}))
+    if "wbc" in values:
+        values["wbc_gains"] = values.pop("wbc")
     values.setdefault("name", name)
     for key in ("urdf", "srdf"):
         if key in values and folder is not None and (folder / values[key]).is_file():

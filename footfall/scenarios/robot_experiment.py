@@ -92,7 +92,7 @@ class RobotTables:
         return perturbations_from(listed)
 
     def wbc(self) -> tuple[WbcGains, str]:
-        """Return the ``[wbc]`` gains and the QP solver's name (default DAQP).
+        """Return the ``[wbc]`` gains over the robot's own, and the QP solver's name (DAQP).
 
         Raises
         ------
@@ -103,7 +103,7 @@ class RobotTables:
         table = self.table("wbc")
         solver = table.get("solver", str, "daqp")
         get_solver(solver)  # an unknown name fails here, by name
-        gains = table.numbers_into(WbcGains())
+        gains = table.numbers_into(WbcGains.for_robot(self.description))
         table.finish()
         if gains.sole_margin is not None:
             try:

@@ -17,15 +17,17 @@ result's status says why.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Sequence
-from dataclasses import dataclass, field
-from typing import NamedTuple
+from dataclasses import dataclass, field, fields, replace
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidInputError, RobotDescriptionError
 from footfall.math import AttractorPoles, MotionLimits, acceleration_bounds
+from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
 from footfall.wbc.contacts import ContactMaps, SoleContact, contact_maps
 from footfall.wbc.dynamics import InputDynamics, input_dynamics
@@ -68,6 +70,37 @@ class WbcGains:
     joint_limit_poles: AttractorPoles = field(
         default_factory=lambda: AttractorPoles((-30.0, -30.0), -50.0)
     )
+
+    @classmethod
+    def number_fields(cls) -> tuple[str, ...]:
+        """Return the fields that take one number (those a ``[wbc]`` table may set)."""
+        default = cls()
+        return tuple(
+            f.name
+            for f in fields(cls)
+            if isinstance(getattr(default, f.name), float) or getattr(default, f.name) is None
+        )
+
+    @classmethod
+    def for_robot(cls, description: RobotDescription) -> WbcGains:
+        """Return the defaults with the robot's own gains (``description.wbc_gains``).
+
+        Raises
+        ------
+        RobotDescriptionError
+            A name that is no number field (named, with the nearest one).
+        """
+        known = cls.number_fields()
+        for name in description.wbc_gains:
+            if name not in known:
+                nearest = difflib.get_close_matches(name, known, n=1)
+                hint = f" (did you mean '{nearest[0]}'?)" if nearest else ""
+                raise RobotDescriptionError(
+                    f"robot {description.name}: unknown key 'wbc.{name}'{hint}; the number "
+                    f"fields of WbcGains are {', '.join(known)}"
+                )
+        gains: dict[str, Any] = dict(description.wbc_gains)
+        return replace(cls(), **gains)
 
 
 @dataclass(frozen=True)

@@ -81,12 +81,14 @@ def standard_controller(
 ) -> StandardWbc:
     """Return the standard controller of ``robot`` (see the module docstring).
 
+    ``gains`` default to the robot's (:meth:`WbcGains.for_robot`).
+
     Raises
     ------
     SolverNotFoundError
         An unknown solver name.
     """
-    g = gains or WbcGains()
+    g = gains or WbcGains.for_robot(robot.description)
     contacts = sole_contacts(robot, g)
     com_wrench = ComWrenchTask(g.com_force_weight, g.com_torque_weight, g.angular_momentum_gain)
     feet = {c.frame: FrameTask(c.frame, g.swing_weight, g.foot_poles) for c in contacts}
