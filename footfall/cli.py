@@ -4,22 +4,20 @@ from __future__ import annotations
 
 import argparse
 import os
+import shlex
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from footfall import __version__
 from footfall.errors import FootfallError, ScenarioError
 
 
-def _progress(fraction: float) -> None:
-    print(f"\r  simulating ... {100 * fraction:3.0f} %", end="", flush=True)
-
-
 def _print_metrics(metrics: Mapping[str, object], indent: str = "  ") -> None:
     for key, value in metrics.items():
-        if key == "per_step":
-            continue  # a table: in metrics.json and the gait plot
+        if key in ("per_step", "provenance"):
+            continue  # a table, and how the run was made: in metrics.json
         if isinstance(value, dict):
             print(f"{indent}{key}:")
             _print_metrics(value, indent + "  ")
@@ -56,36 +54,32 @@ def _print_steps(steps: dict[str, list[float]]) -> None:
 
 
 def _simulate(args: argparse.Namespace) -> int:
-    from footfall.report import write_log, write_metrics
+    from footfall.api import load, run
+    from footfall.progress import RunProgress
     from footfall.scenarios.experiment import RunOptions
-    from footfall.scenarios.registry import load_scenario
 
-    scenario = load_scenario(args.scenario, args.robot)
+    loaded = load(args.scenario, args.robot, duration=args.duration)
+    scenario = loaded.experiment
     if not scenario.takes_robot and (args.solver or args.viewer):
         raise ScenarioError(
             f"--solver and --viewer are for whole-body scenarios; {scenario.name} is a "
             f"{scenario.kind} one"
         )
-    if args.duration is not None:
-        scenario = scenario.with_duration(args.duration)
     print(f"footfall simulate {scenario.name}: {scenario.description}")
     print(f"  {scenario.summary()}", flush=True)
     out_dir = Path(args.out or f"out/{scenario.label}")
+    progress = None if args.quiet else RunProgress(scenario.duration)
     options = RunOptions(
-        progress=None if args.quiet else _progress,
+        progress=progress,
         viewer=args.viewer,
         video=None if args.no_video else out_dir / f"{scenario.name}.mp4",
         solver=args.solver,
     )
-    result = scenario.run(options)
-    if not args.quiet:
-        print("\r  simulating ... done  ")
+    result = run(loaded, options, shlex.join(["footfall", *sys.argv[1:]]))
+    if progress is not None:
+        progress.done()
+    written = result.save(out_dir, plots=not args.no_plots)
     metrics = result.metrics
-    written = [write_metrics(metrics, out_dir), write_log(result.log, out_dir)]
-    if not args.no_plots:
-        written += result.figures(out_dir)
-    if isinstance(metrics.get("video"), str):  # recorded where a renderer exists
-        written.append(Path(metrics["video"]))
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
         _print_steps(metrics["per_step"])
@@ -215,9 +209,27 @@ def _orientation(args: argparse.Namespace) -> int:
     return 0
 
 
+class _HelpFormatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Show each option's default, except where there is none or its help says it."""
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if action.default in (None, False, argparse.SUPPRESS) or "default" in text:
+            return text
+        return super()._get_help_string(action)
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose help shows the defaults; its subcommands' parsers too."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        kwargs.setdefault("formatter_class", _HelpFormatter)
+        super().__init__(*args, **kwargs)
+
+
 def build_parser() -> argparse.ArgumentParser:
-    """Return the argument parser of the ``footfall`` command."""
-    parser = argparse.ArgumentParser(
+    """Return the argument parser of the ``footfall`` command (help shows the defaults)."""
+    parser = _Parser(
         prog="footfall",
         description="Humanoid walking and running after Englsberger (TUM 2016).",
     )
@@ -235,21 +247,24 @@ def build_parser() -> argparse.ArgumentParser:
         sub.add_argument("--quiet", action="store_true", help="no progress output")
         sub.add_argument(
             "--robot",
-            help="whole-body: a built-in robot (footfall robots) or a description file's path",
+            help="whole-body: a built-in robot (footfall robots) or a description file's path "
+            "(default: the scenario's)",
         )
         sub.add_argument(
             "--viewer", action="store_true", help="whole-body: MuJoCo's interactive viewer"
         )
         sub.add_argument("--no-video", action="store_true", help="whole-body: no video")
         sub.add_argument(
-            "--solver", help="whole-body: QP backend, replacing the scenario's [wbc] solver"
+            "--solver",
+            help="whole-body: QP backend: daqp, proxqp or qpsolvers:NAME (default: the "
+            "scenario's [wbc] solver, else daqp)",
         )
         sub.set_defaults(handler=_simulate)
         return sub
 
     simulate = add_simulate("simulate", "run a scenario of any kind: built-in name or TOML file")
     simulate.add_argument("scenario", help="built-in name (e.g. crater) or path to a .toml file")
-    demo = add_simulate("demo", "the main job: Talos walks 20 steps in MuJoCo (scenario 'walk')")
+    demo = add_simulate("demo", "the main job: Talos walks 19 steps in MuJoCo (scenario 'walk')")
     demo.set_defaults(scenario="walk")
     envelope = commands.add_parser(
         "push-envelope", help="largest push survived per direction and step phase"
@@ -261,16 +276,30 @@ def build_parser() -> argparse.ArgumentParser:
         "--robot",
         help="whole-body: built-in robot or description file; alone: standing (stand-push)",
     )
-    envelope.add_argument("--out", help="output folder")
-    envelope.add_argument("--step", type=int, help="footstep whose stance is pushed")
+    envelope.add_argument(
+        "--out", help="output folder (default: out/<scenario>[-<robot>]-push-envelope)"
+    )
+    envelope.add_argument(
+        "--step",
+        type=int,
+        help="walking: footstep whose stance is pushed, 0 first (default: the middle one)",
+    )
     envelope.add_argument(
         "--max-speed",
         type=float,
         help="bisection bound [m/s] (default: the scenario's; 3 point mass, 1 whole body)",
     )
     envelope.add_argument("--iterations", type=int, default=6, help="bisection steps")
-    envelope.add_argument("--directions", help="comma-separated subset, e.g. left,forward")
-    envelope.add_argument("--phases", help="walking: comma-separated subset of early,mid,late")
+    envelope.add_argument(
+        "--directions",
+        help="comma-separated subset, e.g. left,forward (default: whole body forward, back, "
+        "left, right; point mass all ten)",
+    )
+    envelope.add_argument(
+        "--phases",
+        help="walking: comma-separated subset of early,mid,late (default: whole body mid, "
+        "point mass all three)",
+    )
     envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
     envelope.set_defaults(handler=_push_envelope)
     down = commands.add_parser(
@@ -279,10 +308,17 @@ def build_parser() -> argparse.ArgumentParser:
     down.add_argument("scenario", nargs="?", default="run-perturbed", help="running scenario")
     down.add_argument("--upper", type=float, default=2000.0, help="bisection bound [N]")
     down.add_argument("--iterations", type=int, default=8, help="bisection steps")
-    down.add_argument("--stance-time", type=float, help="override T_s [s]")
-    down.add_argument("--out", help="output folder")
+    down.add_argument(
+        "--stance-time", type=float, help="stance time T_s [s] (default: the scenario's)"
+    )
+    down.add_argument("--out", help="output folder (default: out/<scenario>-max-down-force)")
     down.set_defaults(handler=_max_down_force)
-    listing = commands.add_parser("scenarios", help="list the built-in scenarios")
+    listing = commands.add_parser(
+        "scenarios", help="list the built-in scenarios, or print one's TOML to copy and edit"
+    )
+    listing.add_argument(
+        "--show", metavar="NAME", help="print the built-in scenario NAME's TOML file"
+    )
     listing.set_defaults(handler=_list)
     robots = commands.add_parser(
         "robots", help="list the built-in robots (--robot takes these or a description file)"
@@ -299,9 +335,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _list(args: argparse.Namespace) -> int:
-    from footfall.scenarios.common import builtin_scenarios
+    from footfall.scenarios.common import builtin_scenario_text, builtin_scenarios
     from footfall.scenarios.registry import load_scenario
 
+    if args.show:
+        print(builtin_scenario_text(args.show), end="")
+        return 0
     for name in builtin_scenarios():
         scenario = load_scenario(name)
         print(f"  {name:18s} {scenario.kind:16s} {scenario.description}")

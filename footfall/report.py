@@ -10,7 +10,11 @@ types.
 from __future__ import annotations
 
 import json
+import platform
+import subprocess
+import sys
 from collections.abc import Mapping, Sequence
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -31,11 +35,124 @@ def save_figure(fig: Any, path: Path, dpi: int) -> Path:
     return path
 
 
-def write_metrics(metrics: Mapping[str, object], out_dir: Path) -> Path:
-    """Write ``metrics.json`` into ``out_dir`` (created if needed) and return its path."""
+PACKAGES = (
+    "numpy",
+    "scipy",
+    "mujoco",
+    "pin",
+    "daqp",
+    "proxsuite",
+    "qpsolvers",
+    "example-robot-data",
+    "matplotlib",
+)
+"""The packages whose versions a run's provenance records."""
+
+
+def git_revision(folder: Path | None = None) -> str | None:
+    """Return the git commit of ``folder`` (default: footfall's sources), ``+dirty`` if edited.
+
+    None where there is no git or no repository (a pip-installed package).
+    """
+    where = folder or Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(
+            ["git", "-C", str(where), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+        changed = subprocess.run(
+            ["git", "-C", str(where), "status", "--porcelain", "--untracked-files=no"],
+            capture_output=True,
+            text=True,
+            timeout=5,
+            check=True,
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return f"{commit}+dirty" if changed else commit
+
+
+def package_versions(names: Sequence[str] = PACKAGES) -> dict[str, str | None]:
+    """Return the installed version of each package (None: not installed)."""
+    versions: dict[str, str | None] = {}
+    for name in names:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = None
+    return versions
+
+
+def provenance(
+    scenario: str,
+    tables: Mapping[str, Any],
+    robot: str | None,
+    seed: int | None,
+    wall_time_s: float,
+    command: str,
+) -> dict[str, Any]:
+    """Return what a run's ``metrics.json`` records of how it was made.
+
+    Parameters
+    ----------
+    scenario
+        The scenario's built-in name or file path, as given.
+    tables
+        Its parsed tables with the overrides applied: the scenario that ran.
+    robot
+        The robot's name (None: a point mass).
+    seed
+        The random generator's seed (sensing noise), None where nothing is random.
+    wall_time_s
+        How long the run took [s].
+    command
+        The command line or the Python call that ran it.
+    """
+    from footfall import __version__
+
+    return {
+        "scenario": scenario,
+        "scenario_tables": _jsonable(tables),
+        "robot": robot,
+        "seed": seed,
+        "wall_time_s": wall_time_s,
+        "command": command,
+        "footfall_version": __version__,
+        "git_revision": git_revision(),
+        "python": sys.version.split()[0],
+        "platform": platform.platform(),
+        "packages": package_versions(),
+    }
+
+
+def _jsonable(value: Any) -> Any:
+    """Return TOML data as JSON data (dates and times as ISO text)."""
+    if isinstance(value, Mapping):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, str | int | float | bool) or value is None:
+        return value
+    return str(value)
+
+
+def write_metrics(
+    metrics: Mapping[str, object], out_dir: Path, provenance: Mapping[str, Any] | None = None
+) -> Path:
+    """Write ``metrics.json`` into ``out_dir`` (created if needed) and return its path.
+
+    With ``provenance`` (:func:`provenance`), the file holds it under ``"provenance"``
+    after the metrics.
+    """
     out_dir.mkdir(parents=True, exist_ok=True)
     path = out_dir / "metrics.json"
-    path.write_text(json.dumps(dict(metrics), indent=2) + "\n")
+    content = dict(metrics)
+    if provenance is not None:
+        content["provenance"] = dict(provenance)
+    path.write_text(json.dumps(content, indent=2) + "\n")
     return path
 
 

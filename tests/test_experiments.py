@@ -128,7 +128,9 @@ def test_a_new_kind_needs_only_its_class_and_a_registry_line(
     path.write_text('kind = "countdown"\nname = "count"\nduration = 1.0\nticks = 3\n')
     out = tmp_path / "out"
     assert main(["simulate", str(path), "--out", str(out), "--quiet"]) == 0
-    assert json.loads((out / "metrics.json").read_text()) == {"fell": False, "ticks": 3}
+    saved = json.loads((out / "metrics.json").read_text())
+    assert saved.pop("provenance")["scenario_tables"]["ticks"] == 3  # how it was made
+    assert saved == {"fell": False, "ticks": 3}
     assert (out / "countdown.txt").read_text() == "[3.0, 2.0, 1.0, 0.0]"
     np.testing.assert_array_equal(np.load(out / "log.npz")["remaining"], [3, 2, 1, 0])
     path.write_text('kind = "countdown"\nduration = 1.0\nticks = 3\nspeed = 2\n')

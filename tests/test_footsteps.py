@@ -18,7 +18,7 @@ from footfall.footsteps import (
 
 def test_straight_walk_alternates_feet_on_the_terrain() -> None:
     terrain = CraterTerrain()
-    steps = straight_walk(10, 0.3, 0.2, 0.5, terrain)
+    steps = straight_walk(8, 0.3, 0.2, 0.5, terrain)
     assert len(steps) == 11
     assert [s.side for s in steps[:3]] == [Side.RIGHT, Side.LEFT, Side.RIGHT]
     for s in steps:
@@ -30,14 +30,14 @@ def test_straight_walk_alternates_feet_on_the_terrain() -> None:
 
 
 def test_turning_on_the_spot_rotates_the_feet_about_the_centre() -> None:
-    steps = turning_walk(8, 0.0, 0.2, 0.5, turn_per_step=np.pi / 12)
+    steps = turning_walk(6, 0.0, 0.2, 0.5, turn_per_step=np.pi / 12)
     assert steps[-1].yaw == pytest.approx(np.pi / 2)
     for s in steps:
         assert np.hypot(s.position[0], s.position[1]) == pytest.approx(0.1)
 
 
 def test_point_foot_sequence_keeps_the_ecmp_on_each_foot() -> None:
-    steps = straight_walk(4, 0.3, 0.2, 0.5)
+    steps = straight_walk(2, 0.3, 0.2, 0.5)
     sequence = point_foot_sequence(steps, 0.7)
     assert len(sequence.phases) == 5
     for k, phase in enumerate(sequence.phases):
@@ -51,7 +51,7 @@ def test_point_foot_sequence_keeps_the_ecmp_on_each_foot() -> None:
 
 
 def test_finite_foot_sequence_has_double_support_and_heel_to_toe_phases() -> None:
-    steps = straight_walk(5, 0.3, 0.2, 0.6)
+    steps = straight_walk(3, 0.3, 0.2, 0.6)
     sequence = finite_foot_sequence(steps, 0.1, 0.05, 0.08, 1.0)
     kinds = [len(p.support) for p in sequence.phases]
     assert kinds == [2, 1, 2, 1, 2, 1, 2, 1, 2, 2]
@@ -99,9 +99,9 @@ def test_bad_plans_raise_named_errors() -> None:
     with pytest.raises(NonFiniteValueError):
         Footstep(np.array([0.0, np.nan, 0.0]), Side.LEFT, 0.0)
     with pytest.raises(InvalidDurationError, match="no single support"):
-        finite_foot_sequence(straight_walk(3, 0.3, 0.2, 0.2), 0.3, 0.0, 0.0, 1.0)
+        finite_foot_sequence(straight_walk(1, 0.3, 0.2, 0.2), 0.3, 0.0, 0.0, 1.0)
     with pytest.raises(InvalidInputError, match="steps"):
-        straight_walk(0, 0.3, 0.2, 0.5)
+        straight_walk(-1, 0.3, 0.2, 0.5)
     with pytest.raises(InvalidInputError, match="below the ground"):
         FlatTerrain().intersect_ray([0, 0, -1.0], [0, 0, -2.0])
     with pytest.raises(InvalidInputError, match="does not reach"):

@@ -8,7 +8,7 @@ from footfall.sim import Push, simulate_point_mass
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
 from tests.walking_helpers import DZ_VRP, MASS
 
-FOOTSTEPS = straight_walk(10, 0.3, 0.2, 0.5)
+FOOTSTEPS = straight_walk(8, 0.3, 0.2, 0.5)
 GAIT = PointFootGait(0.5)
 
 

@@ -21,7 +21,7 @@ from footfall.walking import (
 from tests.walking_helpers import DZ_VRP, crater_footsteps
 
 B = time_constant(DZ_VRP)
-FOOTSTEPS = crater_footsteps(8)
+FOOTSTEPS = crater_footsteps(6)
 GAIT = FiniteFootGait(0.15, 0.05, 0.08, 1.0)
 
 

@@ -18,7 +18,7 @@ def crater_metrics() -> dict[str, object]:
 
 def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> None:
     assert crater_metrics["fell"] is False
-    assert crater_metrics["steps_taken"] == 24
+    assert crater_metrics["steps_taken"] == 22  # and the closing one
     assert crater_metrics["duration_s"] == pytest.approx(12.5)
 
 
@@ -33,7 +33,7 @@ def test_crater_footholds_are_back_on_the_plan_within_3_steps(
 def test_simulate_command_writes_metrics_and_plots(tmp_path: Path) -> None:
     scenario = tmp_path / "short.toml"
     scenario.write_text(
-        CRATER.replace("steps = 24", "steps = 4").replace('name = "crater"', 'name = "short"')
+        CRATER.replace("steps = 22", "steps = 2").replace('name = "crater"', 'name = "short"')
     )
     assert main(["simulate", str(scenario), "--out", str(tmp_path / "out"), "--quiet"]) == 0
     for name in (
@@ -55,12 +55,12 @@ def write(tmp_path: Path, text: str) -> Path:
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (("steps = 24", "steps = 24\nstepz = 3"), "unknown key 'plan.stepz'"),
+        (("steps = 22", "steps = 22\nstepz = 3"), "unknown key 'plan.stepz'"),
         (("mass = 60.0", ""), "missing key 'model.mass'"),
         (("dz_vrp = 0.8", 'dz_vrp = "high"'), "'model.dz_vrp' must be float"),
         (("dz_vrp = 0.8", "dz_vrp = -0.8"), "dz_vrp must be positive"),
         (("dcm_gain = 4.0", "dcm_gain = 0.0"), "dcm_gain must be positive"),
-        (("steps = 24", "steps = 0"), "steps must be at least 1"),
+        (("steps = 22", "steps = -1"), "steps must be >= 0"),
         (("step_duration = 0.5", "step_duration = 0.0"), "step_duration must be positive"),
         (('type = "crater"', 'type = "volcano"'), "'terrain.type' must be one of"),
         (("end = 6.75", "end = 1.0"), "must end after it starts"),

@@ -21,7 +21,7 @@ type = "flat"
 
 [plan]
 type = "straight"
-steps = 5
+steps = 3
 step_length = 0.3
 step_duration = 0.6
 
@@ -47,7 +47,7 @@ def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Pa
     )
     metrics = scenario.run().metrics
     assert metrics["fell"] is False
-    assert metrics["steps_taken"] == 4
+    assert metrics["steps_taken"] == 3  # and the closing one
     assert metrics["dcm_error_rms_m"] < 0.02
     assert metrics["foothold_error_max_m"] < 0.02
     assert metrics["max_torque_ratio"] <= 1.0 + 1e-9

@@ -21,15 +21,15 @@ MASS = 60.0  # [kg]
 DZ_VRP = 0.8  # [m]
 
 
-def crater_footsteps(steps: int = 10) -> tuple[Footstep, ...]:
+def crater_footsteps(steps: int = 8) -> tuple[Footstep, ...]:
     return straight_walk(steps, 0.3, 0.2, 0.5, CraterTerrain())
 
 
-def finite_sequence(steps: int = 8) -> ContactSequence:
+def finite_sequence(steps: int = 6) -> ContactSequence:
     return finite_foot_sequence(crater_footsteps(steps), 0.15, 0.05, 0.08, 1.0)
 
 
-def point_sequence(steps: int = 8) -> ContactSequence:
+def point_sequence(steps: int = 6) -> ContactSequence:
     return point_foot_sequence(straight_walk(steps, 0.3, 0.2, 0.5, FlatTerrain()), 0.5)
 
 

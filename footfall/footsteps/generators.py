@@ -75,16 +75,16 @@ def turning_walk(
 ) -> tuple[Footstep, ...]:
     """Return footsteps along an arc (a straight line for zero turn), on the terrain.
 
-    ``steps`` footsteps after the first (≥ 1): the second beside the first, then
-    ``steps`` − 2 that each advance ``step_length`` [m] and turn ``turn_per_step`` [rad]
-    (step_length 0 turns on the spot), and a closing one beside its predecessor; so the
-    walk turns by (``steps`` − 2) · ``turn_per_step`` in all. See :func:`segmented_walk`.
+    ``steps`` (≥ 0) is the number of steps, counted as everywhere in footfall: footsteps
+    that each advance ``step_length`` [m] and turn ``turn_per_step`` [rad] (step_length 0
+    turns on the spot). They follow the two footsteps the feet stand on at the start and
+    precede a closing one beside its predecessor, which is not counted: ``steps`` + 3
+    footsteps in all, and the walk turns by ``steps`` · ``turn_per_step``. See
+    :func:`segmented_walk`.
     """
-    if steps < 1:
-        raise InvalidInputError(f"steps must be at least 1, got {steps}")
-    if steps == 1:  # two feet side by side
-        return segmented_walk([], step_width, step_duration, terrain, start, first_side)[:2]
-    segment = PathSegment(steps - 2, step_length, turn_per_step)
+    if steps < 0:
+        raise InvalidInputError(f"steps must be >= 0, got {steps}")
+    segment = PathSegment(steps, step_length, turn_per_step)
     return segmented_walk([segment], step_width, step_duration, terrain, start, first_side)
 
 

@@ -84,7 +84,7 @@ class GaitTransitionController:
         )
         # The plan goes on past the hand-over, so the walker is still at speed there.
         self.walk_plan = straight_walk(
-            plan.walk_steps + 4,
+            plan.walk_steps + 2,  # + 2 steps, + 3 footsteps (turning_walk)
             plan.step_length,
             plan.step_width,
             plan.step_duration,

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import replace
 from importlib import resources
@@ -45,6 +45,25 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover
     import tomli as tomllib
 
+STEPS = (
+    "A step is a footstep that moves along the plan: each advances step_length and turns "
+    "turn_per_step_deg. A plan of `steps = N` (or segments of N in all) has N + 3 footsteps: "
+    "the two the feet stand on at the start, the N steps, and a closing footstep that sets "
+    "the feet side by side again, which is not counted."
+)
+"""How footfall counts steps: the plan's ``steps`` key, ``steps_taken``, summaries, docs."""
+
+
+def planned_steps(footsteps: Sequence[Footstep]) -> int:
+    """Return the steps of a walking plan (:data:`STEPS`): its footsteps less three."""
+    return max(len(footsteps) - 3, 0)
+
+
+def steps_landed(footsteps: Sequence[Footstep], placed: int) -> int:
+    """Return the steps landed (:data:`STEPS`) when ``placed`` footsteps have touched down."""
+    return min(max(placed - 2, 0), planned_steps(footsteps))
+
+
 RECOVERY_TOLERANCE = 0.02
 """Foothold distance from the plan [m] below which a step counts as back on the plan."""
 
@@ -55,6 +74,22 @@ def builtin_scenarios() -> list[str]:
     return sorted(
         p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
     )
+
+
+def builtin_scenario_text(name: str) -> str:
+    """Return the TOML text of the built-in scenario ``name`` (to copy and edit).
+
+    Raises
+    ------
+    ScenarioError
+        No such built-in scenario; the message lists them.
+    """
+    resource = resources.files("footfall.scenarios") / "data" / f"{name}.toml"
+    if not resource.is_file():
+        raise ScenarioError(
+            f"unknown scenario {name!r}; the built-in ones are {', '.join(builtin_scenarios())}"
+        )
+    return resource.read_text()
 
 
 def read_scenario_file(source: str | Path) -> tuple[dict[str, object], Path | None]:

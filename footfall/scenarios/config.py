@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import copy
+import difflib
 from collections.abc import Mapping
 from dataclasses import fields, replace
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -14,6 +16,54 @@ if TYPE_CHECKING:
 T = TypeVar("T")
 D = TypeVar("D", bound="DataclassInstance")
 _REQUIRED: Any = object()
+
+MISSPELLING_CUTOFF = 0.8
+"""Least similarity (difflib's ratio) of an unread key to a missing one to call it its typo."""
+
+
+def with_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dict[str, Any]:
+    """Return a copy of the parsed TOML ``data`` with dotted keys set to new values.
+
+    ``{"plan.steps": 4}`` sets ``steps`` in table ``plan``; a number in a path indexes an
+    array of tables (``"perturbation.0.time"``). Tables missing on the way are created,
+    so a misspelled key reaches the scenario's reader, which refuses it by name.
+
+    Raises
+    ------
+    ScenarioError
+        A path through a value that is not a table (or an array of tables), or an index
+        outside an array.
+    """
+    root: dict[str, Any] = copy.deepcopy(dict(data))
+    for dotted, value in overrides.items():
+        *path, last = dotted.split(".")
+        node: Any = root
+        for depth, part in enumerate(path):
+            where = ".".join(path[: depth + 1])
+            if isinstance(node, list):
+                node = _item(node, part, where)
+            elif isinstance(node, dict):
+                node = node.setdefault(part, {})
+            else:
+                raise ScenarioError(f"override '{dotted}': '{where}' is not a table")
+        if isinstance(node, list):
+            index = _index(node, last, dotted)
+            node[index] = value
+        elif isinstance(node, dict):
+            node[last] = value
+        else:
+            raise ScenarioError(f"override '{dotted}': '{'.'.join(path)}' is not a table")
+    return root
+
+
+def _index(items: list[Any], part: str, where: str) -> int:
+    if not part.isdigit() or int(part) >= len(items):
+        raise ScenarioError(f"'{where}': index {part!r} outside an array of {len(items)}")
+    return int(part)
+
+
+def _item(items: list[Any], part: str, where: str) -> Any:
+    return items[_index(items, part, where)]
 
 
 class Table:
@@ -41,6 +91,15 @@ class Table:
         self._used.add(key)
         if key not in self._data:
             if default is _REQUIRED:
+                # A misspelling of this key is an unknown key, not a missing one; the
+                # cutoff is high so that another key read later (step_width for
+                # step_length: 0.67) is not taken for one.
+                unread = sorted(set(self._data) - self._used)
+                near = difflib.get_close_matches(key, unread, n=1, cutoff=MISSPELLING_CUTOFF)
+                if near:
+                    raise ScenarioError(
+                        f"unknown key '{self._key(near[0])}' (did you mean '{key}'?)"
+                    )
                 raise ScenarioError(f"missing key '{self._key(key)}'")
             return default
         value = self._data[key]
@@ -99,7 +158,12 @@ class Table:
         return replace(defaults, **given)
 
     def finish(self) -> None:
-        """Raise for keys that were never read."""
+        """Raise for keys that were never read, naming the nearest known key if any.
+
+        The known keys are those asked for so far: call it after every read of the table.
+        """
         unknown = sorted(set(self._data) - self._used)
         if unknown:
-            raise ScenarioError(f"unknown key '{self._key(unknown[0])}'")
+            near = difflib.get_close_matches(unknown[0], sorted(self._used), n=1)
+            hint = f" (did you mean '{near[0]}'?)" if near else ""
+            raise ScenarioError(f"unknown key '{self._key(unknown[0])}'{hint}")

@@ -13,7 +13,7 @@ registry line.
 from __future__ import annotations
 
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
@@ -21,7 +21,7 @@ from typing import Any, ClassVar, TypeVar
 from footfall._typing import FloatArray
 from footfall.errors import ScenarioError
 from footfall.scenarios.common import read_scenario_file, scenario_errors
-from footfall.scenarios.config import Table
+from footfall.scenarios.config import Table, with_overrides
 from footfall.sim import Perturbation
 
 Progress = Callable[[float], None]
@@ -96,22 +96,36 @@ class ExperimentResult:
 
 @dataclass(frozen=True)
 class ScenarioFile:
-    """A parsed scenario file: its root table, folder (None if built in) and default name."""
+    """A parsed scenario file: its root table, folder (None if built in) and default name.
+
+    ``data`` is what the root table reads: the file's tables with the overrides applied
+    (what a run's provenance records).
+    """
 
     root: Table
     folder: Path | None
     stem: str
+    data: Mapping[str, Any]
 
     def header(self) -> tuple[str, str]:
         """Return the file's ``name`` (default: the file's stem) and ``description``."""
         return self.root.get("name", str, self.stem), self.root.get("description", str, "")
 
 
-def open_scenario_file(source: str | Path) -> tuple[str, ScenarioFile]:
-    """Return the ``kind`` (default "walking") and the parsed file of a name or path."""
+def open_scenario_file(
+    source: str | Path, overrides: Mapping[str, Any] | None = None
+) -> tuple[str, ScenarioFile]:
+    """Return the ``kind`` (default "walking") and the parsed file of a name or path.
+
+    ``overrides`` maps dotted keys to values that replace the file's
+    (:func:`~footfall.scenarios.config.with_overrides`), e.g. ``{"plan.steps": 4}``.
+    """
     data, folder = read_scenario_file(source)
+    if overrides:
+        data = with_overrides(data, overrides)
     root = Table(data, "")
-    return root.get("kind", str, "walking"), ScenarioFile(root, folder, Path(str(source)).stem)
+    file = ScenarioFile(root, folder, Path(str(source)).stem, data)
+    return root.get("kind", str, "walking"), file
 
 
 @dataclass(frozen=True)

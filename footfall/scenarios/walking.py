@@ -22,7 +22,9 @@ from footfall.scenarios.common import (
     gait_from,
     perturbations_from,
     plan_from,
+    planned_steps,
     recovery_steps,
+    steps_landed,
     terrain_from,
     walking_parameters_from,
 )
@@ -89,7 +91,8 @@ class WalkingScenario(PerturbedExperiment):
     def summary(self) -> str:
         """Return the steps, duration, rate and perturbations of the run."""
         return (
-            f"{len(self.footsteps) - 1} steps, {self.duration:g} s at {1.0 / self.dt:g} Hz, "
+            f"{planned_steps(self.footsteps)} steps and a closing one, {self.duration:g} s at "
+            f"{1.0 / self.dt:g} Hz, "
             f"{len(self.perturbations)} perturbation(s)"
         )
 
@@ -131,7 +134,7 @@ class WalkingScenario(PerturbedExperiment):
             "recovery_steps": recovery_steps(
                 touchdowns[:placed], foothold_error, last_perturbation_time(self.perturbations)
             ),
-            "steps_taken": placed - 1,
+            "steps_taken": steps_landed(self.footsteps, placed),
             "force_estimate_final_n": [float(v) for v in series["force_estimate"][-1]],
         }
         return ExperimentResult(self, (Run(self.name, series, metrics),))

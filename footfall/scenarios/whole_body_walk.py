@@ -32,7 +32,9 @@ from footfall.robot.model import sole_frame_name
 from footfall.scenarios.common import (
     gait_from,
     plan_from,
+    planned_steps,
     recovery_steps,
+    steps_landed,
     terrain_from,
     walking_parameters_from,
 )
@@ -130,7 +132,8 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
     def summary(self) -> str:
         """Return the robot, steps, duration and perturbations of the run."""
         return (
-            f"{self.robot} in MuJoCo: {len(self.footsteps) - 2} steps, {self.duration:g} s at "
+            f"{self.robot} in MuJoCo: {planned_steps(self.footsteps)} steps and a closing one, "
+            f"{self.duration:g} s at "
             f"1000 Hz, {len(self.perturbations)} perturbation(s)"
         )
 
@@ -231,7 +234,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
         return {
             "fell": fell,
             "duration_s": float(t[-1]),
-            "steps_taken": max(placed - 2, 0),
+            "steps_taken": steps_landed(self.footsteps, placed),
             "speed_mps": speed,
             "dcm_error_rms_m": float(np.sqrt(np.mean(error**2))),
             "dcm_error_max_m": float(error.max()),

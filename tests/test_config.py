@@ -1,0 +1,55 @@
+"""Strict scenario tables: misspelled keys named with the nearest one; dotted overrides."""
+
+from __future__ import annotations
+
+import pytest
+
+from footfall.errors import ScenarioError
+from footfall.scenarios.config import Table, with_overrides
+
+
+def test_a_misspelled_required_key_is_reported_as_unknown_with_the_nearest_one() -> None:
+    table = Table({"step_lenght": 0.3, "step_width": 0.2}, "plan")
+    with pytest.raises(
+        ScenarioError, match=r"unknown key 'plan.step_lenght' \(did you mean 'step_length'\?\)"
+    ):
+        table.get("step_length", float)
+
+
+def test_a_missing_key_is_not_taken_for_a_typo_of_another_known_key() -> None:
+    # step_width resembles step_length (ratio 0.67) but is a key of its own.
+    table = Table({"step_length": 0.3}, "plan")
+    with pytest.raises(ScenarioError, match=r"missing key 'plan.step_width'"):
+        table.get("step_width", float)
+
+
+def test_finish_names_the_nearest_key_read() -> None:
+    table = Table({"dcm_gain": 3.0, "clearence": 0.05}, "control")
+    table.get("dcm_gain", float)
+    table.get("clearance", float, 0.05)
+    with pytest.raises(
+        ScenarioError, match=r"unknown key 'control.clearence' \(did you mean 'clearance'\?\)"
+    ):
+        table.finish()
+    bare = Table({"zzz": 1}, "")
+    with pytest.raises(ScenarioError, match=r"^unknown key 'zzz'$"):
+        bare.finish()
+
+
+def test_overrides_set_dotted_keys_in_a_copy() -> None:
+    data = {"plan": {"steps": 19}, "perturbation": [{"time": 1.0}]}
+    changed = with_overrides(
+        data,
+        {"plan.steps": 4, "perturbation.0.time": 2.0, "robots.g1.plan.step_length": 0.15},
+    )
+    assert changed["plan"]["steps"] == 4
+    assert changed["perturbation"][0]["time"] == 2.0
+    assert changed["robots"] == {"g1": {"plan": {"step_length": 0.15}}}
+    assert data == {"plan": {"steps": 19}, "perturbation": [{"time": 1.0}]}  # untouched
+
+
+def test_overrides_through_values_or_outside_arrays_are_refused() -> None:
+    with pytest.raises(ScenarioError, match=r"'plan.steps' is not a table"):
+        with_overrides({"plan": {"steps": 3}}, {"plan.steps.x": 1})
+    with pytest.raises(ScenarioError, match="index '3' outside an array of 1"):
+        with_overrides({"perturbation": [{}]}, {"perturbation.3.time": 1.0})
