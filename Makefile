@@ -11,7 +11,7 @@ export OMP_NUM_THREADS := 1
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,video]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,video,sweep]'
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -8,10 +8,13 @@ import shlex
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from footfall import __version__
 from footfall.errors import FootfallError, ScenarioError
+
+if TYPE_CHECKING:
+    from footfall.scenarios.engine import Engine
 
 
 def _print_metrics(metrics: Mapping[str, object], indent: str = "  ") -> None:
@@ -89,6 +92,13 @@ def _simulate(args: argparse.Namespace) -> int:
 
 
 def _push_envelope(args: argparse.Namespace) -> int:
+    from footfall.scenarios.engine import open_engine
+
+    with open_engine(args.workers, args.scheduler) as engine:  # one for every variant
+        return _envelope_on(engine, args)
+
+
+def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
     from footfall.scenarios.bisection import check_bounds
     from footfall.scenarios.experiment import PerturbedExperiment
@@ -113,7 +123,7 @@ def _push_envelope(args: argparse.Namespace) -> int:
         f"footfall push-envelope {scenario.name}: {clean.summary()}; pushes bisected up to "
         f"{max_speed:.3g} m/s ({mass * max_speed:.0f} N·s) in {args.iterations} steps"
         f"{', ' + ' and '.join(variants) if len(variants) > 1 else ''}, on "
-        f"{args.workers or 'all'} cores ...",
+        f"{engine.description} ...",
         flush=True,
     )
     print(f"  {'variant':24s} {'direction':14s} {'phase':9s} {'Δv survived':>12s} {'impulse':>9s}")
@@ -122,7 +132,7 @@ def _push_envelope(args: argparse.Namespace) -> int:
     plots = []
     for label, variant in variants.items():
         found = push_envelope(
-            variant, moments, max_speed, args.iterations, 3.0, chosen, args.workers
+            variant, moments, max_speed, args.iterations, 3.0, chosen, engine=engine
         )
         for e in found:
             more = "+" if e.failed == float("inf") else ""
@@ -138,6 +148,36 @@ def _push_envelope(args: argparse.Namespace) -> int:
         title = f"{scenario.label}, {label.replace('_', ' ')}" if label else scenario.label
         plots.append(plot_push_envelope(found, directions(), tuple(moments), title, out_dir, label))
     for path in (write_metrics(table, out_dir), *plots):
+        print(f"  wrote {path}")
+    return 0
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from footfall.scenarios.engine import open_engine
+    from footfall.scenarios.sweep import CaseResult, load_sweep, run_sweep
+
+    sweep = load_sweep(args.file)  # every case loaded, and refused by name, before any runs
+    metric = args.metric or sweep.metric
+    width = len(str(len(sweep.cases)))
+
+    def report(case: CaseResult, done: int, total: int) -> None:
+        print(
+            f"  [{done:{width}d}/{total}] case {case.case.index:{width}d} {case.case.label}: "
+            f"{case.summary(metric)} ({case.wall_s:.1f} s)",
+            flush=True,
+        )
+
+    with open_engine(args.workers, args.scheduler) as engine:
+        print(
+            f"footfall sweep {sweep.name}" + (f": {sweep.description}" if sweep.description else "")
+        )
+        print(f"  {len(sweep.cases)} cases of {sweep.scenario} on {engine.description}", flush=True)
+        result = run_sweep(sweep, engine, report)
+    out_dir = Path(args.out or f"out/{sweep.name}")
+    written = result.write(out_dir)
+    if not args.no_plots:
+        written.append(result.plot(out_dir, args.metric))
+    for path in written:
         print(f"  wrote {path}")
     return 0
 
@@ -301,7 +341,22 @@ def build_parser() -> argparse.ArgumentParser:
         "point mass all three)",
     )
     envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
+    envelope.add_argument(
+        "--scheduler", help="a Dask scheduler's address (tcp://host:8786) to run on, not --workers"
+    )
     envelope.set_defaults(handler=_push_envelope)
+    sweep = commands.add_parser(
+        "sweep", help="run a scenario over a grid or list of overrides: one table, one figure"
+    )
+    sweep.add_argument("file", help="sweep file (.toml) or a built-in one (e.g. dcm-gain)")
+    sweep.add_argument("--out", help="output folder (default: out/<sweep name>)")
+    sweep.add_argument("--workers", type=int, help="processes (default: all cores; 1: serial)")
+    sweep.add_argument(
+        "--scheduler", help="a Dask scheduler's address (tcp://host:8786) to run on, not --workers"
+    )
+    sweep.add_argument("--metric", help="metric the figure plots (default: the sweep file's)")
+    sweep.add_argument("--no-plots", action="store_true", help="skip the figure")
+    sweep.set_defaults(handler=_sweep)
     down = commands.add_parser(
         "max-down-force", help="largest permanent downward force a runner withstands"
     )

@@ -5,17 +5,18 @@ walking, whole-body walking and standing in MuJoCo alike. For each direction (8 
 ones and up/down) and each moment (a time; for walking, early, mid and late in a step),
 the velocity change Δv of a push is bisected (:func:`~footfall.scenarios.bisection.bisect_limit`)
 between one that the robot survives and one that it does not. A run counts as survived
-when the robot has not fallen ``settle_time`` after the push. Runs are spread over the
-local cores.
+when the robot has not fallen ``settle_time`` after the push. The bisections (one per
+direction and moment) run on an :class:`~footfall.scenarios.engine.Engine`: the local
+cores by default, or a Dask cluster; the entries come back in the same order, with the
+same numbers, either way.
 """
 
 from __future__ import annotations
 
 import math
-import os
-from collections.abc import Mapping, Sequence
-from concurrent.futures import ProcessPoolExecutor
-from typing import TypeVar
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import numpy as np
 
@@ -23,6 +24,7 @@ from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.footsteps import Footstep
 from footfall.scenarios.bisection import EnvelopeEntry, bisect_limit, check_bounds
+from footfall.scenarios.engine import Engine, open_engine
 from footfall.scenarios.experiment import PerturbedExperiment
 from footfall.sim import Push
 
@@ -93,22 +95,30 @@ def survives(experiment: P, push: Push, settle_time: float) -> bool:
     return not trial.run().metrics["fell"]
 
 
-def _bracket(
-    experiment: P,
-    direction: str,
-    unit: FloatArray,
-    phase: str,
-    push_time: float,
-    max_speed: float,
-    iterations: int,
-    settle_time: float,
-) -> EnvelopeEntry:
+@dataclass(frozen=True)
+class _Bisection(Generic[P]):
+    """One bisection of a push envelope: a job for an engine."""
+
+    experiment: P
+    direction: str
+    unit: FloatArray
+    phase: str
+    push_time: float
+    max_speed: float
+    iterations: int
+    settle_time: float
+
+
+def _bracket(job: _Bisection[P]) -> EnvelopeEntry:
+    """Bisect one direction and moment (module level: an engine pickles it by reference)."""
     limit = bisect_limit(
-        lambda speed: survives(experiment, Push(push_time, speed * unit), settle_time),
-        max_speed,
-        iterations,
+        lambda speed: survives(
+            job.experiment, Push(job.push_time, speed * job.unit), job.settle_time
+        ),
+        job.max_speed,
+        job.iterations,
     )
-    return EnvelopeEntry(direction, phase, limit.survived, limit.failed)
+    return EnvelopeEntry(job.direction, job.phase, limit.survived, limit.failed)
 
 
 def push_envelope(
@@ -119,6 +129,8 @@ def push_envelope(
     settle_time: float = 3.0,
     selected_directions: Sequence[str] | None = None,
     workers: int | None = None,
+    engine: Engine | None = None,
+    finished: Callable[[EnvelopeEntry], None] | None = None,
 ) -> list[EnvelopeEntry]:
     """Return the push envelope of ``experiment`` without its own perturbations.
 
@@ -135,7 +147,17 @@ def push_envelope(
     selected_directions
         Names from :func:`directions`; default all ten.
     workers
-        Processes; default all cores.
+        Local processes when no ``engine`` is given; default all cores (1: this process).
+    engine
+        Where the bisections run (:func:`~footfall.scenarios.engine.open_engine`), e.g. a
+        Dask cluster; it stays open for the caller's next envelope.
+    finished
+        Told each entry as its bisection finishes (in finishing order).
+
+    Returns
+    -------
+    list[EnvelopeEntry]
+        One per direction and moment, directions outermost, whatever the engine.
 
     Raises
     ------
@@ -147,12 +169,17 @@ def push_envelope(
     check_directions(selected_directions)
     chosen = tuple(selected_directions or units)
     check_bounds(max_speed, iterations)  # here, not in a worker
-    with ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1) as pool:
-        futures = [
-            pool.submit(
-                _bracket, clean, d, units[d], phase, time, max_speed, iterations, settle_time
-            )
-            for d in chosen
-            for phase, time in moments.items()
-        ]
-        return [future.result() for future in futures]
+    jobs = [
+        _Bisection(clean, d, units[d], phase, time, max_speed, iterations, settle_time)
+        for d in chosen
+        for phase, time in moments.items()
+    ]
+
+    def tell(index: int, entry: EnvelopeEntry) -> None:
+        if finished is not None:
+            finished(entry)
+
+    if engine is not None:
+        return engine.map(_bracket, jobs, tell)
+    with open_engine(workers) as local:
+        return local.map(_bracket, jobs, tell)
