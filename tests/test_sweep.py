@@ -168,7 +168,8 @@ def test_a_case_list_with_array_indices_and_robots_refused_for_a_point_mass(
     ("text", "message"),
     [
         ('scenario = "walk"\ngird = 1', r"sweep .*unknown key 'gird'"),
-        ("[grid]\n'plan.steps' = [2]", r"missing key 'scenario'"),
+        ("[grid]\n'plan.steps' = [2]", r"sweep .*bad.toml: missing key 'scenario'"),
+        ('scenrio = "crater"', r"unknown key 'scenrio' \(did you mean 'scenario'\?\)"),
         ('scenario = "crater"\n[grid]\n"plan.steps" = 4', r"'grid.plan.steps' must be a non-empty"),
         (
             'scenario = "crater"\n[grid]\n"plan.steps" = []',

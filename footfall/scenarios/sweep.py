@@ -164,17 +164,16 @@ def _resolve_scenario(scenario: str, folder: Path | None) -> str | Path:
     return scenario
 
 
-def _override_sets(root: Table, source: str) -> tuple[tuple[str, ...], list[dict[str, Any]]]:
+def _override_sets(root: Table) -> tuple[tuple[str, ...], list[dict[str, Any]]]:
     """Return the swept keys and one {key: value} per case from ``[grid]`` or ``[[case]]``."""
     if root.has("grid") and root.has("case"):
-        raise ScenarioError(f"sweep {source}: give a [grid] or [[case]] tables, not both")
+        raise ScenarioError("give a [grid] or [[case]] tables, not both")
     if root.has("grid"):
         grid = _flatten(root.get("grid", dict))
         for key, values in grid.items():
             if not isinstance(values, list) or not values:
                 raise ScenarioError(
-                    f"sweep {source}: 'grid.{key}' must be a non-empty list of values, "
-                    f"got {values!r}"
+                    f"'grid.{key}' must be a non-empty list of values, got {values!r}"
                 )
         keys = tuple(grid)
         return keys, [
@@ -185,7 +184,7 @@ def _override_sets(root: Table, source: str) -> tuple[tuple[str, ...], list[dict
         cases = []
         for i, item in enumerate(items):
             if not isinstance(item, dict):
-                raise ScenarioError(f"sweep {source}: 'case[{i}]' must be a table of overrides")
+                raise ScenarioError(f"'case[{i}]' must be a table of overrides")
             cases.append(_flatten(item))
         keys = tuple(dict.fromkeys(key for case in cases for key in case))
         return keys, cases
@@ -215,18 +214,18 @@ def load_sweep(source: str | Path) -> Sweep:
         path = Path(str(resource))
     data, folder = read_scenario_file(path)
     root = Table(data, "")
-    name = root.get("name", str, path.stem)
-    description = root.get("description", str, "")
-    scenario = root.get("scenario", str)
-    robots: list[Any] = root.get("robots", list, [None])
-    if not robots or not all(r is None or isinstance(r, str) for r in robots):
-        raise ScenarioError(f"sweep {source}: 'robots' must be a non-empty list of names")
-    duration = root.get("duration", float, math.nan)
-    if not math.isnan(duration) and not duration > 0.0:
-        raise ScenarioError(f"sweep {source}: 'duration' must be positive, got {duration}")
-    metric = root.get("metric", str, "") or None
-    keys, override_sets = _override_sets(root, str(source))
     with _named(f"sweep {source}"):
+        name = root.get("name", str, path.stem)
+        description = root.get("description", str, "")
+        scenario = root.get("scenario", str)
+        robots: list[Any] = root.get("robots", list, [None])
+        if not robots or not all(r is None or isinstance(r, str) for r in robots):
+            raise ScenarioError("'robots' must be a non-empty list of names")
+        duration = root.get("duration", float, math.nan)
+        if not math.isnan(duration) and not duration > 0.0:
+            raise ScenarioError(f"'duration' must be positive, got {duration}")
+        metric = root.get("metric", str, "") or None
+        keys, override_sets = _override_sets(root)
         root.finish()
 
     scenario_source = _resolve_scenario(scenario, folder)
