@@ -75,13 +75,14 @@ def _simulate(args: argparse.Namespace) -> int:
     options = RunOptions(
         progress=progress,
         viewer=args.viewer,
-        video=None if args.no_video else out_dir / f"{scenario.name}.mp4",
         solver=args.solver,
     )
     result = run(loaded, options, shlex.join(["footfall", *sys.argv[1:]]))
     if progress is not None:
         progress.done()
     written = result.save(out_dir, plots=not args.no_plots)
+    if not args.no_video and scenario.takes_robot:  # drawn from the log, as replay does
+        written += _video(result.log, out_dir / f"{scenario.name}.mp4", args)
     metrics = result.metrics
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
@@ -89,6 +90,57 @@ def _simulate(args: argparse.Namespace) -> int:
     for path in written:
         print(f"  wrote {path}")
     return 0
+
+
+def _video(log: Mapping[str, Any], path: Path, args: argparse.Namespace) -> list[Path]:
+    """Render a whole-body run's video from its log with the command's camera options."""
+    from footfall.sim.replay import WORLD_KEY, render_video
+    from footfall.sim.video import VideoSettings, parse_resolution
+
+    if WORLD_KEY not in log:  # lost at the first tick: nothing to show
+        return []
+    width, height = parse_resolution(args.resolution)
+    settings = VideoSettings(args.camera, width, height, args.fps)
+    video = render_video(log, path, settings)
+    return [] if video is None else [video]
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from footfall.sim.replay import load_log, plot_joints, view
+
+    out_dir = Path(args.out_dir)
+    log = load_log(out_dir)
+    print(f"footfall replay {out_dir}: {log['time'][-1]:.3f} s logged", flush=True)
+    written = [] if args.no_plots else plot_joints(log, out_dir)
+    if args.viewer:
+        view(log, args.speed)
+    else:
+        written += _video(log, Path(args.output or out_dir / "replay.mp4"), args)
+    for path in written:
+        print(f"  wrote {path}")
+    return 0
+
+
+def _add_video_options(sub: argparse.ArgumentParser) -> None:
+    from footfall.sim.video import CAMERAS
+
+    sub.add_argument(
+        "--camera",
+        choices=sorted(CAMERAS),
+        default="follow",
+        help="video view (default: %(default)s)",
+    )
+    sub.add_argument(
+        "--resolution",
+        default="640x480",
+        help="video frame size WxH [pixels] (default: %(default)s)",
+    )
+    sub.add_argument(
+        "--fps",
+        type=float,
+        default=30.0,
+        help="video frames per simulated second (default: %(default)s)",
+    )
 
 
 def _push_envelope(args: argparse.Namespace) -> int:
@@ -294,6 +346,7 @@ def build_parser() -> argparse.ArgumentParser:
             "--viewer", action="store_true", help="whole-body: MuJoCo's interactive viewer"
         )
         sub.add_argument("--no-video", action="store_true", help="whole-body: no video")
+        _add_video_options(sub)
         sub.add_argument(
             "--solver",
             help="whole-body: QP backend: daqp, proxqp or qpsolvers:NAME (default: the "
@@ -386,6 +439,18 @@ def build_parser() -> argparse.ArgumentParser:
     orientation.add_argument("--duration", type=float, default=8.0, help="simulated time [s]")
     orientation.add_argument("--no-plots", action="store_true", help="skip the figures")
     orientation.set_defaults(handler=_orientation)
+    replay = commands.add_parser(
+        "replay", help="a whole-body run again from its log: video, viewer, joint plots"
+    )
+    replay.add_argument("out_dir", help="the run's output folder (holding log.npz)")
+    replay.add_argument("--viewer", action="store_true", help="MuJoCo's viewer instead of video")
+    replay.add_argument(
+        "--speed", type=float, default=1.0, help="viewer: × real time (default: %(default)s)"
+    )
+    replay.add_argument("--output", help="video file (default: OUT_DIR/replay.mp4)")
+    replay.add_argument("--no-plots", action="store_true", help="skip the joint plots")
+    _add_video_options(replay)
+    replay.set_defaults(handler=_replay)
     return parser
 
 

@@ -7,7 +7,7 @@ from footfall.errors import NonFiniteValueError, RobotModelError, UnknownRobotEr
 from footfall.robot.description import G1, ROBOTS, TALOS, FootDescription, get_robot
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
-from footfall.sim.mujoco_world import build_mujoco_model
+from footfall.sim.mujoco_world import VISUAL_GROUP, _zero_damping, build_mujoco_model
 
 
 @pytest.fixture(scope="module", params=sorted(ROBOTS))
@@ -160,3 +160,39 @@ def test_a_diverged_simulation_raises_instead_of_resetting() -> None:
     sim.data.qvel[:] = np.nan  # what an exploding controller leaves behind
     with pytest.raises(SimulationDivergedError):
         sim.step(np.zeros(robot.nv - 6))
+
+
+def test_the_visual_meshes_change_nothing_in_the_physics() -> None:
+    # Talos falling from its reference posture with no torque, its soles hitting the
+    # floor: the same states, bit for bit, with and without the display geoms.
+    robot = RobotModel(TALOS)
+    states = []
+    for visuals in (False, True):
+        mj_model = build_mujoco_model(TALOS, visuals=visuals)
+        data = mujoco.MjData(mj_model)
+        data.qpos[:] = StateBridge(robot.model, mj_model).to_mujoco(
+            robot.reference_configuration, np.zeros(robot.nv)
+        )[0]
+        data.qpos[2] += 0.05
+        for _ in range(300):
+            mujoco.mj_step(mj_model, data)
+        states.append((data.qpos.copy(), data.qvel.copy(), data.ncon))
+        shown = mj_model.geom_group == VISUAL_GROUP
+        assert not np.any(mj_model.geom_contype[shown] | mj_model.geom_conaffinity[shown])
+        assert (mj_model.nmesh > 0) == visuals
+    (q0, v0, n0), (q1, v1, n1) = states
+    assert n0 == n1 > 0
+    np.testing.assert_array_equal(q0, q1)
+    np.testing.assert_array_equal(v0, v1)
+
+
+@pytest.mark.parametrize("damping", [0.5, np.array([0.5, 0.1, 0.0])])
+def test_joint_damping_is_zeroed_as_a_number_or_a_polynomial(damping: float | np.ndarray) -> None:
+    class Joint:  # MuJoCo < 4: a number; 4: a polynomial's coefficients
+        def __init__(self) -> None:
+            self.damping = damping
+
+    joint = Joint()
+    _zero_damping(joint)
+    assert type(joint.damping) is type(damping)
+    assert not np.any(joint.damping)

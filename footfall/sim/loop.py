@@ -12,17 +12,24 @@ Each 1 ms tick, :func:`run_whole_body`
    :class:`~footfall.whole_body.WholeBodyEmbedding`) for torques, feeding it the ground
    reaction force of the last step (what force sensors in the feet measure), and times
    the tick;
-4. steps MuJoCo, refreshes the viewer and the video;
+4. steps MuJoCo and refreshes the viewer;
 5. logs one row and stops at a fall (the CoM below ``FALL_HEIGHT_RATIO`` of its standing
    height above the ground) or when MuJoCo diverges.
+
+The video is drawn after the run, from the log (:func:`footfall.sim.replay.render_video`),
+as ``footfall replay`` draws it again later.
 
 The log holds, per tick: ``time`` [s], the true ``com`` [m] and ``com_velocity`` [m/s],
 ``applied_force`` (the measured ground reaction force [N]), ``perturbation`` [N],
 ``torque_ratio`` (max |τ|/τ_max), ``tick_s`` (controller time [s]), ``qp_ok``, the true
 ``joint_positions`` [rad] and ``joint_velocities`` [rad/s] and the commanded
-``joint_torques`` [N m] (the model's joint order), per foot
-``{side}_sole`` [m], ``{side}_sole_yaw`` [rad] and ``{side}_stance`` (1 in contact), and the
-reduced controller's diagnostics under their own names.
+``joint_torques`` [N m] (the model's joint order), the true ``base_configuration`` (the
+free flyer's q: position [m], quaternion x, y, z, w) and ``base_velocity`` (linear [m/s] and
+angular [rad/s], in the base frame), per foot ``{side}_sole`` [m], ``{side}_sole_yaw``
+[rad], ``{side}_stance`` (1 in contact) and ``{side}_contact_force`` (the ground's force on
+the foot in the last step [N], world), and the reduced controller's diagnostics under
+their own names. Once, under :data:`~footfall.sim.replay.WORLD_KEY`: the robot description
+and terrain (JSON) that a replay rebuilds the MuJoCo world from.
 """
 
 from __future__ import annotations
@@ -44,7 +51,8 @@ from footfall.robot import RobotDescription, RobotModel
 from footfall.robot.model import sole_frame_name
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
-from footfall.sim.video import VideoRecorder, follow_robot, open_video
+from footfall.sim.replay import WORLD_KEY, render_video, world_record
+from footfall.sim.video import VideoSettings, aim
 from footfall.wbc import SolveStatus
 from footfall.whole_body import BodyTick, WholeBodyEmbedding, heading
 
@@ -124,7 +132,7 @@ def open_viewer(sim: MujocoRobot) -> Any:
 
     handle = mujoco.viewer.launch_passive(sim.model, sim.data)
     with handle.lock():
-        follow_robot(handle.cam)
+        aim(handle.cam, "follow")
     return handle
 
 
@@ -139,6 +147,7 @@ def run_whole_body(
     viewer: bool = False,
     video: Path | None = None,
     frames: Sequence[str] = (),
+    video_settings: VideoSettings | None = None,
 ) -> ClosedLoopRun:
     """Simulate ``description`` in MuJoCo for ``duration`` [s] under ``controller``.
 
@@ -146,7 +155,8 @@ def run_whole_body(
     robot's start (its reference posture, standing at z = 0). ``progress`` is told the share
     done about every simulated 0.5 s. ``viewer`` opens MuJoCo's interactive viewer (needs a
     display); ``video`` records an MP4 there when an offscreen renderer exists (see
-    :mod:`footfall.sim.video`). Each of ``frames`` (a hand, say) is logged as
+    :mod:`footfall.sim.video`; ``video_settings``: camera, size, rate), drawn from the log
+    after the run. Each of ``frames`` (a hand, say) is logged as
     ``{frame}_position``, its true origin [m], and ``{frame}_reference``, the position its
     frame task tracked (NaN while it had none).
 
@@ -155,15 +165,13 @@ def run_whole_body(
     InvalidInputError
         ``viewer`` without a display.
     """
+    world = world_record(description, terrain)
     robot = RobotModel(description)
-    sim = MujocoRobot(description, robot, terrain)
+    sim = MujocoRobot(description, robot, terrain, visuals=viewer)
     robot.update(*sim.state())
     embedding = controller(robot)
     with ExitStack() as stack:
         handle = stack.enter_context(open_viewer(sim)) if viewer else None
-        recorder = open_video(sim.model, sim.data, video) if video is not None else None
-        if recorder is not None:
-            stack.callback(recorder.close)
         log, fell = _loop(
             sim,
             robot,
@@ -174,10 +182,12 @@ def run_whole_body(
             sensing,
             progress,
             handle,
-            recorder,
             frames,
         )
-    return ClosedLoopRun(log, fell, embedding, None if recorder is None else recorder.path)
+    if log:
+        log[WORLD_KEY] = np.array(world)
+    recorded = None if video is None or not log else render_video(log, video, video_settings)
+    return ClosedLoopRun(log, fell, embedding, recorded)
 
 
 def _loop(
@@ -190,7 +200,6 @@ def _loop(
     sensing: Sensing,
     progress: Callable[[float], None] | None,
     viewer: Any,
-    recorder: VideoRecorder | None,
     frames: Sequence[str],
 ) -> tuple[dict[str, FloatArray], bool]:
     """Run the ticks; return the log and whether the robot fell."""
@@ -199,6 +208,13 @@ def _loop(
     truth = RobotModel(robot.description) if sensing.noisy else robot
     mass, standing_height = robot.total_mass, float(robot.com[2])
     soles = {side.value: sole_frame_name(robot.description, side.value) for side in Side}
+    feet = {
+        side: sim.body_id(foot.parent_frame)
+        for side, foot in (
+            ("left", robot.description.left_foot),
+            ("right", robot.description.right_foot),
+        )
+    }
     rows: dict[str, list[FloatArray]] = {}
     fell = False
     measured: FloatArray | None = None  # the ground reaction force of the last step
@@ -227,10 +243,10 @@ def _loop(
             break
         if viewer is not None:
             viewer.sync()
-        if recorder is not None:
-            recorder.capture()
         measured = sim.ground_reaction_force()  # the feet's force sensors
         row = _row(t, truth, tick, soles, frames, measured, perturbation, elapsed)
+        for side, body in feet.items():
+            row[f"{side}_contact_force"] = sim.ground_reaction_force(body)
         for key, value in row.items():
             rows.setdefault(key, []).append(value)
         ground = 0.0 if terrain is None else terrain.height_at(*map(float, truth.com[:2]))
@@ -269,6 +285,8 @@ def _row(
             "joint_positions": truth.q[7:].copy(),
             "joint_velocities": truth.v[6:].copy(),
             "joint_torques": result.torques.copy(),
+            "base_configuration": truth.q[:7].copy(),
+            "base_velocity": truth.v[:6].copy(),
         }
     )
     for side, frame in soles.items():

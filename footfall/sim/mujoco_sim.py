@@ -8,7 +8,7 @@ import numpy.typing as npt
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import SimulationDivergedError
+from footfall.errors import RobotModelError, SimulationDivergedError
 from footfall.footsteps import Terrain
 from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
@@ -31,9 +31,14 @@ class MujocoRobot:
     """
 
     def __init__(
-        self, description: RobotDescription, robot: RobotModel, terrain: Terrain | None = None
+        self,
+        description: RobotDescription,
+        robot: RobotModel,
+        terrain: Terrain | None = None,
+        visuals: bool = False,
     ) -> None:
-        self.model = build_mujoco_model(description, terrain)
+        """Build the world; ``visuals`` adds the robot's meshes (for a viewer)."""
+        self.model = build_mujoco_model(description, terrain, visuals=visuals)
         self.data = mujoco.MjData(self.model)
         self.bridge = StateBridge(robot.model, self.model)
         self.dt = float(self.model.opt.timestep)
@@ -55,25 +60,42 @@ class MujocoRobot:
         """Return the current (q, v) in Pinocchio's convention."""
         return self.bridge.to_pinocchio(self.data.qpos, self.data.qvel)
 
-    def ground_reaction_force(self) -> FloatArray:
-        """Return the total force [N] (world) the ground exerts on the robot.
+    def ground_reaction_force(self, body: int | None = None) -> FloatArray:
+        """Return the force [N] (world) the ground exerts on the robot, or on one ``body``.
 
         What force sensors in the feet would measure, summed: MuJoCo's contact forces of
-        the last step between the terrain (bodies of the world) and the robot.
+        the last step between the terrain (bodies of the world) and the robot (``body``:
+        only those on that MuJoCo body's geoms, a foot's, say).
         """
         total = np.zeros(3)
         wrench = np.zeros(6)
         for i in range(self.data.ncon):
             contact = self.data.contact[i]
+            body1 = self.model.geom_bodyid[contact.geom1]
+            body2 = self.model.geom_bodyid[contact.geom2]
+            if body is not None and body not in (body1, body2):
+                continue
             mujoco.mj_contactForce(self.model, self.data, i, wrench)
             force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along geom1 → geom2
-            world1 = self.model.geom_bodyid[contact.geom1] == 0
-            world2 = self.model.geom_bodyid[contact.geom2] == 0
+            world1, world2 = body1 == 0, body2 == 0
             if world1 and not world2:
                 total += force
             elif world2 and not world1:
                 total -= force
         return total
+
+    def body_id(self, name: str) -> int:
+        """Return the index of MuJoCo body ``name``.
+
+        Raises
+        ------
+        RobotModelError
+            No such body.
+        """
+        index = int(mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_BODY, name))
+        if index < 0:
+            raise RobotModelError(f"the MuJoCo model has no body {name!r}")
+        return index
 
     def push(self, body: str, force: npt.ArrayLike) -> None:
         """Apply ``force`` [N] (world) at the body's CoM until changed; zeros to stop."""
