@@ -6,6 +6,7 @@ import argparse
 import os
 import shlex
 import sys
+import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -152,7 +153,7 @@ def _push_envelope(args: argparse.Namespace) -> int:
 
 def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
-    from footfall.scenarios.bisection import check_bounds
+    from footfall.scenarios.bisection import EnvelopeEntry, check_bounds
     from footfall.scenarios.experiment import PerturbedExperiment
     from footfall.scenarios.push_envelope import check_directions, directions, push_envelope
     from footfall.scenarios.registry import load_scenario
@@ -182,17 +183,28 @@ def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     table: dict[str, dict[str, float]] = {}
     out_dir = Path(args.out or f"out/{scenario.label}-push-envelope")
     plots = []
+    start = time.perf_counter()
     for label, variant in variants.items():
-        found = push_envelope(
-            variant, moments, max_speed, args.iterations, 3.0, chosen, engine=engine
-        )
-        for e in found:
+
+        def report(e: EnvelopeEntry, label: str = label) -> None:  # as each bisection ends
             more = "+" if e.failed == float("inf") else ""
             print(
                 f"  {label:24s} {e.direction:14s} {e.phase:9s} {e.survived:9.3f}{more:1s} m/s "
-                f"{mass * e.survived:6.1f} N·s",
+                f"{mass * e.survived:6.1f} N·s  ({time.perf_counter() - start:.0f} s)",
                 flush=True,
             )
+
+        found = push_envelope(
+            variant,
+            moments,
+            max_speed,
+            args.iterations,
+            3.0,
+            chosen,
+            engine=engine,
+            finished=report,
+        )
+        for e in found:
             row = table.setdefault(f"{e.direction}/{e.phase}", {})
             prefix = f"{label}_" if label else ""
             row[f"{prefix}survived_mps"] = e.survived

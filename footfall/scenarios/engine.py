@@ -22,6 +22,7 @@ import os
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from multiprocessing import get_context
 from types import TracebackType
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -139,7 +140,9 @@ class ProcessEngine(Engine):
     ) -> list[R]:
         """Return the results of the jobs, run on the pool, in the jobs' order."""
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(max_workers=self.workers)
+            self._pool = ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=get_context("forkserver")
+            )
         futures: dict[Future[R], int] = {
             self._pool.submit(function, job): index for index, job in enumerate(jobs)
         }
