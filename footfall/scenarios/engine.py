@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import os
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, as_completed
 from multiprocessing import get_context
 from types import TracebackType
@@ -146,17 +146,11 @@ class ProcessEngine(Engine):
         futures: dict[Future[R], int] = {
             self._pool.submit(function, job): index for index, job in enumerate(jobs)
         }
-        results: dict[int, R] = {}
         try:
-            for future in as_completed(futures):
-                index = futures[future]
-                results[index] = future.result()
-                if finished is not None:
-                    finished(index, results[index])
+            return _in_job_order(as_completed(futures), futures.__getitem__, len(jobs), finished)
         finally:
             for future in futures:
                 future.cancel()
-        return [results[index] for index in range(len(jobs))]
 
     def close(self) -> None:
         """Stop the pool's processes."""
@@ -214,20 +208,31 @@ class DaskEngine(Engine):
         # pure=False: a job is a simulation to run, not a value Dask may deduplicate by hash.
         futures = self._client.map(function, list(jobs), pure=False)
         indices = {future.key: index for index, future in enumerate(futures)}
-        results: dict[int, R] = {}
         try:
-            for future in dask_completed(futures):
-                index = indices[future.key]
-                results[index] = future.result()
-                if finished is not None:
-                    finished(index, results[index])
+            done = dask_completed(futures)
+            return _in_job_order(done, lambda f: indices[f.key], len(jobs), finished)
         finally:
             self._client.cancel([f for f in futures if not f.done()])
-        return [results[index] for index in range(len(jobs))]
 
     def close(self) -> None:
         """Close the connection to the cluster (the cluster itself keeps running)."""
         self._client.close()
+
+
+def _in_job_order(
+    done: Iterable[Any], index_of: Callable[[Any], int], count: int, finished: Finished | None
+) -> list[Any]:
+    """Return the results of ``count`` futures, in job order, as ``done`` yields them.
+
+    ``index_of`` gives a future's job index; ``finished`` is told each result as it comes.
+    """
+    results: dict[int, Any] = {}
+    for future in done:
+        index = index_of(future)
+        results[index] = future.result()
+        if finished is not None:
+            finished(index, results[index])
+    return [results[index] for index in range(count)]
 
 
 def open_engine(workers: int | None = None, scheduler: str | None = None) -> Engine:
