@@ -215,6 +215,7 @@ def _loop(
             ("right", robot.description.right_foot),
         )
     }
+    foot_bodies = tuple(feet.values())
     rows: dict[str, list[FloatArray]] = {}
     fell = False
     measured: FloatArray | None = None  # the ground reaction force of the last step
@@ -243,10 +244,11 @@ def _loop(
             break
         if viewer is not None:
             viewer.sync()
-        measured = sim.ground_reaction_force()  # the feet's force sensors
+        # The feet's force sensors: in total, for the observer, and per foot, for the log.
+        measured, per_foot = sim.ground_reaction_forces(foot_bodies)
         row = _row(t, truth, tick, soles, frames, measured, perturbation, elapsed)
-        for side, body in feet.items():
-            row[f"{side}_contact_force"] = sim.ground_reaction_force(body)
+        for side, force in zip(feet, per_foot, strict=True):
+            row[f"{side}_contact_force"] = force
         for key, value in row.items():
             rows.setdefault(key, []).append(value)
         ground = 0.0 if terrain is None else terrain.height_at(*map(float, truth.com[:2]))

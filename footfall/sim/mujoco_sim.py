@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import mujoco
 import numpy as np
 import numpy.typing as npt
@@ -60,29 +62,42 @@ class MujocoRobot:
         """Return the current (q, v) in Pinocchio's convention."""
         return self.bridge.to_pinocchio(self.data.qpos, self.data.qvel)
 
-    def ground_reaction_force(self, body: int | None = None) -> FloatArray:
-        """Return the force [N] (world) the ground exerts on the robot, or on one ``body``.
+    def ground_reaction_force(self) -> FloatArray:
+        """Return the total force [N] (world) the ground exerts on the robot.
 
-        What force sensors in the feet would measure, summed: MuJoCo's contact forces of
-        the last step between the terrain (bodies of the world) and the robot (``body``:
-        only those on that MuJoCo body's geoms, a foot's, say).
+        What force sensors in the feet would measure, summed (see
+        :meth:`ground_reaction_forces`).
+        """
+        return self.ground_reaction_forces(())[0]
+
+    def ground_reaction_forces(
+        self, bodies: Sequence[int]
+    ) -> tuple[FloatArray, tuple[FloatArray, ...]]:
+        """Return the ground's force [N] (world) on the robot, and on each of ``bodies``.
+
+        MuJoCo's contact forces of the last step between the terrain (bodies of the world)
+        and the robot, in one pass over the contacts: the total, and the part on each
+        MuJoCo body of ``bodies`` (a foot's, say).
         """
         total = np.zeros(3)
+        parts = [np.zeros(3) for _ in bodies]
         wrench = np.zeros(6)
         for i in range(self.data.ncon):
             contact = self.data.contact[i]
             body1 = self.model.geom_bodyid[contact.geom1]
             body2 = self.model.geom_bodyid[contact.geom2]
-            if body is not None and body not in (body1, body2):
-                continue
+            world1, world2 = body1 == 0, body2 == 0
+            if world1 == world2:
+                continue  # not between the ground and the robot
             mujoco.mj_contactForce(self.model, self.data, i, wrench)
             force = contact.frame.reshape(3, 3).T @ wrench[:3]  # on geom2, along geom1 → geom2
-            world1, world2 = body1 == 0, body2 == 0
-            if world1 and not world2:
-                total += force
-            elif world2 and not world1:
-                total -= force
-        return total
+            on_robot = force if world1 else -force
+            total += on_robot
+            robot_body = body2 if world1 else body1
+            for part, body in zip(parts, bodies, strict=True):
+                if body == robot_body:
+                    part += on_robot
+        return total, tuple(parts)
 
     def body_id(self, name: str) -> int:
         """Return the index of MuJoCo body ``name``.
