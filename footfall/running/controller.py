@@ -18,8 +18,9 @@ from dataclasses import dataclass
 from enum import Enum
 
 import numpy as np
+import numpy.typing as npt
 
-from footfall._checks import as_scalar
+from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidGainError, InvalidInputError
@@ -106,6 +107,7 @@ class _Plan:
     feet: FloatArray  # (N, 3)
     parameters: FloatArray  # (2, N, 6): x and y
     touchdown_offsets: FloatArray  # (N,) Δz_TD of each stance
+    touchdown_time: float  # [s] of the first stance
 
 
 class RunningController:
@@ -117,11 +119,21 @@ class RunningController:
         Desired footholds: a list (stepping stones) or a joystick.
     parameters
         Model and design parameters.
+    touchdown_from_height
+        Touch down when the CoM falls below the previewed touch-down height (the point mass's
+        rule, Sec. 6.2); False: only when :meth:`touch_down` is called (a robot that senses
+        its foot's contact).
     """
 
-    def __init__(self, reference: FootholdReference, parameters: RunningParameters) -> None:
+    def __init__(
+        self,
+        reference: FootholdReference,
+        parameters: RunningParameters,
+        touchdown_from_height: bool = True,
+    ) -> None:
         self.reference = reference
         self.parameters = parameters
+        self.touchdown_from_height = touchdown_from_height
         self.phase = RunningPhase.FLIGHT
         self.stance_index = 0
         self.placed: list[FloatArray] = []
@@ -130,11 +142,28 @@ class RunningController:
         self._stance_start = 0.0
         self._stance_plan: _Plan | None = None
         self._next_plan: _Plan | None = None
+        self._flight_plan: _Plan | None = None
 
     @property
     def touchdown_height(self) -> float:
         """The CoM height [m] below which the coming touch-down happens (−inf before a preview)."""
         return self._touchdown_height
+
+    @property
+    def touchdown_time(self) -> float:
+        """The previewed time [s] of the coming touch-down (NaN before a preview).
+
+        In flight, this flight's; in stance, the one after the predicted take-off (6.43).
+        """
+        plan = self._next_plan if self.phase is RunningPhase.STANCE else self._flight_plan
+        return math.nan if plan is None else plan.touchdown_time
+
+    @property
+    def stance_end_time(self) -> float:
+        """The planned take-off time [s] of the current stance (NaN in flight)."""
+        if self.phase is RunningPhase.FLIGHT:
+            return math.nan
+        return self._stance_start + self._stance_time()
 
     def gait(self, t: float) -> GaitParameters:
         """Return the gait parameters for a touch-down at ``t`` [s]."""
@@ -208,7 +237,7 @@ class RunningController:
             if fixed_first is None:
                 feet[0, axis] = first_foothold(stances, tau, feet[1:, axis])  # (6.42)
             parameters[axis] = horizontal_parameters(stances, tau, feet[:, axis])
-        return _Plan(stances, feet, parameters, offsets)
+        return _Plan(stances, feet, parameters, offsets, touchdown_time)
 
     def _plan(
         self,
@@ -285,13 +314,19 @@ class RunningController:
             self._touchdown_height = -math.inf  # no touch-down before this flight's preview
             if self._next_plan is not None:
                 self.target = self._next_plan.feet[0]
-        if self.phase is RunningPhase.FLIGHT and x[2] < self._touchdown_height and v[2] < 0.0:
+        if (
+            self.touchdown_from_height
+            and self.phase is RunningPhase.FLIGHT
+            and x[2] < self._touchdown_height
+            and v[2] < 0.0
+        ):
             self._touch_down(time, x, v)
         if self.phase is RunningPhase.FLIGHT:
             force = np.zeros(3)
             plan, self._touchdown_height = self._plan(
                 time, x, v, self.stance_index, float(self.target[2])
             )
+            self._flight_plan = plan
             self.target = plan.feet[0]
             upcoming = plan.feet
         else:
@@ -311,6 +346,23 @@ class RunningController:
                 "touchdown_height": np.array([self._touchdown_height]),
             },
         )
+
+    def touch_down(self, t: float, com: ComState, foot: npt.ArrayLike | None = None) -> None:
+        """Begin the stance now, at ``t`` [s], on ``foot`` [m] (default: the current target).
+
+        For a robot that senses its contacts: an early or late touch-down freezes the stance
+        plan from the state it happens in, and ``foot`` is where the foot actually landed.
+
+        Raises
+        ------
+        InvalidInputError
+            The runner is in stance already.
+        """
+        if self.phase is RunningPhase.STANCE:
+            raise InvalidInputError(f"touch_down at {t} s: stance {self.stance_index} goes on")
+        if foot is not None:
+            self.target = as_array(foot, "foot", (3,))
+        self._touch_down(as_scalar(t, "t"), com.position, com.velocity)
 
     def begin_stance(self, t: float, com: ComState, foot: FloatArray) -> None:
         """Take over a robot that stands on ``foot`` [m] at ``t`` [s]: stance 0 starts now.

@@ -1,0 +1,53 @@
+"""The BID runner driven by sensed contact: touch-downs when the robot's foot lands."""
+
+import math
+
+import numpy as np
+import pytest
+
+from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError
+from footfall.running import (
+    Joystick,
+    RunningController,
+    RunningParameters,
+    RunningPhase,
+    ballistic_state,
+    time_to_touchdown,
+)
+
+PARAMETERS = RunningParameters(50.0, stance_time=0.25, touchdown_height=0.95, apex_height=1.03)
+APEX = ComState(np.array([0.0, 0.0, 1.03]), np.array([2.0, 0.0, 0.0]))
+
+
+def runner(from_height: bool) -> RunningController:
+    return RunningController(Joystick([0.0], [2.0]), PARAMETERS, touchdown_from_height=from_height)
+
+
+def test_touchdown_time_is_the_ballistic_one() -> None:
+    controller = runner(False)
+    assert math.isnan(controller.touchdown_time)
+    controller.update(0.0, APEX)
+    expected = time_to_touchdown(1.03, 0.0, controller.touchdown_height)  # (6.6)
+    assert controller.touchdown_time == pytest.approx(expected, abs=1e-12)
+
+
+def test_sensed_contact_waits_for_the_foot() -> None:
+    sensed, by_height = runner(False), runner(True)
+    for controller in (sensed, by_height):
+        controller.update(0.0, APEX)
+    late = controller.touchdown_time + 0.01  # the CoM has passed z_TD, no foot down yet
+    state = ballistic_state(APEX.position, APEX.velocity, late)
+    com = ComState(state.position, state.velocity)
+    assert by_height.update(late, com).support == (0,)
+    assert sensed.update(late, com).support == ()
+    foot = sensed.target + np.array([0.02, -0.01, 0.0])  # it landed beside its target
+    sensed.touch_down(late, com, foot)
+    command = sensed.update(late, com)
+    assert sensed.phase is RunningPhase.STANCE
+    assert command.support == (0,)
+    np.testing.assert_array_equal(sensed.placed[0], foot)
+    assert sensed.stance_end_time == pytest.approx(late + PARAMETERS.stance_time)
+    assert sensed.touchdown_time > sensed.stance_end_time  # the next one, after a flight
+    with pytest.raises(InvalidInputError, match="stance 0 goes on"):
+        sensed.touch_down(late, com)
