@@ -25,15 +25,15 @@ from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.math import time_vector
-from footfall.running.crossover import avoid_cross_over
-from footfall.running.flight import relative_touchdown_height, touchdown_state
+from footfall.running.crossover import avoid_cross_over, keep_side
+from footfall.running.flight import ballistic_state, relative_touchdown_height, touchdown_state
 from footfall.running.gait import GaitDesign, GaitParameters, adjusted_touchdown_height, design_gait
 from footfall.running.horizontal import ORDER
-from footfall.running.reference import FootholdReference, Joystick
+from footfall.running.reference import DesiredFoothold, FootholdReference, Joystick
 from footfall.running.targeting import (
     PreviewedStance,
-    first_foothold,
     horizontal_parameters,
+    terminal_velocity_map,
     vertical_preview,
 )
 from footfall.walking.dcm import gravity_force
@@ -110,6 +110,42 @@ class _Plan:
     touchdown_time: float  # [s] of the first stance
 
 
+@dataclass(frozen=True)
+class _FlightPlan:
+    """A flight's plan with the state it was solved from, reused while the CoM stays on it."""
+
+    time: float  # [s] the state's
+    position: FloatArray  # [m]
+    velocity: FloatArray  # [m/s]
+    stance_index: int
+    floor: float  # [m]
+    plan: _Plan
+    touchdown_height: float  # [m] of the coming touch-down
+
+    def holds_at(self, t: float, x: FloatArray, v: FloatArray, index: int, floor: float) -> bool:
+        """Return whether (t, x, v) lies on the flight the plan was solved from.
+
+        Along a ballistic flight the touch-down state (6.7) and time do not change, and with
+        them nothing the plan depends on (the flight's gait is the one at its take-off). The
+        point-mass simulator integrates the flight
+        exactly (to rounding, ~1e-13 m over a flight); any force on the CoM changes its
+        velocity by far more than ``ON_FLIGHT`` within a tick (5e-5 N on 50 kg in 1 ms), and
+        a whole-body robot's CoM, which never flies exactly ballistically, gets a new plan
+        every tick as before.
+        """
+        if index != self.stance_index or floor != self.floor:
+            return False
+        expected = ballistic_state(self.position, self.velocity, t - self.time)
+        return bool(
+            np.abs(expected.position - x).max() < ON_FLIGHT
+            and np.abs(expected.velocity - v).max() < ON_FLIGHT
+        )
+
+
+ON_FLIGHT = 1e-9
+"""Largest difference [m], [m/s] of a state from the planned ballistic flight to reuse its plan."""
+
+
 class RunningController:
     """BID running over a foothold reference.
 
@@ -123,6 +159,15 @@ class RunningController:
         Touch down when the CoM falls below the previewed touch-down height (the point mass's
         rule, Sec. 6.2); False: only when :meth:`touch_down` is called (a robot that senses
         its foot's contact).
+    preview_every_tick
+        Solve the preview at every update, so that the command's footholds always follow
+        the measured state (a swing foot needs them). False, for a point-mass simulator
+        whose feet only exist at touch-down: solve it only where the motion uses it — the
+        target at a touch-down from the state of the tick before (as every tick would
+        have), the stance plan at touch-down, the next floor at take-off, and in flight only
+        with leg length control (6.53), whose touch-down height needs the preview. The
+        motion is the same; the command's upcoming footholds are those of the last preview
+        solved. Flight plans are reused along an unperturbed flight in both modes.
     """
 
     def __init__(
@@ -130,10 +175,12 @@ class RunningController:
         reference: FootholdReference,
         parameters: RunningParameters,
         touchdown_from_height: bool = True,
+        preview_every_tick: bool = True,
     ) -> None:
         self.reference = reference
         self.parameters = parameters
         self.touchdown_from_height = touchdown_from_height
+        self.preview_every_tick = preview_every_tick
         self.phase = RunningPhase.FLIGHT
         self.stance_index = 0
         self.placed: list[FloatArray] = []
@@ -142,7 +189,12 @@ class RunningController:
         self._stance_start = 0.0
         self._stance_plan: _Plan | None = None
         self._next_plan: _Plan | None = None
-        self._flight_plan: _Plan | None = None
+        self._flight: _FlightPlan | None = None
+        self._placed_feet = np.zeros((0, 3))  # self.placed as one array
+        self._placed_heading = 0.0  # [rad] of travel at the last placed foothold
+        self._upcoming = self.target.reshape(1, 3)  # footholds of the last preview solved
+        self._previous: tuple[float, FloatArray, FloatArray] | None = None  # last (t, x, v)
+        self._takeoff: float | None = None  # [s] start of the current flight
 
     @property
     def touchdown_height(self) -> float:
@@ -155,7 +207,10 @@ class RunningController:
 
         In flight, this flight's; in stance, the one after the predicted take-off (6.43).
         """
-        plan = self._next_plan if self.phase is RunningPhase.STANCE else self._flight_plan
+        if self.phase is RunningPhase.STANCE:
+            plan = self._next_plan
+        else:
+            plan = None if self._flight is None else self._flight.plan
         return math.nan if plan is None else plan.touchdown_time
 
     @property
@@ -177,8 +232,11 @@ class RunningController:
 
     def _desired(
         self, first: int, touchdown_time: float, gait: GaitParameters, flights: list[float]
-    ) -> FloatArray:
-        """Return the desired footholds of the preview, kept from crossing, shape (N, 3)."""
+    ) -> tuple[FloatArray, list[DesiredFoothold]]:
+        """Return the desired footholds of the preview, kept from crossing, shape (N, 3).
+
+        Also returns them as the reference gave them (with side and heading).
+        """
         n = self.parameters.preview
         times = [touchdown_time]
         for j in range(n - 1):
@@ -193,7 +251,38 @@ class RunningController:
                 self.parameters.cross_over_margin,
                 range(1, n - 1),
             )
-        return feet
+        return feet, desired
+
+    def _control_footholds(
+        self,
+        stances: tuple[PreviewedStance, ...],
+        position: FloatArray,
+        velocity: FloatArray,
+        feet: FloatArray,
+        desired: list[DesiredFoothold],
+    ) -> None:
+        """Set the first foothold, the control variable, by (6.42), kept from crossing.
+
+        The first foothold must lie on its side of the foot placed before it, by the
+        cross-over margin across the heading there (Fig. 6.7). If (6.42) puts it beyond,
+        it is moved onto the margin's line and the second foothold takes over as the
+        control variable of the terminal constraint (6.41), itself kept on its side of the
+        first. Changes ``feet`` in place.
+        """
+        rows = terminal_velocity_map(stances)  # (6.40)–(6.41)
+        taus = [np.array([position[axis], velocity[axis]]) for axis in range(2)]
+        for axis in range(2):
+            feet[0, axis] = rows.foothold(taus[axis], feet[:, axis], 0)  # (6.42)
+        margin = self.parameters.cross_over_margin
+        if margin is None or not self.placed:
+            return
+        kept = keep_side(feet[0], self.placed[-1], self._placed_heading, desired[0].side, margin)
+        if kept is feet[0]:
+            return
+        feet[0] = kept
+        for axis in range(2):
+            feet[1, axis] = rows.foothold(taus[axis], feet[:, axis], 1)
+        feet[1] = keep_side(feet[1], feet[0], desired[0].heading, desired[1].side, margin)
 
     def _solve(
         self,
@@ -208,11 +297,11 @@ class RunningController:
         gait = self.gait(touchdown_time)
         n = self.parameters.preview
 
-        def footholds(flights: list[float]) -> FloatArray:
-            feet = self._desired(first, touchdown_time, gait, flights)
+        def footholds(flights: list[float]) -> tuple[FloatArray, list[DesiredFoothold]]:
+            feet, desired = self._desired(first, touchdown_time, gait, flights)
             if fixed_first is not None:
                 feet[0] = fixed_first
-            return feet
+            return feet, desired
 
         def vertical(feet: FloatArray) -> tuple[PreviewedStance, ...]:
             return vertical_preview(
@@ -224,18 +313,18 @@ class RunningController:
                 gait.apex_height,
             )
 
-        feet = footholds([gait.flight_time] * (n - 1))
+        feet, desired = footholds([gait.flight_time] * (n - 1))
         stances = vertical(feet)
         if isinstance(self.reference, Joystick):  # footholds depend on the previewed times
             floors = feet[:, 2].copy()
-            feet = footholds([s.flight_time for s in stances[:-1]])
+            feet, desired = footholds([s.flight_time for s in stances[:-1]])
             if not np.array_equal(feet[:, 2], floors):  # other floors, other vertical plans
                 stances = vertical(feet)
+        if fixed_first is None:
+            self._control_footholds(stances, position, velocity, feet, desired)
         parameters = np.empty((2, n, ORDER + 1))
         for axis in range(2):
             tau = np.array([position[axis], velocity[axis]])
-            if fixed_first is None:
-                feet[0, axis] = first_foothold(stances, tau, feet[1:, axis])  # (6.42)
             parameters[axis] = horizontal_parameters(stances, tau, feet[:, axis])
         return _Plan(stances, feet, parameters, offsets, touchdown_time)
 
@@ -247,8 +336,12 @@ class RunningController:
         first: int,
         floor: float,
         touchdown: FloatArray | None = None,
+        gait_time: float | None = None,
     ) -> tuple[_Plan, float]:
         """Solve the preview from a flight state, or at touch-down on the foot ``touchdown``.
+
+        The desired touch-down height is the gait's at ``gait_time`` [s] (default ``t``): a
+        flight keeps the one of its take-off, as the stance before it previewed.
 
         In flight, the first touch-down happens at z_floor + Δz_TD,1 with Δz_TD,1 limited by
         the guard (6.8); the first foothold is the control variable. With active leg length
@@ -256,7 +349,7 @@ class RunningController:
         previewed touch-down legs fit. Returns the plan and the first touch-down height [m].
         """
         p = self.parameters
-        desired = self.gait(t).touchdown_height
+        desired = self.gait(t if gait_time is None else gait_time).touchdown_height
         offsets = np.full(p.preview, desired)
         if touchdown is None:
             guard = relative_touchdown_height(
@@ -302,15 +395,33 @@ class RunningController:
                 )
         return legs
 
+    def _flight_plan(self, t: float, x: FloatArray, v: FloatArray) -> tuple[_Plan, float]:
+        """Return the flight plan from (t, x, v) and its touch-down height [m].
+
+        The last one is reused while the state stays on its flight.
+        """
+        floor = float(self.target[2])
+        cached = self._flight
+        if cached is None or not cached.holds_at(t, x, v, self.stance_index, floor):
+            plan, height = self._plan(t, x, v, self.stance_index, floor, gait_time=self._takeoff)
+            cached = _FlightPlan(t, x.copy(), v.copy(), self.stance_index, floor, plan, height)
+            self._flight = cached
+            self._upcoming = plan.feet
+        return cached.plan, cached.touchdown_height
+
     # -- control --------------------------------------------------------------------------
 
     def update(self, t: float, com: ComState) -> CentroidalCommand:
         """Return the command at time ``t`` [s] for the measured CoM state."""
         time = as_scalar(t, "t")
         x, v = com.position, com.velocity
+        eager = self.preview_every_tick
         if self.phase is RunningPhase.STANCE and time - self._stance_start >= self._stance_time():
+            if not eager and self._previous is not None:
+                self._predict_next(*self._previous)  # as the last stance tick would have
             self.phase = RunningPhase.FLIGHT
             self.stance_index += 1
+            self._takeoff = time
             self._touchdown_height = -math.inf  # no touch-down before this flight's preview
             if self._next_plan is not None:
                 self.target = self._next_plan.feet[0]
@@ -320,19 +431,33 @@ class RunningController:
             and x[2] < self._touchdown_height
             and v[2] < 0.0
         ):
+            if not eager and self._previous is not None:
+                self.target = self._flight_plan(*self._previous)[0].feet[0]  # as the last tick
             self._touch_down(time, x, v)
         if self.phase is RunningPhase.FLIGHT:
             force = np.zeros(3)
-            plan, self._touchdown_height = self._plan(
-                time, x, v, self.stance_index, float(self.target[2])
-            )
-            self._flight_plan = plan
-            self.target = plan.feet[0]
-            upcoming = plan.feet
+            if self._takeoff is None:
+                self._takeoff = time  # the run starts in flight
+            if eager or self.parameters.max_touchdown_leg is not None:
+                plan, self._touchdown_height = self._flight_plan(time, x, v)
+                self.target = plan.feet[0]
+            else:  # the guarded touch-down height (6.8) needs no preview
+                floor = float(self.target[2])
+                self._touchdown_height = floor + relative_touchdown_height(
+                    x[2],
+                    v[2],
+                    floor,
+                    self.gait(self._takeoff).touchdown_height,
+                    self.parameters.min_apex_clearance,
+                )
         else:
             force = self._stance_force(time)
-            upcoming = self._predict_next(time, x, v)
-        feet = np.array([*self.placed, *upcoming]) if self.placed else upcoming
+            if eager:
+                self._predict_next(time, x, v)
+        if not eager:
+            self._previous = (time, x.copy(), v.copy())
+        upcoming = self._upcoming
+        feet = np.concatenate((self._placed_feet, upcoming))
         in_stance = self.phase is RunningPhase.STANCE
         return CentroidalCommand(
             external_force=force,
@@ -371,6 +496,7 @@ class RunningController:
         """
         self.stance_index = 0
         self.placed = []
+        self._placed_feet = np.zeros((0, 3))
         self.target = np.array(foot, dtype=np.float64)
         self._touch_down(as_scalar(t, "t"), com.position, com.velocity)
 
@@ -382,7 +508,10 @@ class RunningController:
         """Place the foot at its target and freeze the stance plan from the actual state."""
         foot = self.target.copy()
         self.placed.append(foot)
+        self._placed_feet = np.array(self.placed)
+        self._placed_heading = self.reference.foothold(self.stance_index, t).heading
         self._stance_plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
+        self._upcoming = self._stance_plan.feet[1:]
         self._stance_start = t
         self.phase = RunningPhase.STANCE
 
@@ -401,8 +530,8 @@ class RunningController:
         m = self.parameters.mass
         return m * acceleration - gravity_force(m)
 
-    def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> FloatArray:
-        """Predict the take-off by (6.43) and solve the next preview; return its footholds."""
+    def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:
+        """Predict the take-off by (6.43) and solve the next preview."""
         plan = self._stance_plan
         assert plan is not None
         t_s, T = t - self._stance_start, self._stance_time()
@@ -428,4 +557,4 @@ class RunningController:
         self._next_plan = self._plan(
             t + (T - t_s), takeoff_x, takeoff_v, self.stance_index + 1, float(plan.feet[1, 2])
         )[0]
-        return self._next_plan.feet
+        self._upcoming = self._next_plan.feet

@@ -12,6 +12,7 @@ footholds are the desired ones (6.42).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -98,6 +99,49 @@ def vertical_preview(
     return tuple(stances)
 
 
+class TerminalVelocityMap(NamedTuple):
+    """χ̇_TO,N = touchdownᵀ τ₁ + footᵀ χ_foot of a preview, per horizontal axis (6.40)–(6.41).
+
+    Chaining p_i = A_TD,i τ_i + e_i^⊕ χ_foot,i (6.38) and τ_{i+1} = S_i p_i (6.39) makes the
+    last stance's take-off velocity linear in the first touch-down state and the footholds;
+    the rows are the same for x and y (the horizontal maps do not depend on the axis).
+
+    Attributes
+    ----------
+    touchdown
+        Row of τ₁ = [χ_TD,1, χ̇_TD,1] [1/s, 1], shape (2,).
+    foot
+        Row of the footholds χ_foot,1 ... χ_foot,N [1/s], shape (N,).
+    """
+
+    touchdown: FloatArray
+    foot: FloatArray
+
+    def foothold(self, touchdown: FloatArray, feet: FloatArray, index: int) -> float:
+        """Return χ_foot,index [m] that makes χ̇_TO,N = 0 with the other ``feet`` [m] held.
+
+        ``touchdown`` is τ₁ [m, m/s]; ``feet`` has shape (N,), its entry ``index`` ignored.
+        """
+        others = float(self.foot @ feet) - float(self.foot[index] * feet[index])
+        return -(float(self.touchdown @ touchdown) + others) / float(self.foot[index])
+
+
+def terminal_velocity_map(stances: tuple[PreviewedStance, ...]) -> TerminalVelocityMap:
+    """Return the rows of χ̇_TO,N in τ₁ and the footholds (6.40)–(6.41).
+
+    Backwards from h_N = t_χ̇(T_s,N)ᵀ: h_i = h_{i+1} A_TD,i+1 S_i, so that the foot row is
+    h_i e_i^⊕ and the touch-down row h_1 A_TD,1.
+    """
+    n = len(stances)
+    row = time_vector(stances[-1].vertical.stance_time, ORDER, 1)  # (6.41)
+    foot = np.empty(n)
+    for i in range(n - 1, -1, -1):
+        if i < n - 1:
+            row = row @ stances[i + 1].maps.touchdown_map @ stances[i].maps.next_touchdown
+        foot[i] = row @ stances[i].maps.foot_map
+    return TerminalVelocityMap(row @ stances[0].maps.touchdown_map, foot)
+
+
 def first_foothold(
     stances: tuple[PreviewedStance, ...], touchdown: npt.ArrayLike, desired_feet: npt.ArrayLike
 ) -> float:
@@ -112,14 +156,7 @@ def first_foothold(
     """
     tau = as_array(touchdown, "touchdown", (2,))
     feet = as_array(desired_feet, "desired_feet", (len(stances) - 1,))
-    n = len(stances)
-    G = [np.eye(ORDER + 1) for _ in range(n)]
-    for i in range(n - 2, -1, -1):  # G_i = G_{i+1} A_TD,i+1 S_i, from G_N = I
-        G[i] = G[i + 1] @ stances[i + 1].maps.touchdown_map @ stances[i].maps.next_touchdown
-    eta = sum((G[i] @ stances[i].maps.foot_map * feet[i - 1] for i in range(1, n)), np.zeros(6))
-    velocity_row = time_vector(stances[-1].vertical.stance_time, ORDER, 1)  # (6.41)
-    free = G[0] @ stances[0].maps.touchdown_map @ tau + eta
-    return float(-(velocity_row @ free) / (velocity_row @ G[0] @ stances[0].maps.foot_map))
+    return terminal_velocity_map(stances).foothold(tau, np.concatenate(([0.0], feet)), 0)
 
 
 def horizontal_parameters(

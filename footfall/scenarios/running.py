@@ -262,7 +262,9 @@ class RunningScenario(Experiment):
         return plot_running(result.runs, self.name, self.terrain, self.reference, self.dt, out_dir)
 
     def _run_variant(self, variant: RunningVariant, progress: Progress | None) -> Run:
-        controller = RunningController(self.reference, variant.parameters)
+        # The point mass's feet exist only at touch-down: the preview is solved where the
+        # motion uses it, not at every tick (the same motion, see RunningController).
+        controller = RunningController(self.reference, variant.parameters, preview_every_tick=False)
         p = variant.parameters
         log = simulate_point_mass(
             lambda t, com, _: controller.update(t, com),

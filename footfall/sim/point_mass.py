@@ -109,8 +109,9 @@ def simulate_point_mass(
     falls = falls or FallCriteria()
     x, xd = initial.position.copy(), initial.velocity.copy()
     log = SimulationLog()
-    feet: dict[int, FloatArray] = {}
+    feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
     force = np.zeros(3)
+    checked = 0  # ticks whose CoM height above the ground has been checked
     for k in range(steps + 1):
         t = k * step
         try:
@@ -123,16 +124,14 @@ def simulate_point_mass(
             index = command.support[0]
             if index not in feet:  # touch-down: the foot lands on the terrain
                 target = command.footholds[index]
-                feet[index] = np.array(
-                    [target[0], target[1], terrain.height_at(target[0], target[1])]
-                )
-            foot = feet[index]
+                height = terrain.height_at(target[0], target[1])
+                feet[index] = (k, np.array([target[0], target[1], height]))
+            foot = feet[index][1]
             desired = command.external_force
             force = point_foot_leg_force(desired, x, foot) if project else desired.copy()
-            if np.linalg.norm(x - foot) > falls.max_leg_length:
+            leg = x - foot
+            if leg @ leg > falls.max_leg_length**2:
                 log.fell, log.fall_reason = True, "leg overstretched"
-        if x[2] - terrain.height_at(x[0], x[1]) < falls.min_height:
-            log.fell, log.fall_reason = True, "CoM too close to the ground"
         disturbance = perturbation_force(perturbations, t)
         log.time.append(t)
         log.com.append(x.copy())
@@ -142,6 +141,8 @@ def simulate_point_mass(
         log.perturbation.append(disturbance)
         for name, value in command.diagnostics.items():
             log.diagnostics.setdefault(name, []).append(value)
+        if log.fell or k == steps or k - checked >= GROUND_CHECK_TICKS:
+            checked = _check_ground(log, terrain, falls.min_height, checked)
         if log.fell or k == steps:
             break
         acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
@@ -149,5 +150,39 @@ def simulate_point_mass(
         xd = xd + step * acceleration + pushes_between(perturbations, t, t + step)
         if progress is not None and k % 1000 == 0:
             progress(k / steps)
-    log.footholds = np.array([feet[i] for i in sorted(feet)]).reshape(-1, 3)
+    if log.fell and log.fall_reason.startswith("no feasible plan"):
+        _check_ground(log, terrain, falls.min_height, checked)  # a fall may have come first
+    landed = len(log.time)
+    log.footholds = np.array([feet[i][1] for i in sorted(feet) if feet[i][0] < landed]).reshape(
+        -1, 3
+    )
     return log
+
+
+GROUND_CHECK_TICKS = 50
+"""Ticks between checks of the CoM height above the ground, each over the ticks since the last.
+
+The ground under the CoM is looked up for many ticks at once (a terrain evaluates arrays
+about as fast as one point); a fall found inside a batch cuts the log back to the first tick
+too close to the ground, so the run ends where a check at every tick would have ended it.
+"""
+
+
+def _check_ground(log: SimulationLog, terrain: Terrain, min_height: float, checked: int) -> int:
+    """Check the CoM height of the ticks from ``checked`` on; cut the log at a fall.
+
+    Returns the number of ticks checked.
+    """
+    com = np.array(log.com[checked:])
+    if com.size == 0:
+        return checked
+    low = np.nonzero(com[:, 2] - terrain.height(com[:, 0], com[:, 1]) < min_height)[0]
+    if low.size == 0:
+        return len(log.com)
+    end = checked + int(low[0]) + 1
+    del log.time[end:]
+    arrays = [log.com, log.com_velocity, log.stance_foot, log.applied_force, log.perturbation]
+    for values in [*arrays, *log.diagnostics.values()]:
+        del values[end:]
+    log.fell, log.fall_reason = True, "CoM too close to the ground"
+    return end
