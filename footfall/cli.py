@@ -3,19 +3,22 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shlex
 import sys
+import tempfile
 import time
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from footfall import __version__
-from footfall.errors import FootfallError, ScenarioError
+from footfall.errors import FootfallError, OutputError, ScenarioError
 
 if TYPE_CHECKING:
     from footfall.scenarios.engine import Engine
+    from footfall.sim.video import VideoSettings
 
 
 def _print_metrics(metrics: Mapping[str, object], indent: str = "  ") -> None:
@@ -69,9 +72,11 @@ def _simulate(args: argparse.Namespace) -> int:
             f"--solver and --viewer are for whole-body scenarios; {scenario.name} is a "
             f"{scenario.kind} one"
         )
+    out_dir = writable_folder(Path(args.out or f"out/{scenario.label}"), "--out")
+    video = not args.no_video and scenario.takes_robot
+    settings = _video_settings(args) if video else None
     print(f"footfall simulate {scenario.name}: {scenario.description}")
     print(f"  {scenario.summary()}", flush=True)
-    out_dir = Path(args.out or f"out/{scenario.label}")
     progress = None if args.quiet else RunProgress(scenario.duration)
     options = RunOptions(
         progress=progress,
@@ -82,8 +87,8 @@ def _simulate(args: argparse.Namespace) -> int:
     if progress is not None:
         progress.done()
     written = result.save(out_dir, plots=not args.no_plots)
-    if not args.no_video and scenario.takes_robot:  # drawn from the log, as replay does
-        written += _video(result.log, out_dir / f"{scenario.name}.mp4", args)
+    if settings is not None:  # drawn from the log, as replay does
+        written += _video(result.log, out_dir / f"{scenario.name}.mp4", settings)
     metrics = result.metrics
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
@@ -93,17 +98,51 @@ def _simulate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _video(log: Mapping[str, Any], path: Path, args: argparse.Namespace) -> list[Path]:
+def _video_settings(args: argparse.Namespace) -> VideoSettings:
+    """Return the command's camera options as video settings (checked before any run)."""
+    from footfall.sim.video import VideoSettings, parse_resolution
+
+    width, height = parse_resolution(args.resolution)
+    return VideoSettings(args.camera, width, height, args.fps)
+
+
+def _video(log: Mapping[str, Any], path: Path, settings: VideoSettings) -> list[Path]:
     """Render a whole-body run's video from its log with the command's camera options."""
     from footfall.sim.replay import WORLD_KEY, render_video
-    from footfall.sim.video import VideoSettings, parse_resolution
 
     if WORLD_KEY not in log:  # lost at the first tick: nothing to show
         return []
-    width, height = parse_resolution(args.resolution)
-    settings = VideoSettings(args.camera, width, height, args.fps)
     video = render_video(log, path, settings)
     return [] if video is None else [video]
+
+
+def writable_folder(folder: Path, option: str) -> Path:
+    """Return ``folder`` after checking that the outputs can be written into it.
+
+    A probe file is written and removed, and the folders made for it are removed again:
+    an error later leaves nothing behind.
+
+    Raises
+    ------
+    OutputError
+        A file stands where the folder or one above it would be, or the folder cannot be
+        made or written to; the message names ``option``.
+    """
+    made = [parent for parent in (folder, *folder.parents) if not parent.exists()]
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with tempfile.TemporaryFile(dir=folder):
+            pass
+    except OSError as error:
+        raise OutputError(
+            f"{option} {folder}: cannot write there ({error.strerror or error}); give a folder "
+            "that exists or can be made, and that you may write to"
+        ) from None
+    finally:
+        for parent in made:  # innermost first
+            with contextlib.suppress(OSError):
+                parent.rmdir()
+    return folder
 
 
 def _replay(args: argparse.Namespace) -> int:
@@ -111,12 +150,16 @@ def _replay(args: argparse.Namespace) -> int:
 
     out_dir = Path(args.out_dir)
     log = load_log(out_dir)
+    settings = None if args.viewer else _video_settings(args)
+    output = Path(args.output or out_dir / "replay.mp4")
+    if not (args.no_plots and args.viewer):
+        writable_folder(out_dir if settings is None else output.parent, "--output")
     print(f"footfall replay {out_dir}: {log['time'][-1]:.3f} s logged", flush=True)
     written = [] if args.no_plots else plot_joints(log, out_dir)
-    if args.viewer:
+    if settings is None:
         view(log, args.speed)
     else:
-        written += _video(log, Path(args.output or out_dir / "replay.mp4"), args)
+        written += _video(log, output, settings)
     for path in written:
         print(f"  wrote {path}")
     return 0
@@ -170,6 +213,7 @@ def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     max_speed = args.max_speed or scenario.max_push_speed
     check_bounds(max_speed, args.iterations)
     mass = scenario.mass
+    out_dir = writable_folder(Path(args.out or f"out/{scenario.label}-push-envelope"), "--out")
     variants = scenario.envelope_variants()
     clean = scenario.perturbed((), scenario.duration)  # what each trial adds its push to
     print(
@@ -181,7 +225,6 @@ def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     )
     print(f"  {'variant':24s} {'direction':14s} {'phase':9s} {'Δv survived':>12s} {'impulse':>9s}")
     table: dict[str, dict[str, float]] = {}
-    out_dir = Path(args.out or f"out/{scenario.label}-push-envelope")
     plots = []
     start = time.perf_counter()
     for label, variant in variants.items():
@@ -222,6 +265,7 @@ def _sweep(args: argparse.Namespace) -> int:
 
     sweep = load_sweep(args.file)  # every case loaded, and refused by name, before any runs
     metric = args.metric or sweep.metric
+    out_dir = writable_folder(Path(args.out or f"out/{sweep.name}"), "--out")
     width = len(str(len(sweep.cases)))
 
     def report(case: CaseResult, done: int, total: int) -> None:
@@ -237,7 +281,6 @@ def _sweep(args: argparse.Namespace) -> int:
         )
         print(f"  {len(sweep.cases)} cases of {sweep.scenario} on {engine.description}", flush=True)
         result = run_sweep(sweep, engine, report)
-    out_dir = Path(args.out or f"out/{sweep.name}")
     written = result.write(out_dir)
     if not args.no_plots:
         written.append(result.plot(out_dir, args.metric))
@@ -263,6 +306,7 @@ def _max_down_force(args: argparse.Namespace) -> int:
         parameters = replace(first.parameters, stance_time=args.stance_time)
         scenario = replace(scenario, variants=(replace(first, parameters=parameters),))
     mass = scenario.variants[0].parameters.mass
+    out_dir = writable_folder(Path(args.out or f"out/{scenario.name}-max-down-force"), "--out")
     print(
         f"footfall max-down-force {scenario.name}: bisecting a permanent downward force "
         f"up to {args.upper:g} N ({args.iterations} steps), T_s = "
@@ -279,7 +323,6 @@ def _max_down_force(args: argparse.Namespace) -> int:
         f"  largest force survived: {result.survived:.1f} N = {result.survived / weight:.2f} × "
         f"weight (thesis: 750 N = 1.5 × weight for 50 kg)"
     )
-    out_dir = Path(args.out or f"out/{scenario.name}-max-down-force")
     path = write_metrics(
         {
             "max_down_force_n": result.survived,
@@ -297,13 +340,13 @@ def _orientation(args: argparse.Namespace) -> int:
     from footfall.scenarios import OrientationScenario, run_orientation_tracking
 
     scenario = OrientationScenario(duration=args.duration)
+    out_dir = writable_folder(Path(args.out), "--out")
     print(
         f"footfall orientation: tracking on SO(3), {scenario.duration:g} s at "
         f"{1.0 / scenario.dt:g} Hz, start {scenario.initial_error_deg:g}° off the plan",
         flush=True,
     )
     result = run_orientation_tracking(scenario)
-    out_dir = Path(args.out)
     written = [write_metrics(result.metrics, out_dir), write_orientation_log(result, out_dir)]
     if not args.no_plots:
         written.append(plot_orientation(result, out_dir))

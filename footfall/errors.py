@@ -56,6 +56,10 @@ class ScenarioError(InvalidInputError):
     """A scenario file is missing, malformed, or names an unknown or ill-typed key."""
 
 
+class OutputError(InvalidInputError):
+    """An output path cannot be written: no folder can be made there, or a file is in the way."""
+
+
 class InfeasibleGaitError(FootfallError):
     """A running plan has no real solution, e.g. an apex the stance cannot reach (6.17)."""
 

@@ -7,7 +7,8 @@ from footfall.errors import NonFiniteValueError, RobotModelError, UnknownRobotEr
 from footfall.robot.description import G1, ROBOTS, TALOS, FootDescription, get_robot
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
-from footfall.sim.mujoco_world import VISUAL_GROUP, _zero_damping, build_mujoco_model
+from footfall.sim.mujoco_world import VISUAL_GROUP, build_mujoco_model
+from footfall.sim.world import set_joint_damping
 
 
 @pytest.fixture(scope="module", params=sorted(ROBOTS))
@@ -187,12 +188,17 @@ def test_the_visual_meshes_change_nothing_in_the_physics() -> None:
 
 
 @pytest.mark.parametrize("damping", [0.5, np.array([0.5, 0.1, 0.0])])
-def test_joint_damping_is_zeroed_as_a_number_or_a_polynomial(damping: float | np.ndarray) -> None:
+@pytest.mark.parametrize("wanted", [0.0, 0.3])
+def test_joint_damping_is_set_as_a_number_or_a_polynomial(
+    damping: float | np.ndarray, wanted: float
+) -> None:
     class Joint:  # MuJoCo < 4: a number; 4: a polynomial's coefficients
         def __init__(self) -> None:
             self.damping = damping
 
     joint = Joint()
-    _zero_damping(joint)
+    set_joint_damping(joint, wanted)  # type: ignore[arg-type]
     assert type(joint.damping) is type(damping)
-    assert not np.any(joint.damping)
+    linear = joint.damping if isinstance(joint.damping, float) else joint.damping[0]
+    assert linear == wanted
+    assert not np.any(np.atleast_1d(joint.damping)[1:])  # no higher terms

@@ -14,7 +14,7 @@ import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import RegularGridInterpolator
 
-from footfall._checks import as_array, as_increasing_times
+from footfall._checks import as_array, as_increasing_times, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, ShapeMismatchError
 
@@ -109,7 +109,15 @@ class StairsTerrain(Terrain):
 
     @classmethod
     def from_rises(cls, first_edge: float, tread: float, rises: npt.ArrayLike) -> StairsTerrain:
-        """Return stairs whose consecutive height changes are ``rises`` [m] (Fig. 5.12)."""
+        """Return stairs whose consecutive height changes are ``rises`` [m] (Fig. 5.12).
+
+        Raises
+        ------
+        InvalidInputError
+            ``tread`` [m] is not positive.
+        """
+        if not as_scalar(tread, "tread") > 0.0:
+            raise InvalidInputError(f"a stair tread must be positive, got {tread} m")
         r = as_array(rises, "rises", shape=(None,))
         edges = tuple(float(first_edge + tread * i) for i in range(r.size))
         levels = tuple(float(v) for v in np.concatenate(([0.0], np.cumsum(r))))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import sys
+import zipfile
 from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import replace
@@ -93,22 +94,83 @@ def builtin_scenario_text(name: str) -> str:
 
 
 def read_scenario_file(source: str | Path) -> tuple[dict[str, object], Path | None]:
-    """Return the parsed TOML of a built-in name or a file, and the file's folder."""
+    """Return the parsed TOML of a built-in name or a file, and the file's folder.
+
+    A file is taken where ``source`` names one; a name without a suffix that names no
+    file is a built-in scenario, even where the working directory holds a folder of that
+    name (an output folder, say).
+
+    Raises
+    ------
+    ScenarioError
+        No such file or built-in scenario, a folder given as the scenario, a file that is
+        not UTF-8 TOML.
+    """
     path = Path(source)
+    builtin = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
+    if path.suffix != ".toml" and not path.is_file() and builtin.is_file():
+        return tomllib.loads(builtin.read_text()), None
+    if path.is_dir():
+        raise ScenarioError(f"scenario {path} is a folder; a scenario is a .toml file or a name")
     if path.suffix == ".toml" or path.exists():
         try:
             return tomllib.loads(path.read_text()), path.parent
         except FileNotFoundError as error:
             raise ScenarioError(f"no scenario file {path}") from error
+        except (OSError, UnicodeDecodeError) as error:
+            raise ScenarioError(f"cannot read scenario file {path}: {error}") from error
         except tomllib.TOMLDecodeError as error:
             raise ScenarioError(f"{path} is not valid TOML: {error}") from error
-    resource = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
-    if not resource.is_file():
+    raise ScenarioError(
+        f"unknown scenario {str(source)!r}: not a file, and the built-in ones are "
+        f"{', '.join(builtin_scenarios())}"
+    )
+
+
+HEIGHT_MAP_ARRAYS = ("x", "y", "heights")
+"""The arrays of a height map file (``np.savez``): grid x [m] (nx,), y [m] (ny,), heights [m]
+(nx, ny)."""
+
+
+def height_map_from(file: Path) -> HeightMapTerrain:
+    """Return the height map terrain of an ``.npz`` file holding :data:`HEIGHT_MAP_ARRAYS`.
+
+    Raises
+    ------
+    ScenarioError
+        The file is missing, unreadable, not an ``.npz`` archive of plain arrays (a text
+        file, a truncated one), or lacks one of the arrays (a run's ``log.npz``, say).
+    """
+    wanted = ", ".join(HEIGHT_MAP_ARRAYS)
+    where = f"height map 'terrain.file' = {file}"
+    try:
+        loaded = np.load(file, allow_pickle=False)
+        if not isinstance(loaded, np.lib.npyio.NpzFile):
+            raise ScenarioError(f"{where} is a single array, not an .npz archive of {wanted}")
+        with loaded:
+            held = sorted(loaded.files)
+            arrays = [loaded[name] for name in HEIGHT_MAP_ARRAYS if name in held]
+    except (OSError, EOFError, zipfile.BadZipFile) as error:
         raise ScenarioError(
-            f"unknown scenario {str(source)!r}: not a file, and the built-in ones are "
-            f"{', '.join(builtin_scenarios())}"
+            f"cannot read {where} ({error}); a height map is an .npz archive of {wanted}"
+        ) from error
+    except ValueError as error:  # numpy's answer to a text or pickle file
+        if isinstance(error, ScenarioError):
+            raise
+        raise ScenarioError(
+            f"{where} is not an .npz archive of plain arrays; a height map holds {wanted} "
+            "(np.savez)"
+        ) from error
+    if len(arrays) < len(HEIGHT_MAP_ARRAYS):
+        missing = [name for name in HEIGHT_MAP_ARRAYS if name not in held]
+        raise ScenarioError(
+            f"{where} lacks the arrays {missing}: a height map holds {wanted} (np.savez); "
+            f"this file holds {held[:10]}{' ...' if len(held) > 10 else ''}"
         )
-    return tomllib.loads(resource.read_text()), None
+    try:
+        return HeightMapTerrain(*arrays)
+    except FootfallError as error:
+        raise ScenarioError(f"{where}: {error}") from error
 
 
 def terrain_from(table: Table, folder: Path | None) -> Terrain:
@@ -139,13 +201,7 @@ def terrain_from(table: Table, folder: Path | None) -> Terrain:
         file = Path(table.get("file", str))
         if not file.is_absolute() and folder is not None:
             file = folder / file
-        try:
-            data = np.load(file)
-        except OSError as error:
-            raise ScenarioError(
-                f"cannot read height map 'terrain.file' = {file}: {error}"
-            ) from error
-        terrain = HeightMapTerrain(data["x"], data["y"], data["heights"])
+        terrain = height_map_from(file)
     table.finish()
     return terrain
 

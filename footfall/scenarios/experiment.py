@@ -18,11 +18,16 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, ClassVar, TypeVar
 
+from footfall._checks import as_positive_duration
 from footfall._typing import FloatArray
-from footfall.errors import ScenarioError
+from footfall.errors import InvalidDurationError, ScenarioError
 from footfall.scenarios.common import read_scenario_file, scenario_errors
 from footfall.scenarios.config import Table, with_overrides
 from footfall.sim import Perturbation
+
+MAX_TIME_STEP = 0.01
+"""Longest time step [s] of a point-mass simulation: ten ticks per 0.1 s, the shortest
+stance or double support of the thesis's gaits (its own runs tick at 1 ms)."""
 
 Progress = Callable[[float], None]
 """Told the share of a run done, in [0, 1], about every simulated 0.5 s."""
@@ -189,8 +194,36 @@ class Experiment(ABC):
         return self.name
 
     def with_duration(self: E, duration: float) -> E:
-        """Return the scenario with another simulated time [s]."""
-        return replace(self, duration=duration)
+        """Return the scenario with another simulated time [s].
+
+        Raises
+        ------
+        InvalidDurationError, NonFiniteValueError
+            ``duration`` is not positive and finite.
+        """
+        return replace(self, duration=as_positive_duration(duration, "duration"))
+
+    def check_times(self) -> None:
+        """Raise unless the simulated time and, for a kind with one, the time step are sound.
+
+        The time step is a field ``dt`` [s] (point-mass kinds; whole-body ones step at
+        MuJoCo's 1 ms): positive, at most :data:`MAX_TIME_STEP` and below the duration.
+
+        Raises
+        ------
+        InvalidDurationError, NonFiniteValueError
+            A duration or time step that is not positive and finite, or too long.
+        """
+        duration = as_positive_duration(self.duration, "duration")
+        step = getattr(self, "dt", None)
+        if step is None:
+            return
+        step = as_positive_duration(step, "dt")
+        if step > min(MAX_TIME_STEP, duration):
+            raise InvalidDurationError(
+                f"dt must be at most {MAX_TIME_STEP} s and below the duration "
+                f"({duration:g} s), got {step:g} s"
+            )
 
 
 class PerturbedExperiment(Experiment):
@@ -240,4 +273,5 @@ def load_experiment(kind: type[E], source: str | Path, file: ScenarioFile, robot
     with scenario_errors(source):
         experiment = kind.load(file, robot)
         file.root.finish()
+        experiment.check_times()
     return experiment

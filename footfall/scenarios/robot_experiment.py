@@ -3,18 +3,25 @@
 A whole-body scenario file names its ``robot`` (a built-in name or a description file's
 path; ``--robot`` replaces it), the whole-body weights and gains (``[wbc]``: any
 number-valued field of :class:`~footfall.wbc.WbcGains`, e.g. ``sole_margin``, and
-``solver``, a QP backend's name), the sensing noise (``[sensing]``) and the perturbations
+``solver``, a QP backend's name), what the controller measures (``[sensing]``: latency and
+noise, :class:`~footfall.sim.sensing.Sensing`), how the simulated world differs from the
+controller's model (``[world]``: mass, payload, friction, contact softness, joints,
+motors, :class:`~footfall.sim.world.WorldDifference`) and the perturbations
 (``[[perturbation]]``, on the pelvis/base). A table ``[robots.NAME]`` holds per-robot
-replacements of the keys of the kind's tables (say a shorter step for G1) and may replace
-the perturbation list (``[[robots.NAME.perturbation]]``). The numbers that belong to a
-robot's controller, not to a scenario, are its description's.
+replacements of the keys of the kind's tables (say a shorter step for G1; a sub-table's
+keys one by one, say ``[robots.g1.world.payload] mass``) and may replace the perturbation
+list (``[[robots.NAME.perturbation]]``). The numbers that belong to a robot's controller,
+not to a scenario, are its description's.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, ClassVar
+
+import pinocchio as pin
 
 from footfall.errors import InvalidInputError, ScenarioError
 from footfall.robot import ROBOTS, RobotDescription, RobotModel, get_robot
@@ -22,13 +29,16 @@ from footfall.scenarios.common import perturbations_from
 from footfall.scenarios.config import Table
 from footfall.scenarios.experiment import PerturbedExperiment, RunOptions
 from footfall.sim import Perturbation
-from footfall.sim.loop import Sensing
+from footfall.sim.mujoco_world import TIMESTEP
+from footfall.sim.sensing import Sensing
+from footfall.sim.signals import whole_ticks
+from footfall.sim.world import NOMINAL, Payload, WorldDifference, check_world_bodies
 from footfall.wbc import WbcGains, get_solver
 
 DEFAULT_ROBOT = "talos"
 """The robot of a scenario file that names none."""
 
-COMMON_TABLES = frozenset({"wbc", "sensing", "perturbation"})
+COMMON_TABLES = frozenset({"wbc", "sensing", "world", "perturbation"})
 """What every ``[robots.NAME]`` table may replace, beside its kind's own tables."""
 
 
@@ -76,13 +86,14 @@ class RobotTables:
         return cls(root, description, overrides)
 
     def table(self, name: str) -> Table:
-        """Return table ``name`` (empty if absent) with the robot's replacements of its keys."""
-        data = dict(self.root.get(name, dict, {}))
+        """Return table ``name`` (empty if absent) with the robot's replacements of its keys.
+
+        A sub-table in both has its keys replaced one by one.
+        """
         extra = self.overrides.get(name, {})
         if not isinstance(extra, Mapping):
             raise ScenarioError(f"robots override of '{name}' must be a table")
-        data.update(extra)
-        return Table(data, name)
+        return Table(_merged(self.root.get(name, dict, {}), extra), name)
 
     def perturbations(self) -> tuple[Perturbation, ...]:
         """Return the perturbations: the robot's own list if it has one, else the file's."""
@@ -97,14 +108,20 @@ class RobotTables:
         Raises
         ------
         ScenarioError
-            An unknown or non-numeric key, a sole margin that leaves no sole, or an
-            unknown solver.
+            An unknown, non-numeric, negative or non-finite key, a sole margin that leaves
+            no sole, or an unknown solver.
         """
         table = self.table("wbc")
         solver = table.get("solver", str, "daqp")
         get_solver(solver)  # an unknown name fails here, by name
         gains = table.numbers_into(WbcGains.for_robot(self.description))
         table.finish()
+        for name in WbcGains.number_fields():  # weights, gains, limits: none negative
+            value = getattr(gains, name)
+            if value is not None and not (math.isfinite(value) and value >= 0.0):
+                raise ScenarioError(
+                    f"'wbc.{name}' of {self.description.name} must be finite and >= 0, got {value}"
+                )
         if gains.sole_margin is not None:
             try:
                 self.description.sole.corners(gains.sole_margin)
@@ -113,15 +130,119 @@ class RobotTables:
         return gains, solver
 
     def sensing(self) -> Sensing:
-        """Return the ``[sensing]`` noise on the measured base state."""
+        """Return the ``[sensing]`` latency and noise of the measured state.
+
+        Keys (standard deviations, per axis): ``base_position_noise`` [m],
+        ``base_orientation_noise`` [rad], ``base_velocity_noise`` [m/s and rad/s],
+        ``joint_position_noise`` [rad], ``joint_velocity_noise`` [rad/s]; ``latency_ms``
+        (whole milliseconds) and ``seed``.
+
+        Raises
+        ------
+        ScenarioError
+            An unknown key, or a negative, non-finite or fractional-tick value (named).
+        """
         table = self.table("sensing")
-        sensing = Sensing(
-            table.get("base_position_noise", float, 0.0),
-            table.get("base_velocity_noise", float, 0.0),
-            table.get("seed", int, 0),
-        )
+        values = {
+            field: table.get(f"{field}_noise", float, 0.0)
+            for field in (
+                "base_position",
+                "base_velocity",
+                "base_orientation",
+                "joint_position",
+                "joint_velocity",
+            )
+        }
+        latency_ms = table.get("latency_ms", float, 0.0)
+        seed = table.get("seed", int, 0)
         table.finish()
-        return sensing
+        for field, value in (
+            *((f"{k}_noise", v) for k, v in values.items()),
+            ("latency_ms", latency_ms),
+        ):
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ScenarioError(f"'sensing.{field}' must be finite and >= 0, got {value}")
+        if seed < 0:
+            raise ScenarioError(f"'sensing.seed' must be >= 0, got {seed}")
+        try:
+            whole_ticks(1e-3 * latency_ms, TIMESTEP, "'sensing.latency_ms'")
+        except InvalidInputError as error:
+            raise ScenarioError(str(error)) from None
+        return Sensing(seed=seed, latency=1e-3 * latency_ms, **values)
+
+    def world(self) -> WorldDifference:
+        """Return the ``[world]`` difference of the simulated robot from the controller's model.
+
+        Keys (all optional; none: the world is the model): ``mass_scale``, a table
+        ``body_mass_scale`` (body → factor), a table ``payload`` (``mass`` [kg], ``body``,
+        default the torso frame, ``offset`` [m]), ``friction`` (μ), ``contact_solref``
+        (2 numbers), ``contact_solimp`` (5), ``joint_damping`` [N m s/rad],
+        ``joint_friction`` [N m], ``joint_armature`` [kg m²], ``torque_delay_ms`` (whole
+        milliseconds) and ``torque_time_constant_ms``.
+
+        Raises
+        ------
+        ScenarioError
+            An unknown key (named), a bad value, or a body the robot lacks.
+        """
+        table = self.table("world")
+        try:
+            world = _world_from(table)
+            table.finish()
+            whole_ticks(world.torque_delay, TIMESTEP, "'world.torque_delay_ms'")
+        except InvalidInputError as error:
+            if isinstance(error, ScenarioError):
+                raise
+            raise ScenarioError(f"[world] of {self.description.name}: {error}") from None
+        return world
+
+
+def _merged(base: Mapping[str, Any], extra: Mapping[str, Any]) -> dict[str, Any]:
+    """Return ``base`` with ``extra``'s keys replacing its own, sub-tables key by key."""
+    merged = dict(base)
+    for key, value in extra.items():
+        below = merged.get(key)
+        if isinstance(value, Mapping) and isinstance(below, Mapping):
+            merged[key] = _merged(below, value)
+        else:
+            merged[key] = value
+    return merged
+
+
+def _world_from(table: Table) -> WorldDifference:
+    """Read the keys of a ``[world]`` table (see :meth:`RobotTables.world`)."""
+    scales: tuple[tuple[str, float], ...] = ()
+    if table.has("body_mass_scale"):
+        bodies = table.table("body_mass_scale")
+        scales = tuple(
+            (name, bodies.get(name, float)) for name in sorted(table.get("body_mass_scale", dict))
+        )
+        bodies.finish()
+    payload = None
+    if table.has("payload"):
+        given = table.table("payload")
+        payload = Payload(
+            given.get("mass", float),
+            given.get("body", str) if given.has("body") else None,
+            given.vector("offset", 3, (0.0, 0.0, 0.0)),  # type: ignore[arg-type]
+        )
+        given.finish()
+    friction = table.get("friction", float) if table.has("friction") else None
+    solref = table.vector("contact_solref", 2) if table.has("contact_solref") else None
+    solimp = table.vector("contact_solimp", 5) if table.has("contact_solimp") else None
+    return WorldDifference(
+        mass_scale=table.get("mass_scale", float, 1.0),
+        body_mass_scales=scales,
+        payload=payload,
+        friction=friction,
+        contact_solref=solref,  # type: ignore[arg-type]
+        contact_solimp=solimp,  # type: ignore[arg-type]
+        joint_damping=table.get("joint_damping", float, 0.0),
+        joint_friction=table.get("joint_friction", float, 0.0),
+        joint_armature=table.get("joint_armature", float, 0.0),
+        torque_delay=1e-3 * table.get("torque_delay_ms", float, 0.0),
+        torque_time_constant=1e-3 * table.get("torque_time_constant_ms", float, 0.0),
+    )
 
 
 @dataclass(frozen=True)
@@ -137,7 +258,9 @@ class WholeBodySettings:
     wbc_gains, solver
         Whole-body weights and gains, and the QP backend's name.
     sensing
-        Noise on the measured base state.
+        Latency and noise of the measured state.
+    world
+        How the simulated robot differs from the controller's model.
     """
 
     robot: RobotDescription
@@ -145,13 +268,20 @@ class WholeBodySettings:
     wbc_gains: WbcGains
     solver: str
     sensing: Sensing
+    world: WorldDifference = NOMINAL
 
     @classmethod
     def read(cls, tables: RobotTables, model: RobotModel | None = None) -> WholeBodySettings:
         """Read the settings of ``tables``' robot (``model``: its model, if built already)."""
         gains, solver = tables.wbc()
-        mass = (model or RobotModel(tables.description)).total_mass
-        return cls(tables.description, mass, gains, solver, tables.sensing())
+        model = model or RobotModel(tables.description)
+        world = tables.world()
+        try:
+            links = {f.name for f in model.model.frames if f.type == pin.FrameType.BODY}
+            check_world_bodies(world, tables.description, links)
+        except InvalidInputError as error:
+            raise ScenarioError(f"[world]: {error}") from None
+        return cls(tables.description, model.total_mass, gains, solver, tables.sensing(), world)
 
 
 class WholeBodyExperiment(PerturbedExperiment):

@@ -23,7 +23,9 @@ from footfall.robot import RobotDescription, RobotModel
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
 from footfall.sim import Perturbation
-from footfall.sim.loop import EXACT, ClosedLoopRun, Sensing, run_whole_body
+from footfall.sim.loop import ClosedLoopRun, run_whole_body
+from footfall.sim.sensing import EXACT, Sensing
+from footfall.sim.world import NOMINAL, WorldDifference
 from footfall.wbc import Task, WbcGains
 from footfall.whole_body import BalanceController, BalanceScript, WholeBodyEmbedding, com_sine
 
@@ -43,6 +45,7 @@ def simulate_standing(
     sensing: Sensing = EXACT,
     options: RunOptions = PLAIN,
     log_frames: Sequence[str] = (),
+    world: WorldDifference = NOMINAL,
 ) -> ClosedLoopRun:
     """Simulate the robot standing under a balance script for ``duration`` [s].
 
@@ -62,6 +65,8 @@ def simulate_standing(
     log_frames
         Frames whose positions and references to log (see
         :func:`~footfall.sim.loop.run_whole_body`).
+    world
+        How the simulated robot differs from the controller's model.
 
     Raises
     ------
@@ -89,6 +94,7 @@ def simulate_standing(
         viewer=options.viewer,
         video=options.video,
         frames=log_frames,
+        world=world,
     )
 
 
@@ -168,6 +174,7 @@ class BalanceScenario(StandingExperiment):
             solver=self.solver(options),
             sensing=self.settings.sensing,
             options=options,
+            world=self.settings.world,
         )
         metrics = {"robot": self.robot, **balance_metrics(run)}
         return ExperimentResult(self, (Run(self.name, run.log, metrics),))

@@ -191,6 +191,7 @@ class StandReachScenario(StandingExperiment):
             sensing=self.settings.sensing,
             options=options,
             log_frames=(reach.frame,),
+            world=self.settings.world,
         )
         log = run.log
         metrics: dict[str, Any] = {"robot": self.robot, **balance_metrics(run)}

@@ -104,6 +104,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             step_width=float(left[1] - right[1]),
             start=(float(middle[0]), float(middle[1]), 0.0),
         )
+        check_plan_start(footsteps, left, right)
         control = tables.table("control")
         base = WalkingParameters(
             mass=model.total_mass,
@@ -123,9 +124,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             clearance=clearance,
             perturbations=tables.perturbations(),
             duration=file.root.get(
-                "duration",
-                float,
-                footsteps[-1].touchdown_time + file.root.get("settle_time", float, SETTLE_TIME),
+                "duration", float, footsteps[-1].touchdown_time + _settle_time(file)
             ),
         )
 
@@ -176,6 +175,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             options.progress,
             options.viewer,
             options.video,
+            world=self.settings.world,
         )
         walking = run.controller.reduced.walking
         log = dict(run.log)
@@ -253,6 +253,46 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             "force_estimate_final_n": [float(v) for v in log["force_estimate"][-1]],
             **_estimate_error(log),
         }
+
+
+def _settle_time(file: ScenarioFile) -> float:
+    """Return the file's ``settle_time`` [s] (default :data:`SETTLE_TIME`), checked >= 0."""
+    settle = file.root.get("settle_time", float, SETTLE_TIME)
+    if not (np.isfinite(settle) and settle >= 0.0):
+        raise ScenarioError(f"'settle_time' must be finite and >= 0 [s], got {settle}")
+    return settle
+
+
+MAX_START_OFFSET = 0.02
+"""Farthest the plan's first two footsteps may lie from the soles they stand for [m]."""
+
+
+def check_plan_start(footsteps: Sequence[Footstep], left: FloatArray, right: FloatArray) -> None:
+    """Raise unless the plan starts where the robot stands.
+
+    A walking plan's first two footsteps are the feet as they stand
+    (:data:`~footfall.scenarios.common.STEPS`); the plan's ``start`` (x, y, heading) places
+    them. Each must lie within
+    :data:`MAX_START_OFFSET` of its sole: a heading 90° from the feet's put them 10–20 cm
+    off for Talos, and the robot fell at its first step.
+
+    Raises
+    ------
+    ScenarioError
+        A first footstep too far from its sole.
+    """
+    soles = {Side.LEFT: left, Side.RIGHT: right}
+    for footstep in footsteps[:2]:
+        sole = soles[footstep.side]
+        offset = float(np.linalg.norm(footstep.position[:2] - sole[:2]))
+        if offset > MAX_START_OFFSET:
+            raise ScenarioError(
+                f"'plan.start' puts the {footstep.side.value} foot's first footstep "
+                f"{100 * offset:.1f} cm from where that sole stands; the plan must start "
+                f"where the robot stands (within {100 * MAX_START_OFFSET:g} cm: feet at "
+                f"x = {0.5 * (left[0] + right[0]):.3f} m, y = {0.5 * (left[1] + right[1]):.3f} "
+                "m, heading 0)"
+            )
 
 
 def stance_slip(log: Mapping[str, FloatArray]) -> dict[str, float]:

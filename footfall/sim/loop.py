@@ -5,9 +5,10 @@ Each 1 ms tick, :func:`run_whole_body`
 1. applies the perturbations of the schedule to the root body (pelvis/base), unknown to
    the controller: forces at its CoM, and pushes as impulses m Δv that change the CoM
    velocity by Δv;
-2. reads MuJoCo's state through the bridge; with sensing noise, only the controller sees
-   it (Gaussian on the base position and velocity), while the log, the metrics and the
-   fall check read a second model updated with the true state;
+2. reads MuJoCo's state through the bridge; with sensing latency or noise
+   (:class:`~footfall.sim.sensing.Sensing`), only the controller sees the measured state,
+   while the log, the metrics and the fall check read a second model updated with the
+   true state;
 3. updates the controller's model and asks the controller (any
    :class:`~footfall.whole_body.WholeBodyEmbedding`) for torques, feeding it the ground
    reaction force of the last step (what force sensors in the feet measure), and times
@@ -52,7 +53,11 @@ from footfall.robot.model import sole_frame_name
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
 from footfall.sim.replay import WORLD_KEY, render_video, world_record
+from footfall.sim.sensing import EXACT as EXACT  # the loop's default, importable here
+from footfall.sim.sensing import Sensing as Sensing
+from footfall.sim.sensing import Sensor
 from footfall.sim.video import VideoSettings, aim
+from footfall.sim.world import NOMINAL, WorldDifference
 from footfall.wbc import SolveStatus
 from footfall.whole_body import BodyTick, WholeBodyEmbedding, heading
 
@@ -64,34 +69,6 @@ PROGRESS_PERIOD = 0.5
 
 _UNKNOWN = np.full(3, np.nan)
 _UNKNOWN.flags.writeable = False
-
-
-@dataclass(frozen=True)
-class Sensing:
-    """Noise on the measured base state (standard deviations, Gaussian, per axis).
-
-    Attributes
-    ----------
-    base_position
-        [m] on the base position.
-    base_velocity
-        [m/s, rad/s] on the base's linear and angular velocity.
-    seed
-        Of the random generator.
-    """
-
-    base_position: float = 0.0
-    base_velocity: float = 0.0
-    seed: int = 0
-
-    @property
-    def noisy(self) -> bool:
-        """Whether any noise is added."""
-        return bool(self.base_position or self.base_velocity)
-
-
-EXACT = Sensing()
-"""No sensing noise: the controller reads MuJoCo's state as it is."""
 
 
 @dataclass(frozen=True)
@@ -148,6 +125,7 @@ def run_whole_body(
     video: Path | None = None,
     frames: Sequence[str] = (),
     video_settings: VideoSettings | None = None,
+    world: WorldDifference = NOMINAL,
 ) -> ClosedLoopRun:
     """Simulate ``description`` in MuJoCo for ``duration`` [s] under ``controller``.
 
@@ -158,16 +136,19 @@ def run_whole_body(
     :mod:`footfall.sim.video`; ``video_settings``: camera, size, rate), drawn from the log
     after the run. Each of ``frames`` (a hand, say) is logged as
     ``{frame}_position``, its true origin [m], and ``{frame}_reference``, the position its
-    frame task tracked (NaN while it had none).
+    frame task tracked (NaN while it had none). ``world`` makes the simulated robot differ
+    from the controller's model, which stays the description's
+    (:mod:`footfall.sim.world`).
 
     Raises
     ------
     InvalidInputError
-        ``viewer`` without a display.
+        ``viewer`` without a display, a sensing latency or torque delay that is not a
+        whole number of ticks, or a ``world`` body the robot lacks.
     """
-    world = world_record(description, terrain)
+    record = world_record(description, terrain)
     robot = RobotModel(description)
-    sim = MujocoRobot(description, robot, terrain, visuals=viewer)
+    sim = MujocoRobot(description, robot, terrain, visuals=viewer, world=world)
     robot.update(*sim.state())
     embedding = controller(robot)
     with ExitStack() as stack:
@@ -185,7 +166,7 @@ def run_whole_body(
             frames,
         )
     if log:
-        log[WORLD_KEY] = np.array(world)
+        log[WORLD_KEY] = np.array(record)
     recorded = None if video is None or not log else render_video(log, video, video_settings)
     return ClosedLoopRun(log, fell, embedding, recorded)
 
@@ -203,9 +184,9 @@ def _loop(
     frames: Sequence[str],
 ) -> tuple[dict[str, FloatArray], bool]:
     """Run the ticks; return the log and whether the robot fell."""
-    rng = np.random.default_rng(sensing.seed)
-    # The controller sees the noisy state; logs, metrics and the fall test the true one.
-    truth = RobotModel(robot.description) if sensing.noisy else robot
+    sensor = Sensor(sensing, sim.dt)
+    # The controller sees the measured state; logs, metrics and the fall test the true one.
+    truth = robot if sensing.exact else RobotModel(robot.description)
     mass, standing_height = robot.total_mass, float(robot.com[2])
     soles = {side.value: sole_frame_name(robot.description, side.value) for side in Side}
     feet = {
@@ -229,10 +210,9 @@ def _loop(
         perturbation = perturbation_force(perturbations, t)
         sim.push(sim.root_body, perturbation)
         q, v = sim.state()
-        if sensing.noisy:
+        if not sensing.exact:
             truth.update(q, v)
-            q[:3] += rng.normal(scale=sensing.base_position, size=3)
-            v[:6] += rng.normal(scale=sensing.base_velocity, size=6)
+            q, v = sensor(q, v)
         begin = time.perf_counter()
         robot.update(q, v)
         tick = embedding.update(t, measured)

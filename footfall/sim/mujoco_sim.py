@@ -16,6 +16,8 @@ from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
 from footfall.sim.bridge import StateBridge
 from footfall.sim.mujoco_world import build_mujoco_model
+from footfall.sim.signals import TorqueResponse
+from footfall.sim.world import NOMINAL, WorldDifference
 
 _DIVERGENCE_WARNINGS = (
     mujoco.mjtWarning.mjWARN_BADQPOS,
@@ -38,12 +40,19 @@ class MujocoRobot:
         robot: RobotModel,
         terrain: Terrain | None = None,
         visuals: bool = False,
+        world: WorldDifference = NOMINAL,
     ) -> None:
-        """Build the world; ``visuals`` adds the robot's meshes (for a viewer)."""
-        self.model = build_mujoco_model(description, terrain, visuals=visuals)
+        """Build the world; ``visuals`` adds the robot's meshes (for a viewer).
+
+        ``world`` makes the simulated robot, its contacts and its motors differ from the
+        controller's model ``robot`` (:mod:`footfall.sim.world`).
+        """
+        self.model = build_mujoco_model(description, terrain, visuals=visuals, world=world)
         self.data = mujoco.MjData(self.model)
         self.bridge = StateBridge(robot.model, self.model)
         self.dt = float(self.model.opt.timestep)
+        self.world = world
+        self.motors: TorqueResponse | None = None
         self.root_body = mujoco.mj_id2name(self.model, mujoco.mjtObj.mjOBJ_BODY, 1)
         self.reset(robot.reference_configuration, np.zeros(robot.nv))
 
@@ -53,7 +62,11 @@ class MujocoRobot:
         return float(self.data.time)
 
     def reset(self, q: npt.ArrayLike, v: npt.ArrayLike) -> None:
-        """Set the state from Pinocchio (q, v) and zero time."""
+        """Set the state from Pinocchio (q, v) and zero time; the motors start afresh."""
+        if self.world.changes_actuation:
+            self.motors = TorqueResponse(
+                self.world.torque_delay, self.world.torque_time_constant, self.dt
+            )
         mujoco.mj_resetData(self.model, self.data)
         self.data.qpos[:], self.data.qvel[:] = self.bridge.to_mujoco(q, v)
         mujoco.mj_forward(self.model, self.data)
@@ -136,13 +149,17 @@ class MujocoRobot:
     def step(self, joint_torques: npt.ArrayLike) -> None:
         """Hold ``joint_torques`` [N m] (model order) for one time step.
 
+        With a torque delay or response in the world, the motors hold what they make of
+        the commands so far (:class:`~footfall.sim.signals.TorqueResponse`).
+
         Raises
         ------
         SimulationDivergedError
             MuJoCo found a non-finite or huge position, velocity or acceleration (and
             reset the state).
         """
-        self.data.ctrl[:] = self.bridge.torques_to_controls(joint_torques)
+        applied = joint_torques if self.motors is None else self.motors(joint_torques)
+        self.data.ctrl[:] = self.bridge.torques_to_controls(applied)
         before = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
         time = self.data.time
         mujoco.mj_step(self.model, self.data)

@@ -10,7 +10,8 @@ the 76.7 kg against 90.3 kg reported for Talos (90.27 − 13.54 kg of ``base_lin
 Added: the terrain (floor plane, stair treads), a thin box under each sole (the contact
 rectangle, the robot's only collision geometry), a site at each sole, a torque motor per
 joint with ``ctrlrange`` = the URDF effort limit. The URDF's joint damping and friction
-loss are zeroed so that the simulated robot is the rigid-body model the controller uses.
+loss are zeroed so that the simulated robot is the rigid-body model the controller uses;
+a scenario's ``[world]`` table makes it differ on purpose (:mod:`footfall.sim.world`).
 Time step 1 ms.
 
 For display only (no contact, no mass: ``contype = conaffinity = 0`` and the inertias are
@@ -37,6 +38,7 @@ from footfall.footsteps import FlatTerrain, StairsTerrain, Terrain
 from footfall.robot.description import RobotDescription, robot_file, robots_directory
 from footfall.robot.model import sole_frame_name
 from footfall.robot.urdf import dynamics_urdf
+from footfall.sim.world import NOMINAL, WorldDifference, apply_world_difference, set_joint_damping
 
 logger = logging.getLogger(__name__)
 
@@ -308,29 +310,27 @@ def add_stick_figure(spec: mujoco.MjSpec) -> None:
             )
 
 
-def _zero_damping(joint: mujoco.MjsJoint) -> None:
-    """Zero a joint's damping: a polynomial's coefficients in MuJoCo 4, a number before."""
-    damping = joint.damping
-    joint.damping = np.zeros_like(damping) if isinstance(damping, np.ndarray) else 0.0
-
-
 def build_mujoco_model(
     description: RobotDescription,
     terrain: Terrain | None = None,
     timestep: float = TIMESTEP,
     visuals: bool = True,
+    world: WorldDifference = NOMINAL,
 ) -> mujoco.MjModel:
     """Return the compiled MuJoCo model of the robot on the terrain (default: z = 0 floor).
 
     ``visuals`` adds the URDF's visual meshes (:func:`add_visuals`); they change nothing
-    in the physics, but take a second to load (without them: a stick figure).
+    in the physics, but take a second to load (without them: a stick figure). ``world``
+    changes the simulated robot and its contacts away from the controller's model
+    (:func:`~footfall.sim.world.apply_world_difference`; default: none).
 
     Raises
     ------
     RobotModelError
         The URDF lacks a foot's parent body.
     InvalidInputError
-        A terrain MuJoCo cannot show (see :func:`add_terrain`).
+        A terrain MuJoCo cannot show (see :func:`add_terrain`), or ``world`` names a body
+        the robot lacks.
     """
     urdf = re.sub(r"(<robot[^>]*>)", r"\1" + _COMPILER, dynamics_urdf(description).text, count=1)
     spec = mujoco.MjSpec.from_string(urdf)
@@ -362,7 +362,7 @@ def build_mujoco_model(
     for joint in spec.joints:
         if joint.type == mujoco.mjtJoint.mjJNT_FREE:
             continue
-        _zero_damping(joint)
+        set_joint_damping(joint, 0.0)
         joint.frictionloss = 0.0
         limit = float(joint.actfrcrange[1]) if joint.actfrclimited else 0.0
         actuator = spec.add_actuator(name=joint.name, target=joint.name)
@@ -371,4 +371,6 @@ def build_mujoco_model(
         if limit > 0.0:
             actuator.ctrllimited = True
             actuator.ctrlrange = [-limit, limit]
+    if world.changes_model:
+        apply_world_difference(spec, description, world, VISUAL_GROUP)
     return spec.compile()

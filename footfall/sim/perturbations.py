@@ -41,7 +41,7 @@ class ForceRamp(_TimedForce):
 
 @dataclass(frozen=True)
 class Push:
-    """A sudden CoM velocity change [m/s] at ``time`` [s]."""
+    """A sudden CoM velocity change [m/s] at ``time`` [s] (>= 0: runs start at t = 0)."""
 
     time: float
     velocity_change: FloatArray
@@ -50,7 +50,8 @@ class Push:
         object.__setattr__(
             self, "velocity_change", as_array(self.velocity_change, "velocity_change", (3,))
         )
-        as_scalar(self.time, "time")
+        if not as_scalar(self.time, "time") >= 0.0:
+            raise InvalidDurationError(f"a push's time must be >= 0 s, got {self.time} s")
 
 
 Perturbation = ForceWindow | ForceRamp | Push
