@@ -142,6 +142,16 @@ class _FlightPlan:
         )
 
 
+def _read_only(array: FloatArray) -> FloatArray:
+    """Return ``array`` made read-only: commands of several ticks share it."""
+    array.flags.writeable = False
+    return array
+
+
+_IN_STANCE = _read_only(np.array([1.0]))
+_IN_FLIGHT = _read_only(np.array([0.0]))
+_NO_FORCE = _read_only(np.zeros(3))
+
 ON_FLIGHT = 1e-9
 """Largest difference [m], [m/s] of a state from the planned ballistic flight to reuse its plan."""
 
@@ -191,8 +201,12 @@ class RunningController:
         self._next_plan: _Plan | None = None
         self._flight: _FlightPlan | None = None
         self._placed_feet = np.zeros((0, 3))  # self.placed as one array
+        self._stance_polynomial = np.zeros((3, ORDER + 1))  # CoM [m] of the stance, per axis
+        self._weight_support = -gravity_force(parameters.mass)  # [N]
         self._placed_heading = 0.0  # [rad] of travel at the last placed foothold
-        self._upcoming = self.target.reshape(1, 3)  # footholds of the last preview solved
+        self._footholds = _read_only(self.target.reshape(1, 3).copy())  # placed, then previewed [m]
+        self._index_row = _read_only(np.array([0.0]))  # diagnostics, made when they change
+        self._height_row = _read_only(np.array([self._touchdown_height]))
         self._previous: tuple[float, FloatArray, FloatArray] | None = None  # last (t, x, v)
         self._takeoff: float | None = None  # [s] start of the current flight
 
@@ -406,7 +420,7 @@ class RunningController:
             plan, height = self._plan(t, x, v, self.stance_index, floor, gait_time=self._takeoff)
             cached = _FlightPlan(t, x.copy(), v.copy(), self.stance_index, floor, plan, height)
             self._flight = cached
-            self._upcoming = plan.feet
+            self._set_upcoming(plan.feet)
         return cached.plan, cached.touchdown_height
 
     # -- control --------------------------------------------------------------------------
@@ -435,7 +449,7 @@ class RunningController:
                 self.target = self._flight_plan(*self._previous)[0].feet[0]  # as the last tick
             self._touch_down(time, x, v)
         if self.phase is RunningPhase.FLIGHT:
-            force = np.zeros(3)
+            force = _NO_FORCE
             if self._takeoff is None:
                 self._takeoff = time  # the run starts in flight
             if eager or self.parameters.max_touchdown_leg is not None:
@@ -456,21 +470,27 @@ class RunningController:
                 self._predict_next(time, x, v)
         if not eager:
             self._previous = (time, x.copy(), v.copy())
-        upcoming = self._upcoming
-        feet = np.concatenate((self._placed_feet, upcoming))
         in_stance = self.phase is RunningPhase.STANCE
+        if self._touchdown_height != self._height_row[0]:
+            self._height_row = _read_only(np.array([self._touchdown_height]))
+        if self.stance_index != self._index_row[0]:
+            self._index_row = _read_only(np.array([float(self.stance_index)]))
         return CentroidalCommand(
             external_force=force,
             support=(self.stance_index,) if in_stance else (),
-            footholds=feet,
+            footholds=self._footholds,
             phase=self.stance_index,
             diagnostics={
-                "in_stance": np.array([1.0 if in_stance else 0.0]),
-                "stance_index": np.array([float(self.stance_index)]),
-                "target": upcoming[0].copy(),
-                "touchdown_height": np.array([self._touchdown_height]),
+                "in_stance": _IN_STANCE if in_stance else _IN_FLIGHT,
+                "stance_index": self._index_row,
+                "target": self._footholds[len(self.placed)],
+                "touchdown_height": self._height_row,
             },
         )
+
+    def _set_upcoming(self, feet: FloatArray) -> None:
+        """Take the footholds [m] of the preview just solved, shape (n, 3), for the command."""
+        self._footholds = _read_only(np.concatenate((self._placed_feet, feet)))
 
     def touch_down(self, t: float, com: ComState, foot: npt.ArrayLike | None = None) -> None:
         """Begin the stance now, at ``t`` [s], on ``foot`` [m] (default: the current target).
@@ -510,25 +530,18 @@ class RunningController:
         self.placed.append(foot)
         self._placed_feet = np.array(self.placed)
         self._placed_heading = self.reference.foothold(self.stance_index, t).heading
-        self._stance_plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
-        self._upcoming = self._stance_plan.feet[1:]
+        plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
+        self._stance_plan = plan
+        vertical = np.append(plan.stances[0].vertical.coefficients, 0.0)  # quartic, as a quintic
+        self._stance_polynomial = np.vstack((plan.parameters[:, 0], vertical))  # [x; y; z] (3, 6)
+        self._set_upcoming(plan.feet[1:])
         self._stance_start = t
         self.phase = RunningPhase.STANCE
 
     def _stance_force(self, t: float) -> FloatArray:
         """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the frozen plan."""
-        plan = self._stance_plan
-        assert plan is not None
-        t_s = t - self._stance_start
-        acceleration = np.array(
-            [
-                time_vector(t_s, ORDER, 2) @ plan.parameters[0, 0],
-                time_vector(t_s, ORDER, 2) @ plan.parameters[1, 0],
-                plan.stances[0].vertical.evaluate(t_s, 2),
-            ]
-        )
-        m = self.parameters.mass
-        return m * acceleration - gravity_force(m)
+        acceleration = self._stance_polynomial @ time_vector(t - self._stance_start, ORDER, 2)
+        return self.parameters.mass * acceleration + self._weight_support
 
     def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:
         """Predict the take-off by (6.43) and solve the next preview."""
@@ -557,4 +570,4 @@ class RunningController:
         self._next_plan = self._plan(
             t + (T - t_s), takeoff_x, takeoff_v, self.stance_index + 1, float(plan.feet[1, 2])
         )[0]
-        self._upcoming = self._next_plan.feet
+        self._set_upcoming(self._next_plan.feet)

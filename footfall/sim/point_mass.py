@@ -23,7 +23,7 @@ from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState, point_foot_leg_force
 from footfall.errors import InfeasibleGaitError
 from footfall.footsteps import Terrain
-from footfall.sim.perturbations import Perturbation, perturbation_force, pushes_between
+from footfall.sim.perturbations import Perturbation, Push, perturbation_force, pushes_between
 
 Controller = Callable[[float, ComState, FloatArray], CentroidalCommand]
 """update(t [s], CoM state, external force applied over the last step [N]) → command."""
@@ -110,7 +110,9 @@ def simulate_point_mass(
     x, xd = initial.position.copy(), initial.velocity.copy()
     log = SimulationLog()
     feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
-    force = np.zeros(3)
+    force = _ZERO
+    pushes = [p for p in perturbations if isinstance(p, Push)]
+    forces = [p for p in perturbations if not isinstance(p, Push)]
     checked = 0  # ticks whose CoM height above the ground has been checked
     for k in range(steps + 1):
         t = k * step
@@ -119,7 +121,7 @@ def simulate_point_mass(
         except InfeasibleGaitError as error:
             log.fell, log.fall_reason = True, f"no feasible plan: {error}"
             break
-        force, foot = np.zeros(3), np.full(3, np.nan)
+        force, foot = _ZERO, _NO_FOOT
         if command.support:
             index = command.support[0]
             if index not in feet:  # touch-down: the foot lands on the terrain
@@ -132,7 +134,7 @@ def simulate_point_mass(
             leg = x - foot
             if leg @ leg > falls.max_leg_length**2:
                 log.fell, log.fall_reason = True, "leg overstretched"
-        disturbance = perturbation_force(perturbations, t)
+        disturbance = perturbation_force(forces, t) if forces else _ZERO
         log.time.append(t)
         log.com.append(x.copy())
         log.com_velocity.append(xd.copy())
@@ -147,7 +149,9 @@ def simulate_point_mass(
             break
         acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
         x = x + step * xd + 0.5 * step**2 * acceleration
-        xd = xd + step * acceleration + pushes_between(perturbations, t, t + step)
+        xd = xd + step * acceleration
+        if pushes:
+            xd += pushes_between(pushes, t, t + step)
         if progress is not None and k % 1000 == 0:
             progress(k / steps)
     if log.fell and log.fall_reason.startswith("no feasible plan"):
@@ -158,6 +162,11 @@ def simulate_point_mass(
     )
     return log
 
+
+_ZERO = np.zeros(3)
+_ZERO.flags.writeable = False  # shared by the log's rows
+_NO_FOOT = np.full(3, np.nan)  # the stance foot of a tick in flight
+_NO_FOOT.flags.writeable = False
 
 GROUND_CHECK_TICKS = 50
 """Ticks between checks of the CoM height above the ground, each over the ticks since the last.
