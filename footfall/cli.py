@@ -72,6 +72,10 @@ def _simulate(args: argparse.Namespace) -> int:
             f"--solver and --viewer are for whole-body scenarios; {scenario.name} is a "
             f"{scenario.kind} one"
         )
+    if args.solver:
+        from footfall.wbc import get_solver
+
+        get_solver(args.solver)  # an unknown name fails here, by name, not after the header
     out_dir = writable_folder(Path(args.out or f"out/{scenario.label}"), "--out")
     video = not args.no_video and scenario.takes_robot
     settings = _video_settings(args) if video else None

@@ -40,6 +40,22 @@ class Side(str, Enum):
         return 1.0 if self is Side.LEFT else -1.0
 
 
+def side_named(name: str) -> Side:
+    """Return the foot of a name, "left" or "right".
+
+    Raises
+    ------
+    InvalidInputError
+        Any other name.
+    """
+    try:
+        return Side(name)
+    except ValueError:
+        raise InvalidInputError(
+            f"a foot is one of {tuple(side.value for side in Side)}, got {name!r}"
+        ) from None
+
+
 @dataclass(frozen=True)
 class Footstep:
     """A foothold.
@@ -65,6 +81,8 @@ class Footstep:
         object.__setattr__(self, "position", as_array(self.position, "position", shape=(3,)))
         object.__setattr__(self, "touchdown_time", as_scalar(self.touchdown_time, "time"))
         object.__setattr__(self, "yaw", as_scalar(self.yaw, "yaw"))
+        if not isinstance(self.side, Side):
+            object.__setattr__(self, "side", side_named(self.side))
 
     def moved_to(self, position: npt.ArrayLike) -> Footstep:
         """Return the same footstep at another position [m]."""

@@ -37,7 +37,7 @@ from footfall.footsteps import (
     turning_walk,
 )
 from footfall.running import GaitDesign, RunningParameters
-from footfall.scenarios.config import Table
+from footfall.scenarios.config import Table, merged_tables
 from footfall.sim import ForceRamp, ForceWindow, Perturbation, Push
 from footfall.walking import StepAdjustment, WalkingParameters
 
@@ -93,19 +93,55 @@ def builtin_scenario_text(name: str) -> str:
     return resource.read_text()
 
 
-def read_scenario_file(source: str | Path) -> tuple[dict[str, object], Path | None]:
+BASE_KEY = "base"
+"""A scenario file's key naming the scenario it changes (a built-in name or a file)."""
+
+MAX_BASE_DEPTH = 8
+"""Most scenarios in a chain of ``base`` keys."""
+
+
+def read_scenario_file(
+    source: str | Path, chain: tuple[str, ...] = ()
+) -> tuple[dict[str, object], Path | None]:
     """Return the parsed TOML of a built-in name or a file, and the file's folder.
 
     A file is taken where ``source`` names one; a name without a suffix that names no
     file is a built-in scenario, even where the working directory holds a folder of that
-    name (an output folder, say).
+    name (an output folder, say). A file with a ``base`` key (a built-in name, or a file
+    beside it) is that scenario with this file's keys replacing its own, sub-tables key
+    by key (:func:`~footfall.scenarios.config.merged_tables`); its ``name`` and
+    ``description`` are this file's. ``chain``: the files whose bases are being read.
 
     Raises
     ------
     ScenarioError
         No such file or built-in scenario, a folder given as the scenario, a file that is
-        not UTF-8 TOML.
+        not UTF-8 TOML, or ``base`` chains that loop or run deeper than
+        :data:`MAX_BASE_DEPTH`.
     """
+    data, folder = _read_one(source)
+    if BASE_KEY not in data:
+        return data, folder
+    base = data.pop(BASE_KEY)
+    if not isinstance(base, str):
+        raise ScenarioError(f"'{BASE_KEY}' must be a scenario's name or file, got {base!r}")
+    chain = (*chain, str(source))
+    if base in chain or len(chain) >= MAX_BASE_DEPTH:
+        raise ScenarioError(
+            f"'{BASE_KEY}' chain {' -> '.join((*chain, base))} loops or is longer than "
+            f"{MAX_BASE_DEPTH}"
+        )
+    beside = None if folder is None else folder / base
+    under, under_folder = read_scenario_file(
+        beside if beside is not None and beside.is_file() else base, chain
+    )
+    under.pop("name", None)
+    under.pop("description", None)
+    return merged_tables(under, data), under_folder if folder is None else folder
+
+
+def _read_one(source: str | Path) -> tuple[dict[str, object], Path | None]:
+    """Return one scenario file's parsed TOML (its ``base`` unresolved) and its folder."""
     path = Path(source)
     builtin = resources.files("footfall.scenarios") / "data" / f"{source}.toml"
     if path.suffix != ".toml" and not path.is_file() and builtin.is_file():

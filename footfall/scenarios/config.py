@@ -56,6 +56,22 @@ def with_overrides(data: Mapping[str, Any], overrides: Mapping[str, Any]) -> dic
     return root
 
 
+def merged_tables(base: Mapping[str, Any], extra: Mapping[str, Any]) -> dict[str, Any]:
+    """Return ``base`` with ``extra``'s keys replacing its own, sub-tables key by key.
+
+    Values other than tables (numbers, strings, arrays, arrays of tables) are replaced
+    whole.
+    """
+    merged = dict(base)
+    for key, value in extra.items():
+        below = merged.get(key)
+        if isinstance(value, Mapping) and isinstance(below, Mapping):
+            merged[key] = merged_tables(below, value)
+        else:
+            merged[key] = value
+    return merged
+
+
 def _index(items: list[Any], part: str, where: str) -> int:
     if not part.isdigit() or int(part) >= len(items):
         raise ScenarioError(f"'{where}': index {part!r} outside an array of {len(items)}")

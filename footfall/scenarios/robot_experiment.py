@@ -26,7 +26,7 @@ import pinocchio as pin
 from footfall.errors import InvalidInputError, ScenarioError
 from footfall.robot import ROBOTS, RobotDescription, RobotModel, get_robot
 from footfall.scenarios.common import perturbations_from
-from footfall.scenarios.config import Table
+from footfall.scenarios.config import Table, merged_tables
 from footfall.scenarios.experiment import PerturbedExperiment, RunOptions
 from footfall.sim import Perturbation
 from footfall.sim.mujoco_world import TIMESTEP
@@ -93,7 +93,7 @@ class RobotTables:
         extra = self.overrides.get(name, {})
         if not isinstance(extra, Mapping):
             raise ScenarioError(f"robots override of '{name}' must be a table")
-        return Table(_merged(self.root.get(name, dict, {}), extra), name)
+        return Table(merged_tables(self.root.get(name, dict, {}), extra), name)
 
     def perturbations(self) -> tuple[Perturbation, ...]:
         """Return the perturbations: the robot's own list if it has one, else the file's."""
@@ -195,18 +195,6 @@ class RobotTables:
                 raise
             raise ScenarioError(f"[world] of {self.description.name}: {error}") from None
         return world
-
-
-def _merged(base: Mapping[str, Any], extra: Mapping[str, Any]) -> dict[str, Any]:
-    """Return ``base`` with ``extra``'s keys replacing its own, sub-tables key by key."""
-    merged = dict(base)
-    for key, value in extra.items():
-        below = merged.get(key)
-        if isinstance(value, Mapping) and isinstance(below, Mapping):
-            merged[key] = _merged(below, value)
-        else:
-            merged[key] = value
-    return merged
 
 
 def _world_from(table: Table) -> WorldDifference:

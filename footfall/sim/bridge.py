@@ -14,6 +14,8 @@ Joints are matched by name.
 
 from __future__ import annotations
 
+import math
+
 import mujoco
 import numpy as np
 import numpy.typing as npt
@@ -21,7 +23,10 @@ import pinocchio as pin
 
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import RobotModelError
+from footfall.errors import DegenerateQuaternionError, RobotModelError
+
+MIN_QUATERNION_NORM = 1e-6
+"""Smallest norm of a base quaternion taken for an orientation (and normalised)."""
 
 
 class StateBridge:
@@ -55,7 +60,20 @@ class StateBridge:
 
     @staticmethod
     def _base_rotation(quaternion_xyzw: FloatArray) -> FloatArray:
-        return np.asarray(pin.Quaternion(quaternion_xyzw).normalized().toRotationMatrix())
+        """Return the base's rotation matrix of a quaternion, normalised first.
+
+        Raises
+        ------
+        DegenerateQuaternionError
+            A quaternion too close to zero to stand for an orientation.
+        """
+        norm = math.sqrt(float(quaternion_xyzw @ quaternion_xyzw))
+        if norm < MIN_QUATERNION_NORM:
+            raise DegenerateQuaternionError(
+                f"the base quaternion (x, y, z, w) = {quaternion_xyzw} has norm {norm:.3g}: "
+                "an orientation needs a unit quaternion, e.g. (0, 0, 0, 1) for none"
+            )
+        return np.asarray(pin.Quaternion(quaternion_xyzw / norm).toRotationMatrix())
 
     def to_pinocchio(
         self, qpos: npt.ArrayLike, qvel: npt.ArrayLike

@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import time
+import zipfile
 from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -29,7 +30,7 @@ from footfall.errors import InvalidInputError
 from footfall.footsteps import FlatTerrain, StairsTerrain, Terrain
 from footfall.robot import RobotDescription, RobotModel
 from footfall.robot.description import FootDescription, SoleRectangle
-from footfall.sim.bridge import StateBridge
+from footfall.sim.bridge import MIN_QUATERNION_NORM, StateBridge
 from footfall.sim.mujoco_world import build_mujoco_model
 from footfall.sim.video import VideoSettings, aim, open_video
 
@@ -91,13 +92,19 @@ def load_log(source: Path) -> dict[str, FloatArray]:
     Raises
     ------
     InvalidInputError
-        No such file.
+        No such file, or one cut short or not an ``.npz`` archive of arrays.
     """
     path = source / "log.npz" if source.is_dir() else source
     if not path.is_file():
         raise InvalidInputError(f"no run log at {path} (footfall simulate writes log.npz)")
-    with np.load(path) as data:
-        return {key: data[key] for key in data.files}
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {key: data[key] for key in data.files}
+    except (OSError, ValueError, EOFError, AttributeError, zipfile.BadZipFile) as error:
+        raise InvalidInputError(
+            f"{path} is not a readable run log ({error.__class__.__name__}: cut short, or not "
+            "an .npz archive of arrays); footfall simulate writes log.npz"
+        ) from None
 
 
 @dataclass(frozen=True)
@@ -130,7 +137,8 @@ class Replay:
         ------
         InvalidInputError
             The log lacks what a replay needs (a point-mass run's, or one from before
-            base poses were logged): the message names the missing keys.
+            base poses were logged): the message names the missing keys; or a base
+            quaternion is zero.
         """
         missing = [key for key in REPLAY_KEYS if key not in log]
         if missing:
@@ -140,6 +148,13 @@ class Replay:
             )
         description, terrain = world_from_record(str(log[WORLD_KEY]))
         q = np.hstack([log["base_configuration"], log["joint_positions"]])
+        norms = np.linalg.norm(q[:, 3:7], axis=1)
+        if np.any(norms < MIN_QUATERNION_NORM):
+            tick = int(np.argmax(norms < MIN_QUATERNION_NORM))
+            raise InvalidInputError(
+                f"the log's base_configuration has a zero quaternion at tick {tick}: a base "
+                "orientation needs a unit quaternion (x, y, z, w)"
+            )
         return cls(description, terrain, np.asarray(log["time"]), q, log)
 
     def model(self, visuals: bool = True) -> tuple[mujoco.MjModel, StateBridge]:

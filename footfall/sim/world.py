@@ -217,6 +217,7 @@ def apply_world_difference(
             name=PAYLOAD_BODY,
             pos=list(payload.offset),
             mass=payload.mass,
+            ipos=[0.0, 0.0, 0.0],  # its CoM at its origin (MuJoCo would copy pos here)
             inertia=list(payload.inertia),
             explicitinertial=True,
         )
