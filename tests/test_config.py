@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from footfall.errors import ScenarioError
-from footfall.scenarios.config import Table, with_overrides
+from footfall.scenarios.common import read_scenario_file
+from footfall.scenarios.config import Table, merged_tables, with_overrides
 
 
 def test_a_misspelled_required_key_is_reported_as_unknown_with_the_nearest_one() -> None:
@@ -53,3 +56,27 @@ def test_overrides_through_values_or_outside_arrays_are_refused() -> None:
         with_overrides({"plan": {"steps": 3}}, {"plan.steps.x": 1})
     with pytest.raises(ScenarioError, match="index '3' outside an array of 1"):
         with_overrides({"perturbation": [{}]}, {"perturbation.3.time": 1.0})
+
+
+def test_merged_tables_replace_keys_sub_table_by_sub_table_and_lists_whole() -> None:
+    base = {"a": 1, "plan": {"steps": 19, "step_length": 0.3}, "items": [{"x": 1}, {"x": 2}]}
+    extra = {"plan": {"steps": 4}, "items": [{"x": 3}], "new": {"k": True}}
+    merged = merged_tables(base, extra)
+    assert merged == {
+        "a": 1,
+        "plan": {"steps": 4, "step_length": 0.3},
+        "items": [{"x": 3}],
+        "new": {"k": True},
+    }
+    assert base["plan"] == {"steps": 19, "step_length": 0.3}  # the inputs stay as they were
+
+
+def test_a_scenario_on_a_base_file_beside_it_takes_its_keys(tmp_path: Path) -> None:
+    (tmp_path / "mine.toml").write_text('base = "walk"\nname = "mine"\n[plan]\nsteps = 4\n')
+    (tmp_path / "on-mine.toml").write_text('base = "mine.toml"\n[control]\ndcm_gain = 2.0\n')
+    data, folder = read_scenario_file(tmp_path / "on-mine.toml")
+    assert folder == tmp_path
+    assert data["plan"] == {**read_scenario_file("walk")[0]["plan"], "steps": 4}  # type: ignore[dict-item]
+    assert data["control"] == {"dcm_gain": 2.0, "clearance": 0.05}
+    assert "name" not in data  # the file's stem names it
+    assert "base" not in data
