@@ -79,7 +79,7 @@ METRICS: dict[str, Metric] = {
     "recovery_steps": Metric(
         "-",
         "steps after the last perturbation until every later foothold is within 2 cm of "
-        "its plan (0: none off; None: still off at the end)",
+        "its plan (0: none off; None: still off at the end, or fell)",
         (*WALKING, "running"),
     ),
     "stance_slip_max_m": Metric(
@@ -125,17 +125,23 @@ METRICS: dict[str, Metric] = {
         "the heading (negative: the legs crossed)",
         ("running",),
     ),
+    "stones_missed": Metric(
+        "-",
+        "footholds that landed off the stepping stone they aimed at (None: no stones)",
+        ("running",),
+    ),
     "intersection_spread_m": Metric(
         "m",
-        "force-ray focusing, forces not projected: spread of the rays' intersection about "
-        "its mean, per stance (Fig. 6.12)",
+        "force-ray focusing, forces not projected: range (peak to peak, the larger of x "
+        "and y) of the rays' floor intersection about its mean, per stance (Fig. 6.12, "
+        "docs/force-focusing.md)",
         ("running",),
     ),
     "intersection_spread_m.initial": Metric(
-        "m", "largest spread of the first two stances", ("running",)
+        "m", "largest range of the first two stances", ("running",)
     ),
     "intersection_spread_m.steady_state": Metric(
-        "m", "median spread of the last five stances", ("running",)
+        "m", "median range of the last five stances", ("running",)
     ),
     "per_step": Metric("-", "a table, one entry per touchdown (keys below)", ("running",)),
     "per_step.touchdown_time_s": Metric("s", "time of each touchdown", ("running",)),

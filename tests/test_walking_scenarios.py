@@ -1,19 +1,51 @@
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from footfall.cli import main
 from footfall.errors import ScenarioError
 from footfall.scenarios.common import builtin_scenarios
 from footfall.scenarios.registry import load_scenario
+from footfall.scenarios.experiment import Run
 from footfall.scenarios.walking import WalkingScenario
 
 CRATER = (Path(__file__).resolve().parents[1] / "footfall/scenarios/data/crater.toml").read_text()
 
 
 @pytest.fixture(scope="module")
-def crater_metrics() -> dict[str, object]:
-    return WalkingScenario.from_file("crater").run().metrics
+def crater_run() -> Run:
+    (run,) = WalkingScenario.from_file("crater").run().runs
+    return run
+
+
+@pytest.fixture(scope="module")
+def crater_metrics(crater_run: Run) -> dict[str, object]:
+    return crater_run.metrics
+
+
+def test_crater_leans_into_the_lateral_force(crater_run: Run) -> None:
+    # From 4.75 s (a second after the last push) to the force's end at 6.75 s, the robot
+    # leans into the unknown lateral force F = 58.86 N: the observer's estimate (5.75)
+    # shifts the DCM and VRP references by -(b^2/m) F (5.79), so the CoM runs that far
+    # beside the planned footholds, and the point feet stay on the plan. Without leaning,
+    # step adjustment instead moves every foothold ~44 cm sideways; with a slow observer
+    # the CoM leans half as far.
+    scenario = WalkingScenario.from_file("crater")
+    force, mass = 58.86, scenario.parameters.mass  # [N], [kg]
+    b_squared = scenario.parameters.dz_vrp / 9.81  # b^2 = dz_vrp / g [s^2] (5.21)
+    log = crater_run.log
+    feet = log["footholds"]
+    planned = log["planned_footholds"][: len(feet)]
+    landed = (log["touchdown_times"][: len(feet)] > 4.75) & (
+        log["touchdown_times"][: len(feet)] <= 6.75
+    )
+    assert landed.sum() == 4
+    np.testing.assert_allclose(feet[landed, 1], planned[landed, 1], atol=0.01)  # [m]
+    window = (log["time"] > 4.75) & (log["time"] < 6.75)
+    lean = log["com"][window, 1].mean() - planned[landed, 1].mean()
+    assert lean == pytest.approx(-b_squared * force / mass, abs=0.01)  # [m], -8.0 cm
+    np.testing.assert_allclose(log["force_estimate"][window][-1], [0.0, force, 0.0], atol=0.5)
 
 
 def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> None:

@@ -8,12 +8,15 @@ the ground. Here the force is switched on at ``start`` and held; the runner must
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import replace
 
 import numpy as np
 
-from footfall.scenarios.bisection import Bracket, bisect_limit
+from footfall._checks import as_positive_duration
+from footfall.errors import InvalidInputError
+from footfall.scenarios.bisection import Bracket, bisect_limit, check_bounds
 from footfall.scenarios.running import RunningScenario
 from footfall.sim import ForceWindow
 
@@ -38,7 +41,21 @@ def max_down_force(
 
     The scenario's own perturbations are dropped. ``progress`` is told each force tried
     and whether it was survived.
+
+    Raises
+    ------
+    InvalidInputError
+        Before any simulation: ``upper`` [N] is not positive and finite (a negative bound
+        would "survive" a force pulling the runner up), ``iterations`` is negative, or
+        ``start`` or ``hold`` [s] is not a positive duration.
     """
+    if not (math.isfinite(upper) and upper > 0.0):
+        raise InvalidInputError(
+            f"max-down-force: the upper bound must be a positive, finite force [N], got {upper}"
+        )
+    check_bounds(upper, iterations)
+    as_positive_duration(start, "max-down-force start")
+    as_positive_duration(hold, "max-down-force hold")
     return bisect_limit(
         lambda force: survives_down_force(scenario, force, start, hold), upper, iterations, progress
     )

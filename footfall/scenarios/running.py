@@ -149,10 +149,13 @@ def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, li
 
 
 def _intersection_spread(log: Mapping[str, FloatArray]) -> tuple[list[float], FloatArray]:
-    """Return the range [m] of the force-ray floor intersection about its mean, per stance.
+    """Return the range [m] of the force-ray floor intersection per stance (Fig. 6.12).
 
-    Also returns the deviations χ_int − χ̄_int of every stance sample (Fig. 6.12), rows
-    (t [s], Δx [m], Δy [m]).
+    The leg force of a stance meets the floor at χ_int(t_s) = χ − F_χ/F_z (z − z_floor)
+    (6.21); the range is the larger, over χ ∈ {x, y}, of max χ_int − min χ_int over the
+    stance (its deviation from the mean χ̄_int, peak to peak, as Fig. 6.12 plots it). Also
+    returns the deviations χ_int − χ̄_int of every stance sample, rows (t [s], Δx [m],
+    Δy [m]), the mean taken over the stance's samples.
     """
     in_stance = log["in_stance"][:, 0] > 0.5
     foot, com, force = log["stance_foot"], log["com"], log["applied_force"]
@@ -167,9 +170,10 @@ def _intersection_spread(log: Mapping[str, FloatArray]) -> tuple[list[float], Fl
         points = com[inner][valid, :2] - f[valid, :2] / f[valid, 2:3] * (
             com[inner][valid, 2:3] - foot[inner][valid, 2:3]
         )
-        deviation = points - points.mean(axis=0)
-        spreads.append(float(np.linalg.norm(deviation, axis=1).max()))
-        deviations.append(np.column_stack((log["time"][inner][valid], deviation)))
+        spreads.append(float(np.ptp(points, axis=0).max()))
+        deviations.append(
+            np.column_stack((log["time"][inner][valid], points - points.mean(axis=0)))
+        )
     return spreads, np.concatenate(deviations) if deviations else np.zeros((0, 3))
 
 
@@ -195,6 +199,24 @@ def _lateral_clearance(
         left = np.array([-np.sin(before.heading), np.cos(before.heading)])
         clearances.append(float((feet[k, :2] - feet[k - 1, :2]) @ left) * side.lateral_sign)
     return min(clearances) if clearances else None
+
+
+def _stones_missed(
+    terrain: Terrain, reference: FootholdReference, desired: FloatArray, feet: FloatArray
+) -> int | None:
+    """Return how many footholds landed off the stone they aimed at (None: no stones).
+
+    A foothold aims at the stone whose centre is its desired foothold; it is on it when it
+    lies inside the stone's square.
+    """
+    if not isinstance(terrain, SteppingStonesTerrain) or not isinstance(reference, FootholdList):
+        return None
+    stones = terrain.stones
+    missed = 0
+    for aim, foot in zip(desired, feet, strict=True):
+        stone = stones[np.argmin(np.linalg.norm(stones[:, :2] - aim[:2], axis=1))]
+        missed += bool(np.abs(foot[:2] - stone[:2]).max() > stone[3])
+    return missed
 
 
 @dataclass(frozen=True)
@@ -289,19 +311,19 @@ class RunningScenario(Experiment):
         ).reshape(-1, 3)
         error = np.linalg.norm((feet - desired)[:, :2], axis=1)
         series["desired_footholds"] = desired
+        recovery = recovery_steps(
+            touchdowns[: len(error)], error, last_perturbation_time(variant.perturbations)
+        )
         metrics: dict[str, Any] = {
             "fell": log.fell,
             "fall_reason": log.fall_reason or None,
             "duration_s": float(series["time"][-1]),
             "dcm_error_rms_m": None,  # no DCM in running
             "dcm_error_max_m": None,
-            "foothold_error_max_m": float(error[1:].max()) if error.size > 1 else None,
-            "foothold_error_rms_m": float(np.sqrt(np.mean(error[1:] ** 2)))
-            if error.size > 1
-            else None,
-            "recovery_steps": recovery_steps(
-                touchdowns[1 : len(error)], error[1:], last_perturbation_time(variant.perturbations)
-            ),
+            "foothold_error_max_m": float(error.max()) if error.size else None,
+            "foothold_error_rms_m": float(np.sqrt(np.mean(error**2))) if error.size else None,
+            "recovery_steps": None if log.fell else recovery,
+            "stones_missed": _stones_missed(self.terrain, self.reference, desired, feet),
             "steps_taken": len(feet),
             "min_lateral_clearance_m": _lateral_clearance(self.reference, feet, touchdowns),
             "per_step": steps,  # stance and flight time, apex, touch-down height and leg

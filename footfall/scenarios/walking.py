@@ -131,7 +131,9 @@ class WalkingScenario(PerturbedExperiment):
             "dcm_error_max_m": float(error.max()),
             "foothold_error_max_m": float(foothold_error.max()),
             "foothold_error_rms_m": float(np.sqrt(np.mean(foothold_error**2))),
-            "recovery_steps": recovery_steps(
+            "recovery_steps": None  # a fallen robot has not recovered
+            if log.fell
+            else recovery_steps(
                 touchdowns[:placed], foothold_error, last_perturbation_time(self.perturbations)
             ),
             "steps_taken": steps_landed(self.footsteps, placed),

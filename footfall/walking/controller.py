@@ -69,7 +69,11 @@ class WalkingParameters:
     step_adjustment
         See :class:`StepAdjustment`.
     max_adjustment
-        Largest horizontal distance of an adjusted foothold from the plan [m].
+        Largest horizontal distance of an adjusted foothold from the plan [m]. Unlimited by
+        default: the reduced model has no leg whose reach would bound it, and the thesis's
+        point-foot step adjustment (Sec. 5.4.1, Fig. 5.9–5.10) is unconstrained. A robot's
+        reach is its description's ``max_step_adjustment`` (0.2 m unless it says otherwise),
+        which the whole-body walk passes in instead.
     prediction_step
         Integration step of the point-foot state prediction [s].
     adjustment_period
@@ -85,7 +89,7 @@ class WalkingParameters:
     observer_force_limit: float = math.inf
     leaning: bool = True
     step_adjustment: StepAdjustment = StepAdjustment.OFF
-    max_adjustment: float = 0.6
+    max_adjustment: float = math.inf  # see above: a robot's reach comes from its description
     prediction_step: float = 0.01
     adjustment_period: float = 0.01
 
