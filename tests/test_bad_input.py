@@ -55,7 +55,7 @@ def _crater_with(extra_root: str = "", terrain: str | None = None) -> str:
         ("dt = 0.0", "dt must be positive, got 0.0 s"),
         ("dt = -0.001", "dt must be positive"),
         ("dt = nan", "dt must be finite"),
-        ("dt = 1.0", "dt must be at most 0.01 s"),
+        ("dt = 1.0", "dt must be at most 0.01 s, got 1 s"),
         ("duration = -1.0", "duration must be positive, got -1.0 s"),
         ("duration = nan", "duration must be finite"),
     ],
@@ -308,6 +308,7 @@ def test_a_base_that_names_itself(tmp_path: Path, capsys: pytest.CaptureFixture[
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
+        (["simulate", "walk", "--duration", "1e-9"], "must be at least one time step (dt = 0.001"),
         (["simulate", "walk", "--fps", "0"], "a video needs a positive size and frame rate"),
         (["simulate", "walk", "--resolution", "wide"], "a resolution is WIDTHxHEIGHT"),
         (["simulate", "walk", "--robot", "nobody"], "unknown robot 'nobody'"),

@@ -201,28 +201,33 @@ class Experiment(ABC):
         InvalidDurationError, NonFiniteValueError
             ``duration`` is not positive and finite.
         """
-        return replace(self, duration=as_positive_duration(duration, "duration"))
+        changed = replace(self, duration=as_positive_duration(duration, "duration"))
+        changed.check_times()
+        return changed
 
     def check_times(self) -> None:
         """Raise unless the simulated time and, for a kind with one, the time step are sound.
 
-        The time step is a field ``dt`` [s] (point-mass kinds; whole-body ones step at
-        MuJoCo's 1 ms): positive, at most :data:`MAX_TIME_STEP` and below the duration.
+        The time step is an attribute ``dt`` [s] (point-mass kinds read it from their
+        file; whole-body ones tick at MuJoCo's 1 ms): positive, at most
+        :data:`MAX_TIME_STEP`, and the duration at least one of it.
 
         Raises
         ------
         InvalidDurationError, NonFiniteValueError
-            A duration or time step that is not positive and finite, or too long.
+            A duration or time step that is not positive and finite, a time step too
+            long, or a duration shorter than one.
         """
         duration = as_positive_duration(self.duration, "duration")
         step = getattr(self, "dt", None)
         if step is None:
             return
         step = as_positive_duration(step, "dt")
-        if step > min(MAX_TIME_STEP, duration):
+        if step > MAX_TIME_STEP:
+            raise InvalidDurationError(f"dt must be at most {MAX_TIME_STEP} s, got {step:g} s")
+        if duration < step:
             raise InvalidDurationError(
-                f"dt must be at most {MAX_TIME_STEP} s and below the duration "
-                f"({duration:g} s), got {step:g} s"
+                f"duration ({duration:g} s) must be at least one time step (dt = {step:g} s)"
             )
 
 

@@ -287,6 +287,11 @@ class WholeBodyExperiment(PerturbedExperiment):
     settings: WholeBodySettings
 
     @property
+    def dt(self) -> float:
+        """Return the time step [s]: MuJoCo's, at which the controller ticks too."""
+        return TIMESTEP
+
+    @property
     def robot(self) -> str:
         """Return the robot's name."""
         return self.settings.robot.name
