@@ -10,7 +10,14 @@ from footfall.errors import InvalidInputError
 from footfall.footsteps import FlatTerrain, StairsTerrain
 from footfall.robot.description import ROBOTS
 from footfall.robot.model import sole_frame_name
-from footfall.sim.replay import Replay, load_log, world_from_record, world_record
+from footfall.sim.replay import (
+    Replay,
+    load_log,
+    world_difference_from_record,
+    world_from_record,
+    world_record,
+)
+from footfall.sim.world import NOMINAL, PAYLOAD_BODY, Payload, WorldDifference
 
 VIDEO = ["--fps", "10", "--resolution", "160x120"]
 
@@ -87,3 +94,28 @@ def test_replay_renders_the_frames_of_the_run_and_the_joint_plots(walk: tuple[Pa
     assert run.shape == again.shape == (10, 120, 160, 3)
     assert np.abs(run - again).mean() < 1.0  # [0, 255] levels: the encoder's noise at most
     assert np.abs(run[0] - run[-1]).mean() > 1.0  # the robot moved: frames differ
+
+
+def test_a_world_record_gives_back_how_the_world_differed() -> None:
+    world = WorldDifference(
+        mass_scale=1.1,
+        body_mass_scales=(("torso_link", 1.2),),
+        payload=Payload(4.0, None, (0.0, 0.0, 0.1)),
+        friction=0.4,
+        contact_solref=(0.01, 1.0),
+        torque_delay=2e-3,
+    )
+    g1 = ROBOTS["g1"]
+    assert world_difference_from_record(world_record(g1, None, world)) == world
+    nominal = world_record(g1, None)
+    assert '"world"' not in nominal  # a nominal run's record is what it was before
+    assert world_difference_from_record(nominal) == NOMINAL
+
+
+def test_a_replay_rebuilds_the_payload_of_the_run(tmp_path: Path) -> None:
+    import footfall
+
+    run = footfall.simulate("walk-payload", "g1", duration=0.02)
+    model, _ = Replay.from_log(run.log).model(visuals=False)
+    body = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, PAYLOAD_BODY)
+    assert model.body_mass[body] == pytest.approx(4.0)

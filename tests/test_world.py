@@ -251,3 +251,18 @@ def test_the_observer_finds_an_unmodelled_payloads_weight(tmp_path: Path) -> Non
     estimate = result.log["force_estimate"][-1]
     assert estimate[2] == pytest.approx(-4.0 * 9.81, rel=0.1)
     assert np.abs(estimate[:2]).max() < 5.0
+
+
+def test_a_robot_stands_with_slow_damped_motors_and_a_late_noisy_state(tmp_path: Path) -> None:
+    path = tmp_path / "sluggish.toml"
+    path.write_text(
+        'base = "stand-push"\nduration = 1.0\nperturbation = []\n'
+        "[world]\njoint_damping = 0.5\njoint_friction = 0.1\njoint_armature = 0.01\n"
+        "torque_delay_ms = 1\ntorque_time_constant_ms = 5\n"
+        "[sensing]\nlatency_ms = 2\nbase_position_noise = 0.001\nbase_velocity_noise = 0.01\n"
+    )
+    result = load_scenario(path, "g1").run()
+    assert result.metrics["fell"] is False
+    # The log is the true state: the CoM moves smoothly (second difference per 1 ms tick
+    # ~1e-6 m standing; the measured one would jump by the 1 mm noise).
+    assert np.abs(np.diff(result.log["com"], n=2, axis=0)).max() < 1e-4

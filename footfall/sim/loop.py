@@ -146,7 +146,7 @@ def run_whole_body(
         ``viewer`` without a display, a sensing latency or torque delay that is not a
         whole number of ticks, or a ``world`` body the robot lacks.
     """
-    record = world_record(description, terrain)
+    record = world_record(description, terrain, world)
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot, terrain, visuals=viewer, world=world)
     robot.update(*sim.state())

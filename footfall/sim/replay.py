@@ -33,6 +33,7 @@ from footfall.robot.description import FootDescription, SoleRectangle
 from footfall.sim.bridge import MIN_QUATERNION_NORM, StateBridge
 from footfall.sim.mujoco_world import build_mujoco_model
 from footfall.sim.video import VideoSettings, aim, open_video
+from footfall.sim.world import NOMINAL, Payload, WorldDifference
 
 WORLD_KEY = "mujoco_world"
 """Log key of the world a run was simulated in (a JSON string, see :func:`world_record`)."""
@@ -41,8 +42,13 @@ REPLAY_KEYS = ("time", "base_configuration", "joint_positions", WORLD_KEY)
 """What a log needs to be replayed."""
 
 
-def world_record(description: RobotDescription, terrain: Terrain | None) -> str:
+def world_record(
+    description: RobotDescription, terrain: Terrain | None, world: WorldDifference = NOMINAL
+) -> str:
     """Return the robot description and terrain as JSON, to rebuild the MuJoCo world.
+
+    A ``world`` other than the nominal one (a payload, say) is recorded too; a nominal
+    run's record is what it was before worlds could differ.
 
     Raises
     ------
@@ -56,7 +62,10 @@ def world_record(description: RobotDescription, terrain: Terrain | None) -> str:
         ground = {"type": "stairs", "edges": terrain.edges, "levels": terrain.levels}
     else:
         raise InvalidInputError(f"a MuJoCo world has no {type(terrain).__name__}")
-    return json.dumps({"robot": asdict(description), "terrain": ground})
+    record = {"robot": asdict(description), "terrain": ground}
+    if world != NOMINAL:
+        record["world"] = asdict(world)
+    return json.dumps(record)
 
 
 def world_from_record(record: str) -> tuple[RobotDescription, Terrain]:
@@ -83,6 +92,39 @@ def world_from_record(record: str) -> tuple[RobotDescription, Terrain]:
         )
         return RobotDescription(**robot), terrain
     except (ValueError, KeyError, TypeError) as error:
+        raise InvalidInputError(f"not a MuJoCo world record ({error})") from error
+
+
+def world_difference_from_record(record: str) -> WorldDifference:
+    """Return the world difference that :func:`world_record` wrote (nominal if none).
+
+    Raises
+    ------
+    InvalidInputError
+        Not such a record.
+    """
+    try:
+        world = json.loads(record).get("world")
+        if world is None:
+            return NOMINAL
+        payload = world["payload"]
+        solref, solimp = world["contact_solref"], world["contact_solimp"]
+        return WorldDifference(
+            mass_scale=world["mass_scale"],
+            body_mass_scales=tuple((name, factor) for name, factor in world["body_mass_scales"]),
+            payload=None
+            if payload is None
+            else Payload(payload["mass"], payload["body"], tuple(payload["offset"])),
+            friction=world["friction"],
+            contact_solref=None if solref is None else tuple(solref),
+            contact_solimp=None if solimp is None else tuple(solimp),
+            joint_damping=world["joint_damping"],
+            joint_friction=world["joint_friction"],
+            joint_armature=world["joint_armature"],
+            torque_delay=world["torque_delay"],
+            torque_time_constant=world["torque_time_constant"],
+        )
+    except (AttributeError, ValueError, KeyError, TypeError) as error:
         raise InvalidInputError(f"not a MuJoCo world record ({error})") from error
 
 
@@ -113,8 +155,9 @@ class Replay:
 
     Attributes
     ----------
-    description, terrain
-        The world the run was simulated in.
+    description, terrain, world
+        The world the run was simulated in (``world``: how it differed from the
+        controller's model, a payload say).
     time
         [s], one per logged tick.
     q
@@ -128,6 +171,7 @@ class Replay:
     time: FloatArray
     q: FloatArray
     log: Mapping[str, FloatArray]
+    world: WorldDifference = NOMINAL
 
     @classmethod
     def from_log(cls, log: Mapping[str, FloatArray]) -> Replay:
@@ -155,11 +199,14 @@ class Replay:
                 f"the log's base_configuration has a zero quaternion at tick {tick}: a base "
                 "orientation needs a unit quaternion (x, y, z, w)"
             )
-        return cls(description, terrain, np.asarray(log["time"]), q, log)
+        world = world_difference_from_record(str(log[WORLD_KEY]))
+        return cls(description, terrain, np.asarray(log["time"]), q, log, world)
 
     def model(self, visuals: bool = True) -> tuple[mujoco.MjModel, StateBridge]:
         """Return the rebuilt MuJoCo model and its bridge from the controller's q."""
-        model = build_mujoco_model(self.description, self.terrain, visuals=visuals)
+        model = build_mujoco_model(
+            self.description, self.terrain, visuals=visuals, world=self.world
+        )
         return model, StateBridge(RobotModel(self.description).model, model)
 
     def qpos(self, bridge: StateBridge, tick: int) -> FloatArray:
