@@ -19,6 +19,7 @@ from footfall.running import (
     touchdown_state,
     vertical_preview,
 )
+from footfall.sim import ForceWindow
 from footfall.sim.point_mass import simulate_point_mass
 
 MASS = 50.0  # [kg]
@@ -99,8 +100,15 @@ def test_deadbeat_after_one_stance() -> None:
         assert foot2 == pytest.approx(feet[1], abs=1e-6)
 
 
-def run(reference, parameters: RunningParameters, duration: float, project: bool = True):  # type: ignore[no-untyped-def]
-    controller = RunningController(reference, parameters)
+def run(  # type: ignore[no-untyped-def]
+    reference,
+    parameters: RunningParameters,
+    duration: float,
+    project: bool = True,
+    perturbations=(),
+    every_tick: bool = False,
+):
+    controller = RunningController(reference, parameters, preview_every_tick=every_tick)
     start = ComState(np.array([0.0, 0.0, parameters.apex_height]), np.zeros(3))
     log = simulate_point_mass(
         lambda t, s, _: controller.update(t, s),
@@ -108,6 +116,7 @@ def run(reference, parameters: RunningParameters, duration: float, project: bool
         MASS,
         FlatTerrain(),
         duration,
+        perturbations,
         project=project,
     )
     return log, controller
@@ -115,16 +124,40 @@ def run(reference, parameters: RunningParameters, duration: float, project: bool
 
 def test_running_from_rest_to_a_steady_speed_with_projected_forces() -> None:
     joystick = Joystick([0.0, 1.5], [0.0, 2.0], lateral_offset=0.1)
-    log, controller = run(joystick, PARAMETERS, 4.0)
+    log, controller = run(joystick, PARAMETERS, 5.0)
     assert not log.fell
     series = log.arrays()
-    assert series["com_velocity"][-500:, 0].mean() == pytest.approx(2.0, abs=0.2)
-    # Projected forces point along the leg and never pull.
-    stance = ~np.isnan(series["stance_foot"][:, 0])
-    leg = series["com"][stance] - series["stance_foot"][stance]
-    force = series["applied_force"][stance]
-    assert np.all(np.einsum("ij,ij->i", force, leg) >= -1e-9)
-    assert controller.stance_index >= 6
+    # Footholds lie on the joystick's path at their touch-down times, so once the gait is
+    # periodic the CoM covers a stride per stride time at the joystick's speed: 2 m/s to
+    # the ticks' resolution (1 ms in ~0.5 s).
+    stance = series["in_stance"][:, 0] > 0.5
+    touchdowns = np.nonzero(stance[1:] & ~stance[:-1])[0] + 1
+    strides = np.diff(series["com"][touchdowns, 0]) / np.diff(series["time"][touchdowns])
+    np.testing.assert_allclose(strides[-3:], 2.0, atol=0.01)  # [m/s]
+    # Projected forces (6.46) lie along the leg, to rounding, and push the CoM off the foot.
+    standing = ~np.isnan(series["stance_foot"][:, 0])
+    leg = series["com"][standing] - series["stance_foot"][standing]
+    force = series["applied_force"][standing]
+    across = np.linalg.norm(np.cross(force, leg), axis=1)
+    assert np.all(across <= 1e-12 * np.linalg.norm(force, axis=1) * np.linalg.norm(leg, axis=1))
+    assert np.all(np.einsum("ij,ij->i", force, leg) >= 0.0)
+    assert controller.stance_index >= 8
+
+
+def test_preview_only_where_used_gives_the_same_run() -> None:
+    # A flight under a force leaves the planned ballistic flight, so every tick replans;
+    # the runner that solves the preview only at touch-down and take-off must land on the
+    # same footholds and move the same way (to rounding: cached flight plans are solved
+    # from an earlier point of the same flight).
+    joystick = Joystick([0.0, 1.0], [0.5, 1.5], lateral_offset=0.1)
+    forces = (ForceWindow(0.6, 1.2, np.array([-40.0, 30.0, -60.0])),)
+    runs = [
+        run(joystick, PARAMETERS, 1.6, perturbations=forces, every_tick=e) for e in (True, False)
+    ]
+    (eager, _), (lazy, _) = runs
+    assert len(eager.footholds) == len(lazy.footholds) >= 4
+    np.testing.assert_allclose(lazy.footholds, eager.footholds, atol=1e-9)
+    np.testing.assert_allclose(np.array(lazy.com), np.array(eager.com), atol=1e-9)
 
 
 def test_footholds_track_a_foothold_list_better_with_longer_previews() -> None:

@@ -113,26 +113,36 @@ def test_focusing_6_35_minimises_the_true_ray_spread(index: int) -> None:
     np.testing.assert_allclose(B @ (maps.focusing @ b), b, atol=1e-9)
 
 
-def test_vertical_plan_meets_its_boundary_conditions_and_the_apex() -> None:
-    for plan, _, _ in random_stances():
-        T = plan.stance_time
-        z_td, zd_td = plan.coefficients[:2]
-        assert plan.evaluate(0.0) == pytest.approx(z_td)
-        assert plan.evaluate(0.0, 1) == pytest.approx(zd_td)
-        assert plan.evaluate(0.0, 2) == pytest.approx(-G)  # (6.9): no leg force at touch-down
-        assert plan.evaluate(T, 2) == pytest.approx(-G)  # nor at take-off
-        z_to, zd_to = plan.takeoff()
-        assert zd_to > 0.0  # (6.17): the valid root takes off upwards
-        # The apex of the ballistic flight, integrated numerically:
-        flight = solve_ivp(
-            lambda t, s: [s[1], -G],
-            (0, 1),
-            [z_to, zd_to],
-            events=lambda t, s: s[1],
-            rtol=1e-12,
-            atol=1e-12,
-        )
-        assert flight.y_events[0][0][0] == pytest.approx(apex_height(z_to, zd_to), abs=1e-9)
+@pytest.mark.parametrize("seed", range(5))
+def test_vertical_plan_meets_its_boundary_conditions_and_the_apex(seed: int) -> None:
+    # Every condition is checked against what was asked, on the motion the plan's force
+    # produces (the stance ODE integrated numerically), not on the plan's own closed forms.
+    rng = np.random.default_rng(seed)
+    T, z_td, zd_td = rng.uniform(0.12, 0.35), rng.uniform(0.85, 1.0), rng.uniform(-1.5, -0.2)
+    apex = z_td + rng.uniform(0.03, 0.1)  # [m] asked of the next flight (6.15)
+    plan = VerticalPlan.through(z_td, zd_td, T, apex)
+    assert plan.evaluate(0.0, 2) == pytest.approx(-G, abs=1e-9)  # (6.9): no leg force at TD
+    assert plan.evaluate(T, 2) == pytest.approx(-G, abs=1e-9)  # nor at take-off
+    stance = solve_ivp(
+        lambda t, s: [s[1], plan.evaluate(t, 2)], (0.0, T), [z_td, zd_td], rtol=1e-12, atol=1e-12
+    )
+    z_to, zd_to = stance.y[:, -1]
+    np.testing.assert_allclose(plan.takeoff(), (z_to, zd_to), atol=1e-9)  # (6.12)–(6.13)
+    assert zd_to > 0.0  # (6.17): the valid root takes off upwards
+    flight = solve_ivp(
+        lambda t, s: [s[1], -G],
+        (0.0, 1.0),
+        [z_to, zd_to],
+        events=lambda t, s: s[1],
+        rtol=1e-12,
+        atol=1e-12,
+    )
+    assert flight.y_events[0][0][0] == pytest.approx(apex, abs=1e-9)  # (6.12)–(6.16)
+    rest = VerticalPlan.through(z_td, zd_td, T, None)  # the last previewed stance
+    ends = solve_ivp(
+        lambda t, s: [s[1], rest.evaluate(t, 2)], (0.0, T), [z_td, zd_td], rtol=1e-12, atol=1e-12
+    )
+    assert ends.y[1, -1] == pytest.approx(0.0, abs=1e-9)  # ż_TO,N = 0
 
 
 def test_apex_root_6_17_equals_the_general_null_space_solution() -> None:

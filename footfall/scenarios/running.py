@@ -119,7 +119,10 @@ def _variants(
 
 
 def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, list[float]]:
-    """Per stance: touch-down time, stance and flight time, apex, touch-down height, leg."""
+    """Per stance: touch-down time, stance and flight time, apex, touch-down height, leg.
+
+    Only stances whose flight ended in a touch-down within the run.
+    """
     in_stance = log["in_stance"][:, 0] > 0.5
     t, com = log["time"], log["com"]
     starts = list(np.nonzero(in_stance[1:] & ~in_stance[:-1])[0] + 1)
@@ -136,7 +139,9 @@ def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, li
         end = next((e for e in ends if e > start), None)
         if end is None or k >= len(feet):
             break
-        following = next((s for s in starts if s > end), len(t) - 1)
+        following = next((s for s in starts if s > end), None)
+        if following is None:
+            break  # the run ended in this flight: its time and apex are not known
         table["touchdown_time_s"].append(float(t[start]))
         table["stance_time_s"].append(float(t[end] - t[start]))
         table["flight_time_s"].append(float(t[following] - t[end]))
