@@ -73,7 +73,7 @@ class StateBridge:
                 f"the base quaternion (x, y, z, w) = {quaternion_xyzw} has norm {norm:.3g}: "
                 "an orientation needs a unit quaternion, e.g. (0, 0, 0, 1) for none"
             )
-        return np.asarray(pin.Quaternion(quaternion_xyzw / norm).toRotationMatrix())
+        return np.asarray(pin.Quaternion(quaternion_xyzw).normalized().toRotationMatrix())
 
     def to_pinocchio(
         self, qpos: npt.ArrayLike, qvel: npt.ArrayLike
