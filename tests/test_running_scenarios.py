@@ -11,6 +11,7 @@ from footfall.scenarios.common import builtin_scenarios
 from footfall.scenarios.max_down_force import max_down_force, survives_down_force
 from footfall.scenarios.registry import load_scenario, scenario_kind
 from footfall.scenarios.running import RunningScenario
+from footfall.sim import ForceWindow
 
 DATA = Path(__file__).resolve().parents[1] / "footfall/scenarios/data"
 RUNNING = ("run-perturbed", "stepping-stones", "force-focus", "sharp-turn", "speed-ramp")
@@ -85,6 +86,16 @@ def test_max_down_force_at_the_thesis_stance_time() -> None:
     assert survives_down_force(short, 750.0, 4.0, 4.0)
     assert not survives_down_force(short, 1000.0, 4.0, 4.0)
     assert not survives_down_force(replace(scenario, variants=(first,)), 750.0, 4.0, 4.0)
+
+
+def test_a_fallen_runner_reports_no_recovery() -> None:
+    scenario = RunningScenario.from_file("run-perturbed")
+    push = (ForceWindow(1.0, 3.0, np.array([0.0, 0.0, -1000.0])),)
+    down = replace(scenario.variants[0], perturbations=push)
+    (run,) = replace(scenario, variants=(down,), duration=3.0).run().runs
+    assert run.metrics["fell"] is True
+    assert run.metrics["fall_reason"] == "CoM too close to the ground"
+    assert run.metrics["recovery_steps"] is None
 
 
 def test_max_down_force_refuses_a_bound_that_is_not_a_positive_force(

@@ -1,3 +1,4 @@
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -6,8 +7,8 @@ import pytest
 from footfall.cli import main
 from footfall.errors import ScenarioError
 from footfall.scenarios.common import builtin_scenarios
-from footfall.scenarios.registry import load_scenario
 from footfall.scenarios.experiment import Run
+from footfall.scenarios.registry import load_scenario
 from footfall.scenarios.walking import WalkingScenario
 
 CRATER = (Path(__file__).resolve().parents[1] / "footfall/scenarios/data/crater.toml").read_text()
@@ -52,6 +53,16 @@ def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> N
     assert crater_metrics["fell"] is False
     assert crater_metrics["steps_taken"] == 22  # and the closing one
     assert crater_metrics["duration_s"] == pytest.approx(12.5)
+
+
+def test_crater_falls_with_a_step_adjustment_capped_at_0_6_m() -> None:
+    # The second push needs a 1.01 m adjustment; the thesis's point foot has no cap.
+    scenario = WalkingScenario.from_file("crater")
+    capped = replace(scenario, parameters=replace(scenario.parameters, max_adjustment=0.6))
+    metrics = capped.run().metrics
+    assert metrics["fell"] is True
+    assert metrics["duration_s"] == pytest.approx(4.07, abs=0.01)  # [s]
+    assert metrics["recovery_steps"] is None  # a fallen walker has not recovered
 
 
 def test_crater_footholds_are_back_on_the_plan_within_3_steps(
