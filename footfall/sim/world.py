@@ -88,7 +88,7 @@ class WorldDifference:
     payload
         An unmodelled mass, or None.
     friction
-        Sliding friction μ of the ground and the soles; None: MuJoCo's 1.0.
+        Sliding friction μ of the ground and the soles; None: the nominal world's 1.0.
     contact_solref, contact_solimp
         MuJoCo's contact softness of the ground and the soles; None: MuJoCo's defaults.
     joint_damping
