@@ -29,6 +29,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_math.py
 	bash benchmarks/peers/setup.sh  # TSID and PlaCo in their own venvs (once: ~7 min)
 	$(BIN)/python benchmarks/bench_wbc.py
+	$(BIN)/python benchmarks/bench_point_mass.py
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache
