@@ -99,7 +99,11 @@ class WalkingScenario(PerturbedExperiment):
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the scenario on the point-mass model and compute its metrics."""
         p = self.parameters
-        controller = WalkingController(self.footsteps, self.gait, p, self.terrain)
+        # The point mass's feet exist once they land: targets only where a foot lands on
+        # them (the same footholds, see WalkingController).
+        controller = WalkingController(
+            self.footsteps, self.gait, p, self.terrain, targets_every_tick=False
+        )
         start = controller.planner.reference(controller.sequence(), 0.0)
         initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
         log = simulate_point_mass(

@@ -129,6 +129,13 @@ class WalkingController:
         Ground for adjusted footholds; None keeps the planned heights.
     initial_velocity
         CoM velocity at the first update [m/s], for the observer.
+    targets_every_tick
+        Compute the point-foot step adjustment at every one of its moments, so that the
+        command's next foothold is always the current target (a swing foot follows it).
+        False, for a point-mass simulator whose foot exists only once it lands: compute
+        only the last one before each touch-down, at the touch-down, from the state kept
+        at its moment — each adjustment depends only on that state, so the foot lands where
+        it would have; in between the command shows the last target computed.
     """
 
     def __init__(
@@ -138,6 +145,7 @@ class WalkingController:
         parameters: WalkingParameters,
         terrain: Terrain | None = None,
         initial_velocity: npt.ArrayLike = (0.0, 0.0, 0.0),
+        targets_every_tick: bool = True,
     ) -> None:
         if not footsteps:
             raise InvalidInputError("the walking plan has no footsteps")
@@ -167,6 +175,9 @@ class WalkingController:
         self._last_time: float | None = None
         self._last_force = -gravity_force(parameters.mass)
         self._next_adjustment_time = -math.inf
+        self.targets_every_tick = targets_every_tick
+        # The inputs of the last point-foot adjustment not yet computed: t, CoM, F̂, sequence.
+        self._pending: tuple[float, ComState, FloatArray, ContactSequence] | None = None
 
     @property
     def placed_count(self) -> int:
@@ -237,6 +248,10 @@ class WalkingController:
             self._placed < len(self.planned)
             and self.planned[self._placed].touchdown_time <= t + 1e-9
         ):
+            if self._pending is not None:  # the target the foot would have landed on
+                if not self._next_fixed:
+                    self._adjust_point_foot(*self._pending)
+                self._pending = None
             self._placed += 1
             self._next_fixed = False
             self._next_adjustment_time = -math.inf
@@ -283,7 +298,11 @@ class WalkingController:
                 p.step_adjustment is StepAdjustment.POINT_FOOT
                 and time >= self._next_adjustment_time
             ):
-                self._adjust_point_foot(time, com, force_estimate, sequence)
+                if self.targets_every_tick:
+                    self._adjust_point_foot(time, com, force_estimate, sequence)
+                else:
+                    state = ComState(com.position.copy(), com.velocity.copy())
+                    self._pending = (time, state, force_estimate.copy(), sequence)
                 self._next_adjustment_time = time + p.adjustment_period
         self._last_time = time
         self._last_force = command.external_force
