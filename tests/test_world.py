@@ -239,6 +239,12 @@ def test_the_scenarios_of_the_world_table_load_for_both_robots() -> None:
         assert loaded["walk-slippery"].settings.world == WorldDifference(friction=0.4)
         assert loaded["walk-latency"].settings.sensing == Sensing(1e-3, 1e-2, 0, 1e-3, latency=2e-3)
         assert walk.settings.world == NOMINAL
+        # The run's header says what differs, and only then.
+        assert "world" not in walk.summary()
+        assert "sensing" not in walk.summary()
+        torso = get_robot(robot).torso_frame
+        assert f"; world: {payload[robot]:g} kg on {torso}" in loaded["walk-payload"].summary()
+        assert "; sensing: 2 ms late" in loaded["walk-latency"].summary()
 
 
 def test_the_observer_finds_an_unmodelled_payloads_weight(tmp_path: Path) -> None:

@@ -258,6 +258,12 @@ class WholeBodySettings:
     sensing: Sensing
     world: WorldDifference = NOMINAL
 
+    def differences(self) -> str:
+        """Return ``"; world: ..."`` and ``"; sensing: ..."`` where they differ (else "")."""
+        world = self.world.summary(self.robot)
+        sensing = self.sensing.summary()
+        return (f"; world: {world}" if world else "") + (f"; sensing: {sensing}" if sensing else "")
+
     @classmethod
     def read(cls, tables: RobotTables, model: RobotModel | None = None) -> WholeBodySettings:
         """Read the settings of ``tables``' robot (``model``: its model, if built already)."""

@@ -162,7 +162,7 @@ class BalanceScenario(StandingExperiment):
         return (
             f"{self.robot} in MuJoCo, {self.duration:g} s at 1000 Hz, "
             f"{len(self.perturbations)} perturbation(s)"
-        )
+        ) + self.settings.differences()
 
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the robot standing under the perturbations."""

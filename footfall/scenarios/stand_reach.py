@@ -171,7 +171,7 @@ class StandReachScenario(StandingExperiment):
         return (
             f"{self.robot} in MuJoCo: {self.reach.frame} reaches {len(self.reach.targets)} "
             f"target(s), {self.duration:g} s at 1000 Hz"
-        )
+        ) + self.settings.differences()
 
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the reach and measure each target's error at the end of its hold."""

@@ -134,7 +134,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             f"{self.robot} in MuJoCo: {planned_steps(self.footsteps)} steps and a closing one, "
             f"{self.duration:g} s at "
             f"1000 Hz, {len(self.perturbations)} perturbation(s)"
-        )
+        ) + self.settings.differences()
 
     def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
         """Return push times in footstep ``step``'s stance (default: mid-stance of the middle)."""

@@ -75,6 +75,20 @@ class Sensing:
             or self.joint_velocity
         )
 
+    def summary(self) -> str:
+        """Return the latency and noise in a few words (empty when exact)."""
+        parts = [f"{1e3 * self.latency:g} ms late"] if self.latency else []
+        for name, value, unit in (
+            ("base position", 1e3 * self.base_position, "mm"),
+            ("base orientation", 1e3 * self.base_orientation, "mrad"),
+            ("base velocity", self.base_velocity, "m/s, rad/s"),
+            ("joint positions", self.joint_position, "rad"),
+            ("joint velocities", self.joint_velocity, "rad/s"),
+        ):
+            if value:
+                parts.append(f"{name} ± {value:g} {unit}")
+        return ", ".join(parts)
+
     @property
     def exact(self) -> bool:
         """Whether the controller reads the state as it is (no noise, no latency)."""

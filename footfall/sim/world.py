@@ -157,6 +157,29 @@ class WorldDifference:
         """Whether the motors delay or filter the commanded torques."""
         return self.torque_delay > 0.0 or self.torque_time_constant > 0.0
 
+    def summary(self, description: RobotDescription) -> str:
+        """Return what differs, in a few words (empty for the nominal world)."""
+        parts = []
+        if self.mass_scale != 1.0:
+            parts.append(f"mass and inertia × {self.mass_scale:g}")
+        parts += [f"{body} × {factor:g}" for body, factor in self.body_mass_scales]
+        if self.payload is not None:
+            parts.append(f"{self.payload.mass:g} kg on {self.payload.body_name(description)}")
+        if self.friction is not None:
+            parts.append(f"friction {self.friction:g}")
+        if self.contact_solref is not None or self.contact_solimp is not None:
+            parts.append("soft contacts")
+        for name, value, unit in (
+            ("joint damping", self.joint_damping, "N m s/rad"),
+            ("joint friction", self.joint_friction, "N m"),
+            ("armature", self.joint_armature, "kg m²"),
+            ("torque delay", 1e3 * self.torque_delay, "ms"),
+            ("torque lag", 1e3 * self.torque_time_constant, "ms"),
+        ):
+            if value:
+                parts.append(f"{name} {value:g} {unit}")
+        return ", ".join(parts)
+
 
 NOMINAL = WorldDifference()
 """No difference: the simulated robot is the controller's model."""
