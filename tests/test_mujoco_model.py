@@ -197,7 +197,7 @@ def test_joint_damping_is_set_as_a_number_or_a_polynomial(
             self.damping = damping
 
     joint = Joint()
-    set_joint_damping(joint, wanted)  # type: ignore[arg-type]
+    set_joint_damping(joint, wanted)
     assert type(joint.damping) is type(damping)
     linear = joint.damping if isinstance(joint.damping, float) else joint.damping[0]
     assert linear == wanted
