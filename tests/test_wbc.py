@@ -230,3 +230,23 @@ def test_contact_corners_are_the_sole_inset_by_the_robots_margin(robot: RobotMod
     np.testing.assert_array_equal(default, sole.corners(robot.description.sole_margin))
     given = standard_controller(robot, WbcGains(sole_margin=0.0)).controller.contacts[LEFT].corners
     np.testing.assert_array_equal(given, sole.corners())
+
+
+def test_joint_limit_rows_the_torques_cannot_meet_are_dropped_not_the_tick(
+    robot: RobotModel,
+) -> None:
+    """In flight, joints rushing at their limits need more torque than they have."""
+    wbc = standard_controller(robot)
+    model = robot.model
+    q, v = robot.reference_configuration.copy(), np.zeros(robot.nv)
+    q[7:] = model.upperPositionLimit[7:] - 0.004  # every joint 4 mrad from its limit,
+    v[6:] = model.velocityLimit[6:]  # on its way there at full speed
+    robot.update(q, v)
+    problem = wbc.controller.build(()).problem
+    assert wbc.controller.solver.solve(problem).u is None  # infeasible with the rows
+    result = wbc.controller.solve(())
+    assert result.status is SolveStatus.OPTIMAL
+    assert result.joint_limits_relaxed
+    assert np.all(np.abs(result.torques) <= robot.torque_limits + 1e-9)
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    assert not standing_solve(wbc).joint_limits_relaxed  # an ordinary tick keeps its rows

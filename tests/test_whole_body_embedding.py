@@ -1,5 +1,7 @@
 """The whole-body embedding with scripted reduced controllers (no gait, no simulator)."""
 
+from collections.abc import Mapping
+
 import numpy as np
 import numpy.typing as npt
 import pytest
@@ -30,7 +32,13 @@ class Scripted:
         self.frozen: list[tuple[Side, FloatArray]] = []
         self.frame_targets: dict[str, FrameReference] = {}
 
-    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_force: npt.ArrayLike | None,
+        foot_forces: Mapping[Side, FloatArray] | None = None,
+    ) -> BodyCommand:
         self.applied.append(None if applied_force is None else np.asarray(applied_force))
         centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
         if t < 0.01:

@@ -15,6 +15,7 @@ from footfall.scenarios.stand import BalanceScenario
 from footfall.scenarios.stand_reach import StandReachScenario
 from footfall.scenarios.transition import TransitionScenario
 from footfall.scenarios.walking import WalkingScenario
+from footfall.scenarios.whole_body_run import WholeBodyRunScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 
 KINDS: dict[str, type[Experiment]] = {
@@ -26,6 +27,7 @@ KINDS: dict[str, type[Experiment]] = {
         BalanceScenario,
         WholeBodyWalkScenario,
         StandReachScenario,
+        WholeBodyRunScenario,
     )
 }
 """Every experiment kind by the name a scenario file's ``kind`` key gives it."""

@@ -11,8 +11,8 @@ Each 1 ms tick, :func:`run_whole_body`
    true state;
 3. updates the controller's model and asks the controller (any
    :class:`~footfall.whole_body.WholeBodyEmbedding`) for torques, feeding it the ground
-   reaction force of the last step (what force sensors in the feet measure), and times
-   the tick;
+   reaction force of the last step (what force sensors in the feet measure), in total
+   and per foot, and times the tick;
 4. steps MuJoCo and refreshes the viewer;
 5. logs one row and stops at a fall (the CoM below ``FALL_HEIGHT_RATIO`` of its standing
    height above the ground) or when MuJoCo diverges.
@@ -200,6 +200,7 @@ def _loop(
     rows: dict[str, list[FloatArray]] = {}
     fell = False
     measured: FloatArray | None = None  # the ground reaction force of the last step
+    measured_feet: dict[Side, FloatArray] | None = None  # and its share on each foot
     steps = round(duration / sim.dt)
     report_every = max(1, round(PROGRESS_PERIOD / sim.dt))
     for k in range(steps):
@@ -215,7 +216,7 @@ def _loop(
             q, v = sensor(q, v)
         begin = time.perf_counter()
         robot.update(q, v)
-        tick = embedding.update(t, measured)
+        tick = embedding.update(t, measured, measured_feet)
         elapsed = time.perf_counter() - begin
         try:
             sim.step(tick.result.torques)
@@ -226,6 +227,7 @@ def _loop(
             viewer.sync()
         # The feet's force sensors: in total, for the observer, and per foot, for the log.
         measured, per_foot = sim.ground_reaction_forces(foot_bodies)
+        measured_feet = {Side(side): force for side, force in zip(feet, per_foot, strict=True)}
         row = _row(t, truth, tick, soles, frames, measured, perturbation, elapsed)
         for side, force in zip(feet, per_foot, strict=True):
             row[f"{side}_contact_force"] = force

@@ -10,9 +10,13 @@ limits by constraint attractors (Sec. 3.3), solved by a backend from
 :mod:`footfall.wbc.solvers`. The controller knows no task kind and no foot: adding a task
 is adding an object to its list.
 
-If the QP fails, no NaN or unbounded torque leaves the controller: the last valid torques,
-clipped to the limits, are sent again (zero torques before any valid solution), and the
-result's status says why.
+If the QP is infeasible because the torque limits cannot give the accelerations the
+joint-limit attractors ask for (a leg stretching to its knee limit at take-off, in flight,
+where no contact force helps), it is solved again without those rows and the result says
+so (``joint_limits_relaxed``): a tick that keeps its tasks beats one that repeats old
+torques. If it still fails, no NaN or unbounded torque leaves the controller: the last
+valid torques, clipped to the limits, are sent again (zero torques before any valid
+solution), and the result's status says why.
 """
 
 from __future__ import annotations
@@ -124,6 +128,8 @@ class WbcResult:
         ``SolveStatus.OPTIMAL``, or how the solve failed (the fallback torques were sent).
     message
         Why it failed; empty when optimal.
+    joint_limits_relaxed
+        The joint-limit rows were dropped to make the QP feasible.
     """
 
     torques: FloatArray
@@ -133,6 +139,7 @@ class WbcResult:
     solve_time: float
     status: SolveStatus
     message: str = ""
+    joint_limits_relaxed: bool = False
 
 
 class WbcProblem(NamedTuple):
@@ -237,6 +244,11 @@ class WholeBodyController:
         _, problem, maps, dynamics = self.build(active)
         n_act, n_rho = dynamics.n_act, maps.generalized.shape[1]
         solution = self.solver.solve(problem)
+        relaxed = solution.u is None and problem.A.shape[0] > 0
+        if relaxed:
+            n = problem.H.shape[0]
+            free = problem._replace(A=np.zeros((0, n)), a_lower=np.zeros(0), a_upper=np.zeros(0))
+            solution = self.solver.solve(free)
         if solution.u is None:
             limit = self.robot.torque_limits
             return WbcResult(
@@ -255,4 +267,6 @@ class WholeBodyController:
             wrenches[name] = basis @ u[start : start + basis.shape[1]]
             start += basis.shape[1]
         qdd = dynamics.multibody_acceleration + dynamics.Q @ u
-        return WbcResult(u[:n_act], u[n_act:], wrenches, qdd, solution.solve_time, solution.status)
+        return WbcResult(
+            u[:n_act], u[n_act:], wrenches, qdd, solution.solve_time, solution.status, "", relaxed
+        )

@@ -6,8 +6,9 @@
   onto a robot (feet to sole frames, swings, torso heading, frame targets) and solves the
   whole-body QP;
 - :mod:`~footfall.whole_body.swing`: swing-foot trajectories (4.14)–(4.17);
-- adapters: :mod:`~footfall.whole_body.walking` (DCM walking) and
-  :mod:`~footfall.whole_body.balance` (standing balance).
+- adapters: :mod:`~footfall.whole_body.walking` (DCM walking),
+  :mod:`~footfall.whole_body.balance` (standing balance) and
+  :mod:`~footfall.whole_body.running` (BID running).
 """
 
 from __future__ import annotations
@@ -21,6 +22,11 @@ from footfall.whole_body.balance import (
 )
 from footfall.whole_body.command import BodyCommand, ReducedController, SwingGoal
 from footfall.whole_body.embedding import BodyTick, WholeBodyEmbedding
+from footfall.whole_body.running import (
+    RunningAdapter,
+    running_embedding,
+    straight_leg_com_height,
+)
 from footfall.whole_body.swing import SwingReference, SwingTrajectory, heading, yaw_quaternion
 from footfall.whole_body.walking import WalkingAdapter, mean_yaw, walking_embedding
 
@@ -31,6 +37,7 @@ __all__ = [
     "BodyCommand",
     "BodyTick",
     "ReducedController",
+    "RunningAdapter",
     "SwingGoal",
     "SwingReference",
     "SwingTrajectory",
@@ -40,6 +47,8 @@ __all__ = [
     "foot_lifts",
     "heading",
     "mean_yaw",
+    "running_embedding",
+    "straight_leg_com_height",
     "walking_embedding",
     "yaw_quaternion",
 ]

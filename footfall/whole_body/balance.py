@@ -13,7 +13,7 @@ keeps its orientation at the start. The scripts here: :func:`com_sine` (sway sid
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -86,7 +86,13 @@ class BalanceController:
         self._pd = pole_placement_gains(com_poles)  # negative: ë = k_p e + k_d ė
         self._weight = np.array([0.0, 0.0, mass * GRAVITY])
 
-    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_force: npt.ArrayLike | None,
+        foot_forces: Mapping[Side, FloatArray] | None = None,
+    ) -> BodyCommand:
         """Return F_ext,des of the PD law and the script's contacts at ``t`` [s].
 
         The applied force is not needed: the law feeds back the CoM state alone. The

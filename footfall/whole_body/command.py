@@ -16,6 +16,7 @@ adapter of its own controller to this protocol, in a file of its own:
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -45,6 +46,9 @@ class SwingGoal:
     report_frozen
         Call :meth:`ReducedController.swing_target_frozen` each tick once the swing can no
         longer follow a moving target.
+    touchdown_speed
+        Downward speed [m/s] of the sole at the touchdown time, and on after it until the
+        foot meets the ground (0: it lands at rest on the target).
     """
 
     target: FloatArray
@@ -52,6 +56,7 @@ class SwingGoal:
     touchdown_time: float
     step: int
     report_frozen: bool = False
+    touchdown_speed: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -95,11 +100,18 @@ class ReducedController(Protocol):
 
     initial_heading: float | None
 
-    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_force: npt.ArrayLike | None,
+        foot_forces: Mapping[Side, FloatArray] | None = None,
+    ) -> BodyCommand:
         """Return the command at time ``t`` [s] for the measured CoM state.
 
         ``applied_force`` [N] is the contact force applied since the last update (measured,
-        or what the whole body commanded), None before any.
+        or what the whole body commanded), None before any; ``foot_forces`` [N], where force
+        sensors measure them, the ground's force on each foot (world axes).
         """
         ...
 

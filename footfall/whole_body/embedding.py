@@ -24,7 +24,7 @@ It knows no gait: walking, balance and running are adapters
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Generic, TypeVar
 
@@ -43,6 +43,7 @@ from footfall.wbc import (
     FrameReference,
     FrameTask,
     QpSolver,
+    SolveStatus,
     StandardWbc,
     Task,
     WbcGains,
@@ -147,12 +148,18 @@ class WholeBodyEmbedding(Generic[Reduced]):
             self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
         self._commanded_force: FloatArray | None = None
 
-    def update(self, t: float, measured_contact_force: npt.ArrayLike | None = None) -> BodyTick:
+    def update(
+        self,
+        t: float,
+        measured_contact_force: npt.ArrayLike | None = None,
+        measured_foot_forces: Mapping[Side, FloatArray] | None = None,
+    ) -> BodyTick:
         """Return the torques and everything that led to them for time ``t`` [s].
 
         ``measured_contact_force`` [N] is the total ground reaction force since the last
         update; without it the reduced controller is fed the contact forces the last QP
-        solution asked for.
+        solution asked for. ``measured_foot_forces`` [N], the ground's force on each foot,
+        is handed on to the reduced controller (a runner senses its touch-downs by it).
 
         Raises
         ------
@@ -166,7 +173,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
             if measured_contact_force is None
             else as_array(measured_contact_force, "measured_contact_force", (3,))
         )
-        command = self.reduced.update(t, com, applied)
+        command = self.reduced.update(t, com, applied, measured_foot_forces)
         references: dict[str, FrameReference] = {}
         for side in Side:
             goal = command.swing.get(side)
@@ -190,8 +197,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
             task.reference = references.get(frame)
         self.wbc.com_wrench.external_force = command.external_force
         result = self.wbc.controller.solve(tuple(self._soles[side] for side in command.stance))
-        if result.wrenches:  # after a QP failure the last commanded force stands
-            self._commanded_force = np.sum([w[:3] for w in result.wrenches.values()], axis=0)
+        if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
+            self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))
         return BodyTick(command, command.stance, references, result)
 
     def _swing(
@@ -210,10 +217,13 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 goal.touchdown_time - t,
                 self.clearance,
             )
+            speed = goal.touchdown_speed
             try:
-                trajectory = SwingTrajectory.plan(*swing, self.terrain, self._sole_corners)
+                trajectory = SwingTrajectory.plan(
+                    *swing, self.terrain, self._sole_corners, touchdown_speed=speed
+                )
             except InvalidInputError:  # no apex clears the terrain: the plain profile
-                trajectory = SwingTrajectory.plan(*swing)
+                trajectory = SwingTrajectory.plan(*swing, touchdown_speed=speed)
             if heading_yaw is not None:
                 self._torso = QuaternionSpline(
                     [t, goal.touchdown_time],
@@ -221,8 +231,11 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 )
         else:
             trajectory = planned[1]
-            if float(np.linalg.norm(trajectory.target - goal.target)) > 1e-4:
-                trajectory = trajectory.retarget(t, goal.target)
+            if (
+                float(np.linalg.norm(trajectory.target - goal.target)) > 1e-4
+                or abs(trajectory.end_time - goal.touchdown_time) > 1e-3
+            ):
+                trajectory = trajectory.retarget(t, goal.target, goal.touchdown_time)
         if goal.report_frozen and trajectory.is_frozen(t):
             self.reduced.swing_target_frozen(side, trajectory.target)  # where it will land
         self._swings[side] = (goal.step, trajectory)

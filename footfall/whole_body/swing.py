@@ -108,6 +108,9 @@ class SwingTrajectory:
         z polynomial (4.14), 6th order with the mid-swing condition.
     orientation
         Quaternion polynomial from the lift-off to the touchdown yaw.
+    touchdown_speed
+        Downward speed [m/s] of the sole at touchdown; after it, the reference goes on down
+        at this speed until the foot meets the ground (0: it rests at the target).
     """
 
     start_time: float
@@ -120,6 +123,7 @@ class SwingTrajectory:
     horizontal: Polynomial
     vertical: Polynomial
     orientation: QuaternionSpline
+    touchdown_speed: float = 0.0
 
     @classmethod
     def plan(
@@ -133,10 +137,13 @@ class SwingTrajectory:
         clearance: float,
         terrain: Terrain | None = None,
         sole_corners: npt.ArrayLike | None = None,
+        touchdown_speed: float = 0.0,
     ) -> SwingTrajectory:
         """Return the swing from ``start`` to ``target`` [m] over ``duration`` [s] (4.14).
 
-        The mid-swing point is ``clearance`` [m] above the higher end. With a ``terrain``
+        The mid-swing point is ``clearance`` [m] above the higher end. The sole arrives at
+        rest, or coming down at ``touchdown_speed`` [m/s] (a runner's foot, which should
+        meet the ground when the CoM does, not hover above it). With a ``terrain``
         and the sole's ``sole_corners`` (sole frame, shape (k, 3)), it is raised to the
         least height at which no corner, turned by the lift-off or the touchdown yaw, is
         below the ground under it at any of ``CLEARANCE_SAMPLES`` instants: a 6th-order
@@ -157,6 +164,9 @@ class SwingTrajectory:
         t1 = t0 + as_positive_duration(duration, "duration")
         if not as_scalar(clearance, "clearance") >= 0.0:
             raise InvalidInputError(f"clearance must be >= 0, got {clearance}")
+        if not as_scalar(touchdown_speed, "touchdown_speed") >= 0.0:
+            raise InvalidInputError(f"touchdown_speed must be >= 0, got {touchdown_speed}")
+        v_td = float(touchdown_speed)
         orientation = QuaternionSpline(
             [t0, t1], [yaw_quaternion(start_yaw), yaw_quaternion(target_yaw)]
         )
@@ -166,13 +176,15 @@ class SwingTrajectory:
         # by a millimetre into the floor changes that by a fraction of one): no check.
         if terrain is None or sole_corners is None or isinstance(terrain, FlatTerrain):
             horizontal = _horizontal(t0, (begin[:2], np.zeros(2), np.zeros(2)), t1, end[:2])
-            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, nominal)
-            return cls(t0, t1, t0, t1, end, clearance, nominal, horizontal, vertical, orientation)
+            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, nominal, v_td)
+            return cls(
+                t0, t1, t0, t1, end, clearance, nominal, horizontal, vertical, orientation, v_td
+            )
         # z(t) is affine in the apex height h: z = z₀(t) + h B(t) with B ≥ 0 the polynomial
         # of the mid-swing condition alone; the least h keeping the sole above the ground
         # g(t) at every sample is max (g − z₀)/B where B > 0.
         times = np.linspace(t0, t1, CLEARANCE_SAMPLES)
-        base = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, 0.0)
+        base = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, 0.0, v_td)
         lift = _vertical(t0, (0.0, 0.0, 0.0), t1, 0.0, middle, 1.0)
         z0, b = base.evaluate(times), lift.evaluate(times)
         inside = b > 1e-3  # not at the ends, where the sole stands on the ground
@@ -192,8 +204,10 @@ class SwingTrajectory:
         assert best is not None
         apex, h0, h1, horizontal = best
         if apex <= nominal + MAX_EXTRA_APEX:
-            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex)
-            return cls(t0, t1, h0, h1, end, clearance, apex, horizontal, vertical, orientation)
+            vertical = _vertical(t0, (begin[2], 0.0, 0.0), t1, end[2], middle, apex, v_td)
+            return cls(
+                t0, t1, h0, h1, end, clearance, apex, horizontal, vertical, orientation, v_td
+            )
         raise InvalidInputError(
             f"no swing from {begin} to {end} clears the terrain with an apex up to "
             f"{MAX_EXTRA_APEX} m above the nominal {nominal:.3f} m"
@@ -203,19 +217,26 @@ class SwingTrajectory:
         """Return whether the target can no longer move at time ``t`` [s] (see retarget)."""
         return t >= self.horizontal_end - FROZEN_BEFORE_TOUCHDOWN
 
-    def retarget(self, t: float, target: npt.ArrayLike) -> SwingTrajectory:
+    def retarget(
+        self, t: float, target: npt.ArrayLike, end_time: float | None = None
+    ) -> SwingTrajectory:
         """Return the swing re-planned at time ``t`` [s] to a new ``target`` [m].
 
         The new reference continues the current one's position, velocity and acceleration
-        at ``t`` and touches down at the same time; in the last
-        ``FROZEN_BEFORE_TOUCHDOWN`` seconds of the horizontal motion, and outside the
-        swing, the trajectory is kept.
+        at ``t`` and touches down at ``end_time`` [s] (default: the same time; a runner's
+        previewed touch-down moves with its state), its horizontal motion ending as much
+        earlier as it did; in the last ``FROZEN_BEFORE_TOUCHDOWN`` seconds of the
+        horizontal motion, and outside the swing, the trajectory is kept.
         """
         time = as_scalar(t, "t")
         end = as_array(target, "target", (3,))
         if time <= self.start_time or self.is_frozen(time):
             return self
-        h0, h1 = max(time, self.horizontal_start), self.horizontal_end
+        t1 = self.end_time if end_time is None else as_scalar(end_time, "end_time")
+        h1 = self.horizontal_end + (t1 - self.end_time)
+        if h1 - FROZEN_BEFORE_TOUCHDOWN <= time:  # too late to end earlier: keep the end
+            t1, h1 = self.end_time, self.horizontal_end
+        h0 = max(time, self.horizontal_start)
         now = self.reference(h0)
         horizontal = _horizontal(
             h0, (now.position[:2], now.velocity[:2], now.acceleration[:2]), h1, end[:2]
@@ -225,20 +246,21 @@ class SwingTrajectory:
         # halfway through the remaining swing (always well inside, so the sextic stays
         # tame) moves up by max(0, Δz) and the end to the new height.
         rise = max(0.0, float(end[2] - self.target[2]))
-        middle = 0.5 * (time + self.end_time)
-        lifted = float(self.vertical.evaluate(middle)) + rise
+        middle = 0.5 * (time + t1)
+        lifted = float(self.vertical.evaluate(min(middle, self.end_time))) + rise
         vertical = _vertical(
             time,
             now_z,
-            self.end_time,
+            t1,
             end[2],
-            middle if self.end_time - time > 2 * MID_SWING_MARGIN else None,
+            middle if t1 - time > 2 * MID_SWING_MARGIN else None,
             lifted,
+            self.touchdown_speed,
         )
         apex = self.apex_height + rise
         return SwingTrajectory(
             self.start_time,
-            self.end_time,
+            t1,
             h0,
             h1,
             end,
@@ -247,6 +269,7 @@ class SwingTrajectory:
             horizontal,
             vertical,
             self.orientation,
+            self.touchdown_speed,
         )
 
     def reference(self, t: float) -> SwingReference:
@@ -260,6 +283,8 @@ class SwingTrajectory:
             self.horizontal.evaluate(th, d) if d == 0 or moving else np.zeros(2) for d in range(3)
         ]
         z = [float(self.vertical.evaluate(tz, d)) if d == 0 or swinging else 0.0 for d in range(3)]
+        if time > self.end_time and self.touchdown_speed > 0.0:  # on down to the ground
+            z = [z[0] - self.touchdown_speed * (time - self.end_time), -self.touchdown_speed, 0.0]
         position, velocity, acceleration = (np.array([*xy[d], z[d]]) for d in range(3))
         return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tz))
 
@@ -298,18 +323,19 @@ def _vertical(
     end: float,
     middle: float | None,
     apex: float,
+    touchdown_speed: float = 0.0,
 ) -> Polynomial:
     """Return the vertical polynomial z(t) of (4.14).
 
-    From ``start`` = (z, ż, z̈) at t0 to rest at ``end`` at t1, through ``apex`` at
-    ``middle`` when given.
+    From ``start`` = (z, ż, z̈) at t0 to ``end`` at t1, arriving with ż = −``touchdown_speed``
+    and z̈ = 0, through ``apex`` at ``middle`` when given.
     """
     conditions = [BoundaryCondition(t0, d, start[d]) for d in range(3)]
     if middle is not None:
         conditions.append(BoundaryCondition(middle, 0, apex))
     conditions += [
         BoundaryCondition(t1, 0, end),
-        BoundaryCondition(t1, 1, 0.0),
+        BoundaryCondition(t1, 1, -touchdown_speed),
         BoundaryCondition(t1, 2, 0.0),
     ]
     return Polynomial.from_boundary_conditions(conditions)

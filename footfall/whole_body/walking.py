@@ -12,6 +12,8 @@ plan's internals (placed footsteps, their sides) stay here and in :mod:`footfall
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import numpy as np
 import numpy.typing as npt
 
@@ -46,7 +48,13 @@ class WalkingAdapter:
         self.initial_heading: float | None = mean_yaw(first.yaw, second.yaw)
         self._heading: tuple[int, float] | None = None  # the last swing's, by footstep
 
-    def update(self, t: float, com: ComState, applied_force: npt.ArrayLike | None) -> BodyCommand:
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_force: npt.ArrayLike | None,
+        foot_forces: Mapping[Side, FloatArray] | None = None,
+    ) -> BodyCommand:
         """Return the walking command at time ``t`` [s] (see the module docstring)."""
         command = self.walking.update(t, com, applied_force)
         in_support = {self.footsteps[i].side for i in command.support}

@@ -1,0 +1,266 @@
+"""Whole-body running scenarios: BID running in MuJoCo (``kind = "whole-body-run"``).
+
+Beside the tables every whole-body scenario has (:mod:`footfall.scenarios.robot_experiment`),
+a file gives the virtual joystick (``[run]``: knot ``times`` [s] and ``speeds`` [m/s],
+optional ``yaw_rates`` [rad/s], the footholds' ``lateral_offset`` from the path [m] and the
+swings' ``clearance`` [m]) and the gait design of Sec. 6.7.1 (``[gait]``), scaled to the
+robot: ``flight_fraction`` f_flight, and as shares of the robot's straight-leg CoM height h
+(:func:`~footfall.whole_body.straight_leg_com_height`) the largest stride
+(``stride``, Δx_stride,max / h), the touch-down leg (``touchdown_leg``, l_leg,TD,max / h) and
+the nominal touch-down height (``touchdown_height``, Δz_TD,nominal / h), and the nominal
+apex rise ``apex_rise`` [m]. The defaults are the thesis's Toro values (f_flight 0.7,
+1.4 m, 0.86 m, 0.86 m, 0.06 m) over Talos's h = 0.928 m, standing in for Toro's, which the
+text does not give. ``preview`` is the BID preview's N. ``[robots.NAME]`` may replace the
+keys of both tables.
+
+The robot starts standing; the first stance begins at once on the foot of stance 0. The
+metrics compare the CoM with the joystick's path, where the soles landed with the BID
+targets, and list the phases' durations, the ground reaction forces and the joints'
+torques and speeds against their limits.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from footfall._typing import FloatArray
+from footfall.centroidal import GRAVITY
+from footfall.footsteps import Side
+from footfall.robot import RobotModel
+from footfall.robot.model import sole_frame_name
+from footfall.running import GaitDesign, Joystick, RunningParameters
+from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
+from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
+from footfall.sim import Perturbation
+from footfall.sim.loop import run_whole_body
+from footfall.whole_body import (
+    RunningAdapter,
+    WholeBodyEmbedding,
+    running_embedding,
+    straight_leg_com_height,
+)
+
+TORO_HEIGHT = 0.928
+"""The straight-leg CoM height [m] the thesis's Toro values are scaled by (Talos's)."""
+
+
+@dataclass(frozen=True)
+class WholeBodyRunScenario(WholeBodyExperiment):
+    """A whole-body running experiment, as read from a scenario file for one robot."""
+
+    kind = "whole-body-run"
+    robot_tables = frozenset({"run", "gait"})
+
+    settings: WholeBodySettings
+    times: tuple[float, ...]
+    speeds: tuple[float, ...]
+    yaw_rates: tuple[float, ...]
+    lateral_offset: float
+    clearance: float
+    parameters: RunningParameters
+    perturbations: tuple[Perturbation, ...]
+
+    @classmethod
+    def load(cls, file: ScenarioFile, robot: str | None) -> WholeBodyRunScenario:
+        """Read the robot's tables of a whole-body running scenario."""
+        tables = RobotTables.read(file.root, robot, cls.robot_tables)
+        model = RobotModel(tables.description)
+        run = tables.table("run")
+        times = tuple(float(t) for t in run.get("times", list))
+        speeds = tuple(float(v) for v in run.get("speeds", list))
+        yaw_rates = tuple(float(w) for w in run.get("yaw_rates", list, [0.0] * len(times)))
+        lateral_offset = run.get("lateral_offset", float)
+        clearance = run.get("clearance", float, 0.08)
+        run.finish()
+        gait = tables.table("gait")
+        h = straight_leg_com_height(tables.description)
+        scale = h / TORO_HEIGHT
+        design = GaitDesign(
+            flight_fraction=gait.get("flight_fraction", float, 0.7),
+            max_stride=h * gait.get("stride", float, 1.4 / TORO_HEIGHT),
+            max_touchdown_leg=h * gait.get("touchdown_leg", float, 0.86 / TORO_HEIGHT),
+            nominal_touchdown_height=h * gait.get("touchdown_height", float, 0.86 / TORO_HEIGHT),
+            nominal_apex_rise=gait.get("apex_rise", float, 0.06 * scale),
+        )
+        preview = gait.get("preview", int, 3)
+        gait.finish()
+        parameters = RunningParameters(
+            model.total_mass,
+            touchdown_height=design.nominal_touchdown_height,
+            apex_height=design.nominal_touchdown_height + design.nominal_apex_rise,
+            preview=preview,
+            max_touchdown_leg=design.max_touchdown_leg,
+            gait_design=design,
+        )
+        return cls(
+            *file.header(),
+            settings=WholeBodySettings.read(tables, model),
+            times=times,
+            speeds=speeds,
+            yaw_rates=yaw_rates,
+            lateral_offset=lateral_offset,
+            clearance=clearance,
+            parameters=parameters,
+            perturbations=tables.perturbations(),
+            duration=file.root.get("duration", float),
+        )
+
+    def summary(self) -> str:
+        """Return the robot, top speed, duration and perturbations of the run."""
+        return (
+            f"{self.robot} in MuJoCo: BID running up to {max(self.speeds):g} m/s, "
+            f"{self.duration:g} s at 1000 Hz, {len(self.perturbations)} perturbation(s)"
+        )
+
+    def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
+        """Return a push time in the middle of the run (the phase is where it falls)."""
+        return {"mid": 0.5 * self.duration}
+
+    def joystick(self, robot: RobotModel) -> Joystick:
+        """Return the virtual joystick from between the feet of ``robot`` standing."""
+        left, right = (
+            robot.frame_placement(sole_frame_name(robot.description, side.value)).translation
+            for side in Side
+        )
+        middle = 0.5 * (left + right)
+        return Joystick(
+            self.times,
+            self.speeds,
+            self.yaw_rates,
+            lateral_offset=self.lateral_offset,
+            start=(float(middle[0]), float(middle[1]), 0.0),
+        )
+
+    def embedding(self, robot: RobotModel, solver: str) -> WholeBodyEmbedding[RunningAdapter]:
+        """Return the scenario's runner on ``robot`` (its state current, standing)."""
+        return running_embedding(
+            robot,
+            self.joystick(robot),
+            self.parameters,
+            self.clearance,
+            self.settings.wbc_gains,
+            solver,
+        )
+
+    def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
+        """Simulate the scenario in MuJoCo and compute its metrics."""
+        solver = self.solver(options)
+        run = run_whole_body(
+            self.settings.robot,
+            lambda robot: self.embedding(robot, solver),
+            self.duration,
+            perturbations=self.perturbations,
+            sensing=self.settings.sensing,
+            progress=options.progress,
+            viewer=options.viewer,
+            video=options.video,
+        )
+        adapter = run.controller.reduced
+        log = dict(run.log)
+        metrics: dict[str, Any] = {"robot": self.robot, "fell": run.fell}
+        if log:
+            log["touchdown_times"] = np.array(adapter.touchdown_times)
+            log["footholds"] = np.array(adapter.running.placed).reshape(-1, 3)
+            metrics.update(self._metrics(log, run.controller.robot))
+        if run.video is not None:
+            metrics["video"] = str(run.video)
+        return ExperimentResult(self, (Run(self.name, log, metrics),))
+
+    def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
+        """Draw a Fig. 6.14-like plot: CoM against the joystick, footholds, GRF vs plan."""
+        if not result.log:
+            return []
+        return [plot_whole_body_run(result.log, self.label, out_dir)]
+
+    def _metrics(self, log: Mapping[str, FloatArray], robot: RobotModel) -> dict[str, Any]:
+        t = log["time"]
+        stance = log["in_stance"][:, 0] > 0.5
+        starts = np.flatnonzero(stance[1:] & ~stance[:-1]) + 1
+        ends = np.flatnonzero(~stance[1:] & stance[:-1]) + 1
+        flights = [
+            float(t[s] - t[e]) for e in ends for s in starts[starts > e][:1]
+        ]  # take-off to the next touch-down
+        stances = [float(t[e] - t[s]) for s in starts for e in ends[ends > s][:1]]
+        weight = self.settings.mass * GRAVITY
+        error = log["com"][:, :2] - log["joystick"][:, :2]
+        landed = _landed(log)
+        foothold_error = np.linalg.norm(landed[:, :2] - log["footholds"][: len(landed), :2], axis=1)
+        steady = t >= self.times[-1]
+        speed = 0.0
+        if np.count_nonzero(steady) > 1:
+            com = log["com"][steady]
+            span = t[steady][-1] - t[steady][0]
+            speed = float(np.linalg.norm(com[-1, :2] - com[0, :2]) / span)
+        limits = robot.model.velocityLimit[6:]
+        return {
+            "duration_s": float(t[-1]),
+            "touchdowns": len(log["touchdown_times"]),
+            "speed_mps": speed,
+            "flight_time_min_s": min(flights) if flights else 0.0,
+            "flight_fraction": (
+                float(np.sum(flights) / (np.sum(flights) + np.sum(stances))) if flights else 0.0
+            ),
+            "stance_time_s": float(np.mean(stances)) if stances else 0.0,
+            "peak_grf_body_weights": float(log["applied_force"][:, 2].max() / weight),
+            "com_error_rms_m": float(np.sqrt(np.mean(np.sum(error**2, axis=1)))),
+            "foothold_error_rms_m": (
+                float(np.sqrt(np.mean(foothold_error**2))) if foothold_error.size else 0.0
+            ),
+            "max_torque_ratio": float(log["torque_ratio"].max()),
+            "max_joint_speed_ratio": float(np.max(np.abs(log["joint_velocities"]) / limits)),
+            "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
+            "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
+            "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
+        }
+
+
+def _landed(log: Mapping[str, FloatArray]) -> FloatArray:
+    """Return where each sensed touch-down's sole stood [m], shape (touch-downs, 3).
+
+    The first foothold is the standing foot of stance 0, placed before the log begins.
+    """
+    t = log["time"]
+    stance_sides = log["stance_side"][:, 0]
+    landed = [log["footholds"][0]]
+    for touchdown in log["touchdown_times"]:
+        k = int(np.searchsorted(t, touchdown))
+        side = Side.LEFT if stance_sides[k] > 0.0 else Side.RIGHT
+        landed.append(log[f"{side.value}_sole"][k])
+    return np.array(landed)
+
+
+def plot_whole_body_run(log: Mapping[str, FloatArray], name: str, out_dir: Path) -> Path:
+    """Draw a Fig. 6.14-like plot of a whole-body run; return the PNG's path.
+
+    The CoM against the joystick path (x, y over time; top view with the footholds) and
+    the vertical ground reaction force against the BID plan's (6.45).
+    """
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = log["time"]
+    fig, axes = plt.subplots(3, 1, figsize=(9, 10), constrained_layout=True)
+    for axis, label in enumerate("xy"):
+        axes[0].plot(t, log["com"][:, axis], label=f"CoM {label}")
+        axes[0].plot(t, log["joystick"][:, axis], "k--", lw=0.8, label=f"joystick {label}")
+    axes[0].set(xlabel="t [s]", ylabel="[m]", title=f"{name}: CoM and joystick path")
+    axes[0].legend(loc="upper left", fontsize=8)
+    axes[1].plot(log["com"][:, 0], log["com"][:, 1], label="CoM")
+    axes[1].plot(log["joystick"][:, 0], log["joystick"][:, 1], "k--", lw=0.8, label="joystick")
+    feet = log["footholds"]
+    axes[1].plot(feet[:, 0], feet[:, 1], "o", mfc="none", label="BID footholds")
+    axes[1].set(xlabel="x [m]", ylabel="y [m]", title="top view")
+    axes[1].set_aspect("equal", adjustable="datalim")
+    axes[1].legend(loc="upper left", fontsize=8)
+    axes[2].plot(t, log["applied_force"][:, 2], label="measured")
+    axes[2].plot(t, log["force_command"][:, 2], "--", label="BID plan (6.45)")
+    axes[2].set(xlabel="t [s]", ylabel="F_z [N]", title="vertical ground reaction force")
+    axes[2].legend(loc="upper right", fontsize=8)
+    path = out_dir / f"{name}_running.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

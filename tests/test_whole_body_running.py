@@ -1,0 +1,115 @@
+"""BID running on the whole body: landing swings, sensed touch-downs, a closed loop."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError
+from footfall.footsteps import Side
+from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
+from footfall.scenarios.whole_body_run import WholeBodyRunScenario
+from footfall.whole_body import RunningAdapter, SwingTrajectory
+from footfall.whole_body.running import CONTACT_WEIGHT_SHARE, LANDING_GAP
+
+START, TARGET = np.array([0.0, -0.1, 0.0]), np.array([0.7, -0.05, 0.0])
+RUN = Path(__file__).parents[1] / "footfall" / "scenarios" / "data" / "run.toml"
+
+
+def landing_swing(speed: float) -> SwingTrajectory:
+    return SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.3, 0.08, touchdown_speed=speed)
+
+
+def test_a_landing_swing_comes_down_at_its_touchdown_speed_and_goes_on() -> None:
+    s, h = landing_swing(0.15), 1e-6
+    end = s.reference(0.3)
+    np.testing.assert_allclose(end.position, TARGET, atol=1e-12)
+    np.testing.assert_allclose(end.velocity, [0.0, 0.0, -0.15], atol=1e-9)
+    for t in (0.29, 0.31, 0.35):  # the vertical rate is the position's, across the end
+        ahead, behind = s.reference(t + h), s.reference(t - h)
+        rate = (ahead.position - behind.position) / (2 * h)
+        np.testing.assert_allclose(s.reference(t).velocity, rate, atol=1e-6)
+    assert s.reference(0.35).position[2] == pytest.approx(-0.15 * 0.05)
+    np.testing.assert_allclose(landing_swing(0.0).reference(0.35).position, TARGET, atol=1e-12)
+
+
+MOVED = TARGET + np.array([0.05, 0.0, 0.0])
+
+
+def test_a_retimed_swing_continues_the_reference_and_ends_at_the_new_time() -> None:
+    s = landing_swing(0.15)
+    moved = s.retarget(0.1, MOVED, end_time=0.27)
+    before, after = s.reference(0.1), moved.reference(0.1)
+    np.testing.assert_allclose(after.position, before.position, atol=1e-12)
+    np.testing.assert_allclose(after.velocity, before.velocity, atol=1e-10)
+    np.testing.assert_allclose(after.acceleration, before.acceleration, atol=1e-8)
+    end = moved.reference(0.27)
+    np.testing.assert_allclose(end.position, MOVED, atol=1e-12)
+    assert end.velocity[2] == pytest.approx(-0.15)
+
+
+def adapter() -> RunningAdapter:
+    runner = RunningController(
+        Joystick([0.0], [2.0]),
+        RunningParameters(50.0, stance_time=0.25, touchdown_height=0.95, apex_height=1.03),
+        touchdown_from_height=False,
+    )
+    return RunningAdapter(runner)
+
+
+APEX = ComState(np.array([0.0, 0.0, 1.03]), np.array([2.0, 0.0, 0.0]))
+FALLING = ComState(np.array([0.3, 0.0, 0.94]), np.array([2.0, 0.0, -1.2]))
+PUSH = np.array([0.0, 0.0, 2.0 * CONTACT_WEIGHT_SHARE * 50.0 * 9.81])  # [N]
+
+
+def test_flight_swings_both_feet_and_stance_starts_on_the_landing_foot_only() -> None:
+    a = adapter()
+    quiet = {Side.LEFT: np.zeros(3), Side.RIGHT: np.zeros(3)}
+    flight = a.update(0.0, APEX, None, quiet)
+    assert flight.stance == ()
+    landing, other = flight.swing[Side.LEFT], flight.swing[Side.RIGHT]  # stance 0: left
+    assert landing.report_frozen
+    assert not other.report_frozen
+    assert other.touchdown_time > landing.touchdown_time
+    assert landing.touchdown_speed > 0.0
+    # The swing ends LANDING_GAP above the target, as early as coming down takes.
+    target = a.running.target
+    assert landing.target[2] == pytest.approx(target[2] + LANDING_GAP)
+    np.testing.assert_array_equal(flight.external_force, 0.0)
+    # Below the touch-down height without contact it stays in flight; the other foot
+    # brushing the ground is no touch-down.
+    assert a.update(0.3, FALLING, PUSH, quiet).stance == ()
+    assert a.update(0.3, FALLING, PUSH, {**quiet, Side.RIGHT: PUSH}).stance == ()
+    landed = np.array([0.55, 0.1, LANDING_GAP])
+    a.swing_target_frozen(Side.LEFT, landed)
+    stance = a.update(0.31, FALLING, PUSH, {**quiet, Side.LEFT: PUSH})
+    assert stance.stance == (Side.LEFT,)
+    assert a.running.phase is RunningPhase.STANCE
+    np.testing.assert_allclose(a.running.placed[0], [0.55, 0.1, 0.0])
+    assert a.touchdown_times == [0.31]
+    assert set(stance.swing) == {Side.RIGHT}
+
+
+def test_a_runner_without_foot_forces_is_refused() -> None:
+    a = adapter()
+    with pytest.raises(InvalidInputError, match="foot forces"):
+        a.update(0.0, APEX, None)
+    with pytest.raises(InvalidInputError, match="touchdown_from_height=False"):
+        RunningAdapter(RunningController(Joystick([0.0], [2.0]), RunningParameters(50.0)))
+
+
+def test_g1_hops_into_running_with_sensed_touchdowns() -> None:
+    scenario = WholeBodyRunScenario.from_file(RUN, "g1").with_duration(1.0)
+    run = scenario.run().runs[0]
+    log, metrics = run.log, run.metrics
+    assert not metrics["fell"]
+    assert metrics["touchdowns"] >= 2
+    assert metrics["flight_time_min_s"] >= 0.04
+    assert metrics["qp_failures"] == 0
+    t = log["time"]
+    for touchdown in log["touchdown_times"]:  # each sensed on its landing foot
+        k = int(np.searchsorted(t, touchdown))
+        side = "left" if log["stance_side"][k, 0] > 0 else "right"
+        assert log[f"{side}_contact_force"][k - 1, 2] > CONTACT_WEIGHT_SHARE * 33.0 * 9.81
+        assert log["in_stance"][k - 2, 0] == 0.0
