@@ -231,29 +231,43 @@ def plot_walking(
     colours = ("tab:red", "tab:green", "tab:blue")
     paths = []
 
-    fig, axes = plt.subplots(2, 1, figsize=(10.0, 7.0), sharex=True)
+    fig, axes = plt.subplots(2, 1, figsize=(11.0, 7.0), sharex=True)
     for i, axis in enumerate("xyz"):
         axes[0].plot(t, log["dcm"][:, i], color=colours[i], label=f"ξ_{axis}")
-        axes[0].plot(t, log["dcm_target"][:, i], "k--", linewidth=0.8)
+        if "dcm_ref" in log:  # the plan, continuous; leaning shifts it by (5.79)
+            axes[0].plot(t, log["dcm_ref"][:, i], "k--", linewidth=0.8)
+        axes[0].plot(t, log["dcm_target"][:, i], ":", color=colours[i], linewidth=1.0)
         axes[1].plot(t, log["ecmp_realised"][:, i], color=colours[i], label=f"eCMP_{axis}")
         axes[1].plot(t, log["ecmp_ref"][:, i], "k--", linewidth=0.8)
-    axes[0].set_ylabel("DCM [m]\n(dashed: reference,\nleaning included)")
+    axes[0].set_ylabel("DCM [m]\n(dashed: plan,\ndotted: leaning target)")
     axes[1].set_ylabel("eCMP [m]\n(dashed: planned foot)")
     axes[1].set_xlabel("time [s]")
     axes[0].set_title(f"{name}: DCM and eCMP tracking (cf. Fig. 5.11)")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-        ax.legend(ncol=3, loc="upper left")
+        legend_beside(ax)
     paths.append(save_figure(fig, out_dir / "dcm_ecmp.png", 120))
 
     planned, placed = log["planned_footholds"], log["footholds"]
     n_placed = int(np.sum(log["touchdown_times"] <= t[-1] + 1e-9))
-    fig, (side, top) = plt.subplots(2, 1, figsize=(10.0, 8.0), sharex=True)
-    xs = np.linspace(
+    x_range = (
         min(planned[:, 0].min(), log["com"][:, 0].min()) - 0.5,
         max(planned[:, 0].max(), log["com"][:, 0].max()) + 0.5,
-        400,
     )
+    y_values = np.concatenate((planned[:, 1], placed[:n_placed, 1], log["com"][:, 1]))
+    y_range = (float(y_values.min()) - 0.15, float(y_values.max()) + 0.15)
+    side_height = 3.5  # [in]; the top view as tall as its data at the side view's scale
+    top_height = float(
+        np.clip(8.0 * (y_range[1] - y_range[0]) / (x_range[1] - x_range[0]), 1.5, 6.0)
+    )
+    fig, (side, top) = plt.subplots(
+        2,
+        1,
+        figsize=(11.0, side_height + top_height + 1.0),
+        sharex=True,
+        gridspec_kw={"height_ratios": (side_height, top_height)},
+    )
+    xs = np.linspace(*x_range, 400)
     side.fill_between(
         xs,
         terrain.height(xs, 0.0 * xs),
@@ -274,13 +288,14 @@ def plot_walking(
         ax.grid(True, alpha=0.3)
     side.set_ylabel("z [m]")
     side.set_title(f"{name}: side and top view (cf. Fig. 5.9)")
-    side.legend(loc="upper left", ncol=3)
+    legend_beside(side)
     top.set_ylabel("y [m]")
     top.set_xlabel("x [m]")
-    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlim(*x_range)
+    top.set_ylim(*y_range)
     paths.append(save_figure(fig, out_dir / "terrain_views.png", 120))
 
-    fig, ax = plt.subplots(figsize=(10.0, 3.5))
+    fig, ax = plt.subplots(figsize=(11.0, 3.5))
     for i, axis in enumerate("xyz"):
         ax.plot(t, log["perturbation"][:, i], color=colours[i], linewidth=0.8, label=f"F_{axis}")
         ax.plot(t, log["force_estimate"][:, i], "--", color=colours[i], label=f"F̂_{axis}")
@@ -288,9 +303,14 @@ def plot_walking(
     ax.set_ylabel("force [N]\n(dashed: observer)")
     ax.set_title(f"{name}: unknown force and its estimate (cf. Fig. 5.16)")
     ax.grid(True, alpha=0.3)
-    ax.legend(ncol=6, loc="upper right")
+    legend_beside(ax)
     paths.append(save_figure(fig, out_dir / "force_estimate.png", 120))
     return paths
+
+
+def legend_beside(ax: Any, **options: Any) -> None:
+    """Put the axes' legend to their right, where it covers no data."""
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0, **options)
 
 
 def plot_push_envelope(

@@ -1,8 +1,9 @@
 """The largest permanent downward force a point-mass runner withstands (thesis Sec. 6.8.1).
 
 The thesis reports 750 N, 1.5 times the weight of its 50 kg runner: beyond it the CoM hits
-the ground. Here the force is switched on at ``start`` and held; the runner must still run
-``hold`` seconds later. The magnitude is bisected by
+the ground. Here the force is switched on at ``start`` (4 s, as in Fig. 6.10) and held; the
+runner must still run ``hold`` seconds later (4 s, Fig. 6.10's). The stance time the
+thesis does not state decides the limit (docs/max-down-force.md). The magnitude is bisected by
 :func:`~footfall.scenarios.bisection.bisect_limit`.
 """
 
@@ -33,7 +34,7 @@ def max_down_force(
     scenario: RunningScenario,
     upper: float = 2000.0,
     iterations: int = 8,
-    start: float = 2.0,
+    start: float = 4.0,
     hold: float = 4.0,
     progress: Callable[[float, bool], None] | None = None,
 ) -> Bracket:

@@ -22,7 +22,7 @@ from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.errors import ScenarioError
 from footfall.footsteps import Footstep, Side, SteppingStonesTerrain, Terrain
-from footfall.report import save_figure
+from footfall.report import legend_beside, save_figure
 from footfall.running import (
     FootholdList,
     FootholdReference,
@@ -393,11 +393,18 @@ def plot_running(
             ax.set_ylabel(yl)
             ax.grid(True, alpha=0.3)
         row[0].set_title(run.name, loc="left")
-    axes[0, 2].legend(loc="upper right", markerscale=8)
+    legend_beside(axes[0, 2], markerscale=8)
     fig.suptitle(f"{name}: phase plots (cf. Fig. 6.10; star: start)")
     paths.append(save_figure(fig, out_dir / "running_phase.png", 110))
 
-    fig, (top, errors) = plt.subplots(2, 1, figsize=(11.0, 7.5))
+    points = np.concatenate(
+        [np.vstack((run.log["com"][:, :2], run.log["desired_footholds"][:, :2])) for run in runs]
+    )
+    low, high = points.min(axis=0) - 0.15, points.max(axis=0) + 0.15
+    top_height = float(np.clip(9.0 * (high[1] - low[1]) / (high[0] - low[0]), 1.5, 6.0))
+    fig, (top, errors) = plt.subplots(
+        2, 1, figsize=(12.0, top_height + 4.0), gridspec_kw={"height_ratios": (top_height, 3.0)}
+    )
     if isinstance(terrain, SteppingStonesTerrain):
         for cx, cy, _, half in terrain.stones:
             top.add_patch(Rectangle((cx - half, cy - half), 2 * half, 2 * half, color="0.85"))
@@ -406,22 +413,24 @@ def plot_running(
         (line,) = top.plot(
             log["com"][:, 0], log["com"][:, 1], linewidth=0.8, label=f"CoM ({run.name})"
         )
-        top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "x", color=line.get_color())
-        error = np.linalg.norm((log["footholds"] - log["desired_footholds"])[:, :2], axis=1)
-        errors.plot(
-            np.arange(error.size), 100 * error, "o-", color=line.get_color(), label=run.name
-        )
-    desired = runs[0].log["desired_footholds"]
-    top.plot(desired[:, 0], desired[:, 1], "ko", markersize=3, label="desired footholds")
-    top.set_aspect("equal", adjustable="datalim")
+        colour = line.get_color()
+        desired = log["desired_footholds"]
+        top.plot(desired[:, 0], desired[:, 1], "o", color=colour, mfc="none", markersize=5)
+        top.plot(log["footholds"][:, 0], log["footholds"][:, 1], "x", color=colour)
+        error = np.linalg.norm((log["footholds"] - desired)[:, :2], axis=1)
+        errors.plot(np.arange(error.size), 100 * error, "o-", color=colour, label=run.name)
+    top.plot([], [], "ko", mfc="none", markersize=5, label="desired footholds")
+    top.plot([], [], "kx", label="placed footholds")
+    top.set_xlim(low[0], high[0])
+    top.set_ylim(low[1], high[1])
     top.set_xlabel("x [m]")
     top.set_ylabel("y [m]")
-    top.legend(loc="best", fontsize=8)
-    top.set_title(f"{name}: CoM and footholds (x: placed)")
+    legend_beside(top, fontsize=8)
+    top.set_title(f"{name}: CoM and footholds (o: desired, x: placed)")
     errors.set_xlabel("step")
     errors.set_ylabel("foothold error [cm]")
     errors.grid(True, alpha=0.3)
-    errors.legend()
+    legend_beside(errors)
     paths.append(save_figure(fig, out_dir / "running_footholds.png", 110))
 
     steps = runs[0].metrics["per_step"]
@@ -451,6 +460,6 @@ def plot_running(
         ax.set_ylabel("deviation [mm]")
         ax.set_title(f"{name}: force-ray intersection about its mean (cf. Fig. 6.12)")
         ax.grid(True, alpha=0.3)
-        ax.legend()
+        legend_beside(ax)
         paths.append(save_figure(fig, out_dir / "force_focus.png", 110))
     return paths
