@@ -55,6 +55,20 @@ def test_crater_is_walked_without_a_fall(crater_metrics: dict[str, object]) -> N
     assert crater_metrics["duration_s"] == pytest.approx(12.5)
 
 
+def test_point_mass_lean_observer_lags_a_ramp_by_rate_over_gain() -> None:
+    # The observer (5.70)-(5.75) is first order in the force: against a force rising at
+    # 15 N/s its estimate lags by rate / k_F = 1.5 N once the start transient (1/k_F =
+    # 0.1 s) has died out. The walker leans into the growing force without falling.
+    scenario = WalkingScenario.from_file("point-mass-lean")
+    (run,) = scenario.run().runs
+    assert run.metrics["fell"] is False
+    log = run.log
+    ramp = (log["time"] > 2.0) & (log["time"] < 11.0)
+    lag = log["perturbation"][ramp, 1] - log["force_estimate"][ramp, 1]
+    np.testing.assert_allclose(lag, 15.0 / scenario.parameters.observer_gain, atol=0.01)  # [N]
+    np.testing.assert_allclose(log["force_estimate"][ramp][:, [0, 2]], 0.0, atol=0.01)
+
+
 def test_crater_falls_with_a_step_adjustment_capped_at_0_6_m() -> None:
     # The second push needs a 1.01 m adjustment; the thesis's point foot has no cap.
     scenario = WalkingScenario.from_file("crater")
