@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from footfall.centroidal import ComState
+from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidInputError, NonFiniteValueError
 from footfall.footsteps import FlatTerrain, PointFootGait, straight_walk
 from footfall.sim import Push, simulate_point_mass
@@ -97,3 +97,42 @@ def test_fixing_a_foothold_after_the_last_placement_is_refused() -> None:
     controller.update(FOOTSTEPS[-1].touchdown_time, ComState(np.zeros(3) + 0.8, np.zeros(3)))
     with pytest.raises(InvalidInputError, match="every footstep"):
         controller.fix_next_foothold(np.zeros(3))
+
+
+def test_a_fall_is_found_at_the_tick_a_check_at_every_tick_finds_it() -> None:
+    # Free fall from 1 m: the CoM first comes within 0.3 m of the ground at the first tick
+    # k with 1 - g (k dt)^2 / 2 < 0.3; the ground is checked in batches, and the log ends
+    # there all the same.
+    def falls(t: float, com: ComState, _: object) -> CentroidalCommand:
+        return CentroidalCommand(np.zeros(3), (), np.zeros((0, 3)), 0)
+
+    start = ComState(np.array([0.0, 0.0, 1.0]), np.zeros(3))
+    log = simulate_point_mass(falls, start, MASS, FlatTerrain(), 2.0, dt=1e-3)
+    first = int(np.ceil(np.sqrt(2.0 * 0.7 / 9.81) / 1e-3))
+    assert log.fell
+    assert log.fall_reason == "CoM too close to the ground"
+    assert len(log.time) == first + 1
+    assert log.time[-1] == pytest.approx(first * 1e-3)
+
+
+def test_targets_computed_only_at_touch_down_give_the_same_walk() -> None:
+    parameters = WalkingParameters(
+        MASS, DZ_VRP, step_adjustment=StepAdjustment.POINT_FOOT, max_adjustment=1.0
+    )
+    logs = []
+    for every_tick in (True, False):
+        controller = WalkingController(
+            FOOTSTEPS, GAIT, parameters, FlatTerrain(), targets_every_tick=every_tick
+        )
+        start = controller.planner.reference(controller.sequence(), 0.0).dcm
+        push = Push(1.2, np.array([0.0, 0.4, 0.0]))
+        logs.append(
+            simulate_point_mass(
+                controller.update, ComState(start, np.zeros(3)), MASS, FlatTerrain(), 4.0, [push]
+            )
+        )
+    eager, lazy = logs
+    assert not eager.fell
+    assert len(eager.footholds) >= 8
+    np.testing.assert_array_equal(lazy.footholds, eager.footholds)
+    np.testing.assert_array_equal(np.array(lazy.com), np.array(eager.com))

@@ -5,6 +5,7 @@ from scipy.integrate import solve_ivp
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError
 from footfall.footsteps import FlatTerrain, Footstep, Side
+from footfall.math import time_vector
 from footfall.running import (
     FootholdList,
     GaitDesign,
@@ -16,6 +17,7 @@ from footfall.running import (
     first_foothold,
     horizontal_parameters,
     keep_side,
+    terminal_velocity_map,
     touchdown_state,
     vertical_preview,
 )
@@ -158,6 +160,24 @@ def test_preview_only_where_used_gives_the_same_run() -> None:
     assert len(eager.footholds) == len(lazy.footholds) >= 4
     np.testing.assert_allclose(lazy.footholds, eager.footholds, atol=1e-9)
     np.testing.assert_allclose(np.array(lazy.com), np.array(eager.com), atol=1e-9)
+
+
+def test_terminal_velocity_rows_equal_the_chained_stance_maps() -> None:
+    # (6.40)-(6.41) by a backward recursion of rows, against the forward chain of (6.38)
+    # and (6.39) evaluated at the last take-off.
+    rng = np.random.default_rng(7)
+    stances = vertical_preview(0.95, -1.1, [0.0, 0.05, -0.02, 0.03], [0.25] * 4, 0.95, 1.03)
+    rows = terminal_velocity_map(stances)
+    for _ in range(5):
+        tau, feet = rng.normal(size=2), rng.normal(size=4)
+        p = horizontal_parameters(stances, tau, feet)
+        velocity = time_vector(stances[-1].vertical.stance_time, 5, 1) @ p[-1]
+        assert rows.touchdown @ tau + rows.foot @ feet == pytest.approx(velocity, abs=1e-9)
+        for index in range(4):  # each foothold, solved for, stops the last stance
+            solved = feet.copy()
+            solved[index] = rows.foothold(tau, feet, index)
+            stop = horizontal_parameters(stances, tau, solved)[-1]
+            assert time_vector(0.25, 5, 1) @ stop == pytest.approx(0.0, abs=1e-9)
 
 
 def test_footholds_track_a_foothold_list_better_with_longer_previews() -> None:

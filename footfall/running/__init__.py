@@ -30,8 +30,10 @@ from footfall.running.horizontal import (
 from footfall.running.reference import DesiredFoothold, FootholdList, FootholdReference, Joystick
 from footfall.running.targeting import (
     PreviewedStance,
+    TerminalVelocityMap,
     first_foothold,
     horizontal_parameters,
+    terminal_velocity_map,
     vertical_preview,
 )
 from footfall.running.vertical import (
@@ -53,6 +55,7 @@ __all__ = [
     "RunningParameters",
     "RunningPhase",
     "StanceMaps",
+    "TerminalVelocityMap",
     "VerticalPlan",
     "adjusted_touchdown_height",
     "apex_height",
@@ -70,6 +73,7 @@ __all__ = [
     "rest_null_space_parameter",
     "spread_matrix",
     "stance_maps",
+    "terminal_velocity_map",
     "time_to_apex",
     "time_to_touchdown",
     "touchdown_state",

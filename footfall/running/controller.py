@@ -4,9 +4,11 @@ Flight → stance when the CoM is below z_TD and falling; stance → flight afte
 (Sec. 6.2). In flight the touch-down state is previewed by (6.7) and the first foothold is
 the control variable of the targeting (6.42). At touch-down the stance plan is frozen; in
 stance its force (6.44)–(6.45) is commanded while the take-off is predicted by (6.43) and
-the next foothold becomes the control variable. Previewed footholds keep their legs from
-crossing (Fig. 6.7), and active leg length control (6.53) lowers touch-downs whose leg
-would be too long. With a :class:`~footfall.running.reference.Joystick` and a
+the next foothold becomes the control variable. Footholds keep their legs from crossing
+(Fig. 6.7) — the previewed ones, and the first, (6.42)'s, against the foot placed before it
+(the second then takes over the terminal constraint) — and active leg length control
+(6.53) lowers touch-downs whose leg would be too long. With a
+:class:`~footfall.running.reference.Joystick` and a
 :class:`~footfall.running.gait.GaitDesign`, the gait follows the commanded speed
 (6.47)–(6.52).
 """

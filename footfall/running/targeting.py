@@ -4,9 +4,11 @@ The BID preview chains N ≥ 2 stances. Vertically each stance aims at the apex 
 floor (6.15)–(6.17), the last at rest (ż_TO,N = 0), and the flights between them follow from
 the take-offs (6.5)–(6.6). Horizontally, per axis, each stance's parameters are
 p_i = A_TD,i τ_i + e_i^⊕ χ_foot,i (6.38) and the next touch-down is τ_{i+1} = S_i p_i (6.39).
-Chaining them, p_N is affine in τ₁ and the footholds (6.40); the terminal constraint
-χ̇_TO,N = 0 (6.41) then fixes the first foothold, the control variable, while all later
-footholds are the desired ones (6.42).
+Chaining them, p_N is affine in τ₁ and the footholds (6.40), and so is the last take-off
+velocity (:func:`terminal_velocity_map`); the terminal constraint χ̇_TO,N = 0 (6.41) then
+fixes the first foothold, the control variable, while all later footholds are the desired
+ones (6.42) — or, where the first must not cross the other leg, any one foothold given the
+rest.
 """
 
 from __future__ import annotations
