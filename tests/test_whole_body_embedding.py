@@ -13,7 +13,7 @@ from footfall.footsteps import Side
 from footfall.math import from_rotation_matrix
 from footfall.robot import TALOS, RobotModel
 from footfall.wbc import FrameReference, SolveStatus
-from footfall.whole_body import BodyCommand, SwingGoal, WholeBodyEmbedding
+from footfall.whole_body import BodyCommand, FootMeasurement, SwingGoal, WholeBodyEmbedding
 from footfall.whole_body.swing import FROZEN_BEFORE_TOUCHDOWN
 
 LEFT, RIGHT = "footfall_left_sole", "footfall_right_sole"
@@ -37,7 +37,7 @@ class Scripted:
         t: float,
         com: ComState,
         applied_force: npt.ArrayLike | None,
-        foot_forces: Mapping[Side, FloatArray] | None = None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
     ) -> BodyCommand:
         self.applied.append(None if applied_force is None else np.asarray(applied_force))
         centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)

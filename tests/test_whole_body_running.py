@@ -1,5 +1,6 @@
 """BID running on the whole body: landing swings, sensed touch-downs, a closed loop."""
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -7,13 +8,21 @@ import pytest
 
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError
-from footfall.footsteps import Side
+from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
-from footfall.whole_body import RunningAdapter, SwingTrajectory
+from footfall.walking import WalkingController, WalkingParameters
+from footfall.whole_body import (
+    FootMeasurement,
+    RunningAdapter,
+    SwingTrajectory,
+    WalkingAdapter,
+    WalkToRunAdapter,
+)
 from footfall.whole_body.running import CONTACT_WEIGHT_SHARE, LANDING_GAP
 
 START, TARGET = np.array([0.0, -0.1, 0.0]), np.array([0.7, -0.05, 0.0])
+WALKING = WalkingParameters(50.0, 0.8)
 RUN = Path(__file__).parents[1] / "footfall" / "scenarios" / "data" / "run.toml"
 
 
@@ -63,32 +72,41 @@ FALLING = ComState(np.array([0.3, 0.0, 0.94]), np.array([2.0, 0.0, -1.2]))
 PUSH = np.array([0.0, 0.0, 2.0 * CONTACT_WEIGHT_SHARE * 50.0 * 9.81])  # [N]
 
 
+def feet(left: np.ndarray, right: np.ndarray) -> dict[Side, FootMeasurement]:
+    soles = {Side.LEFT: [0.55, 0.1, 0.004], Side.RIGHT: [0.1, -0.1, 0.05]}
+    forces = {Side.LEFT: left, Side.RIGHT: right}
+    return {side: FootMeasurement(np.array(soles[side]), 0.3, forces[side]) for side in Side}
+
+
 def test_flight_swings_both_feet_and_stance_starts_on_the_landing_foot_only() -> None:
     a = adapter()
-    quiet = {Side.LEFT: np.zeros(3), Side.RIGHT: np.zeros(3)}
-    flight = a.update(0.0, APEX, None, quiet)
+    quiet = np.zeros(3)
+    flight = a.update(0.0, APEX, None, feet(quiet, quiet))
     assert flight.stance == ()
     landing, other = flight.swing[Side.LEFT], flight.swing[Side.RIGHT]  # stance 0: left
-    assert landing.report_frozen
-    assert not other.report_frozen
     assert other.touchdown_time > landing.touchdown_time
     assert landing.touchdown_speed > 0.0
     # The swing ends LANDING_GAP above the target, as early as coming down takes.
-    target = a.running.target
+    target = a.running.target.copy()
     assert landing.target[2] == pytest.approx(target[2] + LANDING_GAP)
+    assert landing.touchdown_time == pytest.approx(
+        a.running.touchdown_time - LANDING_GAP / landing.touchdown_speed
+    )
     np.testing.assert_array_equal(flight.external_force, 0.0)
     # Below the touch-down height without contact it stays in flight; the other foot
     # brushing the ground is no touch-down.
-    assert a.update(0.3, FALLING, PUSH, quiet).stance == ()
-    assert a.update(0.3, FALLING, PUSH, {**quiet, Side.RIGHT: PUSH}).stance == ()
-    landed = np.array([0.55, 0.1, LANDING_GAP])
-    a.swing_target_frozen(Side.LEFT, landed)
-    stance = a.update(0.31, FALLING, PUSH, {**quiet, Side.LEFT: PUSH})
+    assert a.update(0.3, FALLING, PUSH, feet(quiet, quiet)).stance == ()
+    assert a.update(0.3, FALLING, PUSH, feet(quiet, PUSH)).stance == ()
+    stance = a.update(0.31, FALLING, PUSH, feet(PUSH, quiet))
     assert stance.stance == (Side.LEFT,)
     assert a.running.phase is RunningPhase.STANCE
-    np.testing.assert_allclose(a.running.placed[0], [0.55, 0.1, 0.0])
+    # The point foot where the sole is measured, on the ground it aimed at.
+    np.testing.assert_allclose(a.running.placed[0], [0.55, 0.1, target[2]])
     assert a.touchdown_times == [0.31]
     assert set(stance.swing) == {Side.RIGHT}
+    # In stance the force is along the leg, from the foot to the CoM (6.46).
+    leg = FALLING.position - a.running.placed[0]
+    np.testing.assert_allclose(np.cross(stance.external_force, leg), 0.0, atol=1e-9)
 
 
 def test_a_runner_without_foot_forces_is_refused() -> None:
@@ -99,10 +117,14 @@ def test_a_runner_without_foot_forces_is_refused() -> None:
         RunningAdapter(RunningController(Joystick([0.0], [2.0]), RunningParameters(50.0)))
 
 
-def test_g1_hops_into_running_with_sensed_touchdowns() -> None:
-    scenario = WholeBodyRunScenario.from_file(RUN, "g1").with_duration(1.0)
-    run = scenario.run().runs[0]
+def test_g1_walks_then_runs_with_sensed_touchdowns() -> None:
+    scenario = WholeBodyRunScenario.from_file(RUN, "g1")
+    assert scenario.walk is not None
+    short = replace(scenario, walk=replace(scenario.walk, steps=2))
+    run = short.with_duration(2.6).run().runs[0]
     log, metrics = run.log, run.metrics
+    start = metrics["run_start_s"]
+    assert start == pytest.approx(3 * 0.6, abs=2e-3)  # footstep 3 lands after 3 steps of 0.6 s
     assert not metrics["fell"]
     assert metrics["touchdowns"] >= 2
     assert metrics["flight_time_min_s"] >= 0.04
@@ -113,3 +135,11 @@ def test_g1_hops_into_running_with_sensed_touchdowns() -> None:
         side = "left" if log["stance_side"][k, 0] > 0 else "right"
         assert log[f"{side}_contact_force"][k - 1, 2] > CONTACT_WEIGHT_SHARE * 33.0 * 9.81
         assert log["in_stance"][k - 2, 0] == 0.0
+
+
+def test_a_handover_outside_the_walk_is_refused() -> None:
+    footsteps = straight_walk(3, 0.2, 0.2, 0.6)
+    walking = WalkingAdapter(WalkingController(footsteps, FiniteFootGait(), WALKING))
+    for handover in (1, len(footsteps) - 1):
+        with pytest.raises(InvalidInputError, match="hand-over footstep"):
+            WalkToRunAdapter(walking, handover, lambda *_: adapter())

@@ -1,7 +1,12 @@
 """Whole-body running scenarios: BID running in MuJoCo (``kind = "whole-body-run"``).
 
 Beside the tables every whole-body scenario has (:mod:`footfall.scenarios.robot_experiment`),
-a file gives the virtual joystick (``[run]``: knot ``times`` [s] and ``speeds`` [m/s],
+a file may give a walk to start with (``[walk]``: ``steps`` straight ahead of
+``step_length`` [m] and ``step_duration`` [s], ``double_support_duration`` [s] and the DCM
+keys of :func:`~footfall.scenarios.common.walking_parameters_from`; the run begins at the
+touch-down of the last of them, :class:`~footfall.whole_body.WalkToRunAdapter`; without a
+walk it begins at once from standing), the virtual joystick (``[run]``: knot ``times`` [s]
+after the run begins, ``speeds`` [m/s] there, ramped from the CoM's speed when it begins,
 optional ``yaw_rates`` [rad/s], the footholds' ``lateral_offset`` from the path [m] and the
 swings' ``clearance`` [m]) and the gait design of Sec. 6.7.1 (``[gait]``), scaled to the
 robot: ``flight_fraction`` f_flight, and as shares of the robot's straight-leg CoM height h
@@ -13,14 +18,14 @@ apex rise ``apex_rise`` [m]. The defaults are the thesis's Toro values (f_flight
 text does not give. ``preview`` is the BID preview's N. ``[robots.NAME]`` may replace the
 keys of both tables.
 
-The robot starts standing; the first stance begins at once on the foot of stance 0. The
-metrics compare the CoM with the joystick's path, where the soles landed with the BID
+The metrics compare the CoM with the joystick's path, where the soles landed with the BID
 targets, and list the phases' durations, the ground reaction forces and the joints'
 torques and speeds against their limits.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,19 +35,25 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from footfall._typing import FloatArray
-from footfall.centroidal import GRAVITY
-from footfall.footsteps import Side
+from footfall.centroidal import GRAVITY, ComState
+from footfall.errors import ScenarioError
+from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.robot import RobotModel
-from footfall.robot.model import sole_frame_name
-from footfall.running import GaitDesign, Joystick, RunningParameters
+from footfall.running import GaitDesign, Joystick, RunningController, RunningParameters
+from footfall.scenarios.common import walking_parameters_from
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
+from footfall.scenarios.whole_body_walk import standing_feet
 from footfall.sim import Perturbation
 from footfall.sim.loop import run_whole_body
+from footfall.walking import WalkingController, WalkingParameters
 from footfall.whole_body import (
+    FootMeasurement,
     RunningAdapter,
+    WalkingAdapter,
+    WalkToRunAdapter,
     WholeBodyEmbedding,
-    running_embedding,
+    start_running,
     straight_leg_com_height,
 )
 
@@ -51,13 +62,64 @@ TORO_HEIGHT = 0.928
 
 
 @dataclass(frozen=True)
+class Walk:
+    """The straight DCM walk a run starts with (``[walk]``).
+
+    Attributes
+    ----------
+    steps
+        Steps before the run begins, at the touch-down of the last.
+    step_length, step_duration
+        [m], [s].
+    gait
+        Finite-foot transition phases.
+    parameters
+        The DCM walker's model and gains (mass and Δz_vrp the robot's).
+    """
+
+    steps: int
+    step_length: float
+    step_duration: float
+    gait: FiniteFootGait
+    parameters: WalkingParameters
+
+    @classmethod
+    def read(cls, tables: RobotTables, model: RobotModel) -> Walk:
+        """Read ``[walk]`` for the robot of ``model`` (standing in its reference posture).
+
+        Raises
+        ------
+        ScenarioError
+            Fewer than one step.
+        """
+        table = tables.table("walk")
+        steps = table.get("steps", int)
+        if steps < 1:
+            raise ScenarioError(f"'walk.steps' must be at least 1, got {steps}")
+        step_length = table.get("step_length", float)
+        step_duration = table.get("step_duration", float)
+        gait = FiniteFootGait(
+            double_support_duration=table.get("double_support_duration", float, 0.2)
+        )
+        base = WalkingParameters(
+            mass=model.total_mass,
+            dz_vrp=float(model.com[2]),
+            max_adjustment=tables.description.max_step_adjustment,
+        )
+        parameters = walking_parameters_from(table, base)
+        table.finish()
+        return cls(steps, step_length, step_duration, gait, parameters)
+
+
+@dataclass(frozen=True)
 class WholeBodyRunScenario(WholeBodyExperiment):
     """A whole-body running experiment, as read from a scenario file for one robot."""
 
     kind = "whole-body-run"
-    robot_tables = frozenset({"run", "gait"})
+    robot_tables = frozenset({"walk", "run", "gait"})
 
     settings: WholeBodySettings
+    walk: Walk | None
     times: tuple[float, ...]
     speeds: tuple[float, ...]
     yaw_rates: tuple[float, ...]
@@ -71,6 +133,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         """Read the robot's tables of a whole-body running scenario."""
         tables = RobotTables.read(file.root, robot, cls.robot_tables)
         model = RobotModel(tables.description)
+        walk = Walk.read(tables, model) if file.root.has("walk") else None
         run = tables.table("run")
         times = tuple(float(t) for t in run.get("times", list))
         speeds = tuple(float(v) for v in run.get("speeds", list))
@@ -101,6 +164,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         return cls(
             *file.header(),
             settings=WholeBodySettings.read(tables, model),
+            walk=walk,
             times=times,
             speeds=speeds,
             yaw_rates=yaw_rates,
@@ -112,9 +176,10 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         )
 
     def summary(self) -> str:
-        """Return the robot, top speed, duration and perturbations of the run."""
+        """Return the robot, walk, top speed, duration and perturbations of the run."""
+        walk = "" if self.walk is None else f"{self.walk.steps} walking steps, then "
         return (
-            f"{self.robot} in MuJoCo: BID running up to {max(self.speeds):g} m/s, "
+            f"{self.robot} in MuJoCo: {walk}BID running up to {max(self.speeds):g} m/s, "
             f"{self.duration:g} s at 1000 Hz, {len(self.perturbations)} perturbation(s)"
         )
 
@@ -122,31 +187,54 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         """Return a push time in the middle of the run (the phase is where it falls)."""
         return {"mid": 0.5 * self.duration}
 
-    def joystick(self, robot: RobotModel) -> Joystick:
-        """Return the virtual joystick from between the feet of ``robot`` standing."""
-        left, right = (
-            robot.frame_placement(sole_frame_name(robot.description, side.value)).translation
-            for side in Side
-        )
-        middle = 0.5 * (left + right)
+    def joystick(self, t: float, com: ComState, yaw: float, side: Side) -> Joystick:
+        """Return the virtual joystick of a run that begins at ``t`` [s] on foot ``side``.
+
+        Its path starts at the CoM, along ``yaw`` [rad], at the CoM's speed along it.
+        """
+        speed = float(np.cos(yaw) * com.velocity[0] + np.sin(yaw) * com.velocity[1])
         return Joystick(
-            self.times,
-            self.speeds,
-            self.yaw_rates,
+            [t, *(t + k for k in self.times)],
+            [speed, *self.speeds],
+            [0.0, *self.yaw_rates],
             lateral_offset=self.lateral_offset,
-            start=(float(middle[0]), float(middle[1]), 0.0),
+            start=(float(com.position[0]), float(com.position[1]), yaw),
+            first_side=side,
         )
 
-    def embedding(self, robot: RobotModel, solver: str) -> WholeBodyEmbedding[RunningAdapter]:
-        """Return the scenario's runner on ``robot`` (its state current, standing)."""
-        return running_embedding(
-            robot,
-            self.joystick(robot),
-            self.parameters,
-            self.clearance,
-            self.settings.wbc_gains,
-            solver,
+    def embedding(self, robot: RobotModel, solver: str) -> WholeBodyEmbedding[Any]:
+        """Return the scenario's runner (walker first, with a walk) on ``robot`` standing."""
+        gains, description = self.settings.wbc_gains, robot.description
+        offset = description.left_foot.sole_offset[:2]
+
+        def runner(
+            t: float, com: ComState, side: Side, foot: FootMeasurement, first_step: int
+        ) -> RunningAdapter:
+            joystick = self.joystick(t, com, foot.yaw, side)
+            running = RunningController(joystick, self.parameters, touchdown_from_height=False)
+            return start_running(running, offset, t, com, foot, first_step)
+
+        left, right = standing_feet(robot)
+        com = ComState(robot.com.copy(), robot.com_velocity.copy())
+        if self.walk is None:
+            sole = FootMeasurement(left, 0.0, np.zeros(3))
+            return WholeBodyEmbedding(
+                robot, runner(0.0, com, Side.LEFT, sole, 0), gains, solver, clearance=self.clearance
+            )
+        walk = self.walk
+        middle = 0.5 * (left + right)
+        footsteps = straight_walk(
+            walk.steps + 2,  # the plan goes on past the hand-over
+            walk.step_length,
+            float(left[1] - right[1]),
+            walk.step_duration,
+            start=(float(middle[0]), float(middle[1]), 0.0),
         )
+        walking = WalkingController(
+            footsteps, walk.gait, walk.parameters, initial_velocity=robot.com_velocity
+        )
+        adapter = WalkToRunAdapter(WalkingAdapter(walking), walk.steps + 1, runner)
+        return WholeBodyEmbedding(robot, adapter, gains, solver, clearance=self.clearance)
 
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:
         """Simulate the scenario in MuJoCo and compute its metrics."""
@@ -162,12 +250,18 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             video=options.video,
         )
         adapter = run.controller.reduced
+        start = 0.0
+        if isinstance(adapter, WalkToRunAdapter):
+            start = math.inf if adapter.handover_time is None else adapter.handover_time
+            adapter = adapter.running
         log = dict(run.log)
         metrics: dict[str, Any] = {"robot": self.robot, "fell": run.fell}
-        if log:
+        metrics["run_start_s"] = start
+        if log and adapter is not None:
             log["touchdown_times"] = np.array(adapter.touchdown_times)
             log["footholds"] = np.array(adapter.running.placed).reshape(-1, 3)
-            metrics.update(self._metrics(log, run.controller.robot))
+            log["foothold_targets"] = np.array(adapter.targets).reshape(-1, 3)
+            metrics.update(self._metrics(log, run.controller.robot, start))
         if run.video is not None:
             metrics["video"] = str(run.video)
         return ExperimentResult(self, (Run(self.name, log, metrics),))
@@ -178,9 +272,15 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             return []
         return [plot_whole_body_run(result.log, self.label, out_dir)]
 
-    def _metrics(self, log: Mapping[str, FloatArray], robot: RobotModel) -> dict[str, Any]:
-        t = log["time"]
-        stance = log["in_stance"][:, 0] > 0.5
+    def _metrics(
+        self, log: Mapping[str, FloatArray], robot: RobotModel, start: float
+    ) -> dict[str, Any]:
+        """Return the running metrics, over the ticks from the run's ``start`` [s] on."""
+        ticks = log["time"] >= start
+        t = log["time"][ticks]
+        if not t.size:
+            return {"duration_s": float(log["time"][-1]), "touchdowns": 0}
+        stance = log["in_stance"][ticks, 0] > 0.5
         starts = np.flatnonzero(stance[1:] & ~stance[:-1]) + 1
         ends = np.flatnonzero(~stance[1:] & stance[:-1]) + 1
         flights = [
@@ -188,13 +288,18 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         ]  # take-off to the next touch-down
         stances = [float(t[e] - t[s]) for s in starts for e in ends[ends > s][:1]]
         weight = self.settings.mass * GRAVITY
-        error = log["com"][:, :2] - log["joystick"][:, :2]
-        landed = _landed(log)
-        foothold_error = np.linalg.norm(landed[:, :2] - log["footholds"][: len(landed), :2], axis=1)
-        steady = t >= self.times[-1]
+        error = log["com"][ticks, :2] - log["joystick"][ticks, :2]
+        # Where each foot landed against its BID target at the touch-down (stance 0's foot
+        # stood there from the start).
+        targets = log["foothold_targets"]
+        landed = log["footholds"][1 : 1 + len(targets)]
+        foothold_error = np.linalg.norm(landed[:, :2] - targets[: len(landed), :2], axis=1)
+        # The steady window: from the first knot at the top speed to the last.
+        top = [k for k, v in zip(self.times, self.speeds, strict=True) if v == max(self.speeds)]
+        steady = (t >= start + top[0]) & (t <= start + top[-1])
         speed = 0.0
         if np.count_nonzero(steady) > 1:
-            com = log["com"][steady]
+            com = log["com"][ticks][steady]
             span = t[steady][-1] - t[steady][0]
             speed = float(np.linalg.norm(com[-1, :2] - com[0, :2]) / span)
         limits = robot.model.velocityLimit[6:]
@@ -207,7 +312,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
                 float(np.sum(flights) / (np.sum(flights) + np.sum(stances))) if flights else 0.0
             ),
             "stance_time_s": float(np.mean(stances)) if stances else 0.0,
-            "peak_grf_body_weights": float(log["applied_force"][:, 2].max() / weight),
+            "peak_grf_body_weights": float(log["applied_force"][ticks, 2].max() / weight),
             "com_error_rms_m": float(np.sqrt(np.mean(np.sum(error**2, axis=1)))),
             "foothold_error_rms_m": (
                 float(np.sqrt(np.mean(foothold_error**2))) if foothold_error.size else 0.0
@@ -218,21 +323,6 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
             "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
         }
-
-
-def _landed(log: Mapping[str, FloatArray]) -> FloatArray:
-    """Return where each sensed touch-down's sole stood [m], shape (touch-downs, 3).
-
-    The first foothold is the standing foot of stance 0, placed before the log begins.
-    """
-    t = log["time"]
-    stance_sides = log["stance_side"][:, 0]
-    landed = [log["footholds"][0]]
-    for touchdown in log["touchdown_times"]:
-        k = int(np.searchsorted(t, touchdown))
-        side = Side.LEFT if stance_sides[k] > 0.0 else Side.RIGHT
-        landed.append(log[f"{side.value}_sole"][k])
-    return np.array(landed)
 
 
 def plot_whole_body_run(log: Mapping[str, FloatArray], name: str, out_dir: Path) -> Path:

@@ -231,8 +231,7 @@ def _loop(
         row = _row(t, truth, tick, soles, frames, measured, perturbation, elapsed)
         for side, force in zip(feet, per_foot, strict=True):
             row[f"{side}_contact_force"] = force
-        for key, value in row.items():
-            rows.setdefault(key, []).append(value)
+        _append(rows, row, len(rows["time"]) if rows else 0)
         ground = 0.0 if terrain is None else terrain.height_at(*map(float, truth.com[:2]))
         if truth.com[2] - ground < FALL_HEIGHT_RATIO * standing_height:
             fell = True
@@ -240,6 +239,23 @@ def _loop(
         if progress is not None and k % report_every == 0:
             progress(k / steps)
     return {key: np.array(values) for key, values in rows.items()}, fell
+
+
+def _append(rows: dict[str, list[FloatArray]], row: dict[str, FloatArray], ticks: int) -> None:
+    """Append one tick's row after ``ticks`` logged ones.
+
+    A controller may log different diagnostics in different phases (a walk, then a run):
+    a name logged for the first time gets NaN rows for the ticks before, and a name
+    missing from this row gets a NaN row.
+    """
+    for key, value in row.items():
+        column = rows.get(key)
+        if column is None:
+            column = rows[key] = [np.full(np.shape(value), np.nan)] * ticks
+        column.append(value)
+    for key, column in rows.items():
+        if key not in row:
+            column.append(np.full(np.shape(column[-1]), np.nan))
 
 
 def _row(

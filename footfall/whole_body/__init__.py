@@ -8,7 +8,8 @@
 - :mod:`~footfall.whole_body.swing`: swing-foot trajectories (4.14)–(4.17);
 - adapters: :mod:`~footfall.whole_body.walking` (DCM walking),
   :mod:`~footfall.whole_body.balance` (standing balance) and
-  :mod:`~footfall.whole_body.running` (BID running).
+  :mod:`~footfall.whole_body.running` (BID running), and
+  :mod:`~footfall.whole_body.transition` (walk, then run).
 """
 
 from __future__ import annotations
@@ -20,14 +21,21 @@ from footfall.whole_body.balance import (
     com_sine,
     foot_lifts,
 )
-from footfall.whole_body.command import BodyCommand, ReducedController, SwingGoal
+from footfall.whole_body.command import (
+    BodyCommand,
+    FootMeasurement,
+    ReducedController,
+    SwingGoal,
+)
 from footfall.whole_body.embedding import BodyTick, WholeBodyEmbedding
 from footfall.whole_body.running import (
     RunningAdapter,
     running_embedding,
+    start_running,
     straight_leg_com_height,
 )
 from footfall.whole_body.swing import SwingReference, SwingTrajectory, heading, yaw_quaternion
+from footfall.whole_body.transition import RunnerFactory, WalkToRunAdapter
 from footfall.whole_body.walking import WalkingAdapter, mean_yaw, walking_embedding
 
 __all__ = [
@@ -36,11 +44,14 @@ __all__ = [
     "BalanceScript",
     "BodyCommand",
     "BodyTick",
+    "FootMeasurement",
     "ReducedController",
+    "RunnerFactory",
     "RunningAdapter",
     "SwingGoal",
     "SwingReference",
     "SwingTrajectory",
+    "WalkToRunAdapter",
     "WalkingAdapter",
     "WholeBodyEmbedding",
     "com_sine",
@@ -48,6 +59,7 @@ __all__ = [
     "heading",
     "mean_yaw",
     "running_embedding",
+    "start_running",
     "straight_leg_com_height",
     "walking_embedding",
     "yaw_quaternion",

@@ -32,7 +32,7 @@ from footfall.math import (
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
 from footfall.wbc import FrameReference
-from footfall.whole_body.command import BodyCommand
+from footfall.whole_body.command import BodyCommand, FootMeasurement
 
 BOTH_FEET = (Side.LEFT, Side.RIGHT)
 
@@ -91,7 +91,7 @@ class BalanceController:
         t: float,
         com: ComState,
         applied_force: npt.ArrayLike | None,
-        foot_forces: Mapping[Side, FloatArray] | None = None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
     ) -> BodyCommand:
         """Return F_ext,des of the PD law and the script's contacts at ``t`` [s].
 

@@ -60,6 +60,25 @@ class SwingGoal:
 
 
 @dataclass(frozen=True)
+class FootMeasurement:
+    """What the robot senses of one foot.
+
+    Attributes
+    ----------
+    position
+        The sole origin (world) [m], shape (3,).
+    yaw
+        The sole's heading [rad].
+    force
+        The ground's force on the foot in the last step (world axes) [N], shape (3,).
+    """
+
+    position: FloatArray
+    yaw: float
+    force: FloatArray
+
+
+@dataclass(frozen=True)
 class BodyCommand:
     """One tick's command of a reduced-model controller.
 
@@ -105,13 +124,13 @@ class ReducedController(Protocol):
         t: float,
         com: ComState,
         applied_force: npt.ArrayLike | None,
-        foot_forces: Mapping[Side, FloatArray] | None = None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
     ) -> BodyCommand:
         """Return the command at time ``t`` [s] for the measured CoM state.
 
         ``applied_force`` [N] is the contact force applied since the last update (measured,
-        or what the whole body commanded), None before any; ``foot_forces`` [N], where force
-        sensors measure them, the ground's force on each foot (world axes).
+        or what the whole body commanded), None before any; ``feet``, where force sensors
+        measure them, each foot's sole and the ground's force on it.
         """
         ...
 

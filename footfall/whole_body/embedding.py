@@ -50,7 +50,12 @@ from footfall.wbc import (
     WbcResult,
     standard_controller,
 )
-from footfall.whole_body.command import BodyCommand, ReducedController, SwingGoal
+from footfall.whole_body.command import (
+    BodyCommand,
+    FootMeasurement,
+    ReducedController,
+    SwingGoal,
+)
 from footfall.whole_body.swing import SwingTrajectory, heading, yaw_quaternion
 
 Reduced = TypeVar("Reduced", bound=ReducedController)
@@ -158,8 +163,9 @@ class WholeBodyEmbedding(Generic[Reduced]):
 
         ``measured_contact_force`` [N] is the total ground reaction force since the last
         update; without it the reduced controller is fed the contact forces the last QP
-        solution asked for. ``measured_foot_forces`` [N], the ground's force on each foot,
-        is handed on to the reduced controller (a runner senses its touch-downs by it).
+        solution asked for. With ``measured_foot_forces`` [N], the ground's force on each
+        foot, the reduced controller is told each foot's sole and force (a runner senses
+        its touch-downs).
 
         Raises
         ------
@@ -173,7 +179,13 @@ class WholeBodyEmbedding(Generic[Reduced]):
             if measured_contact_force is None
             else as_array(measured_contact_force, "measured_contact_force", (3,))
         )
-        command = self.reduced.update(t, com, applied, measured_foot_forces)
+        feet = None
+        if measured_foot_forces is not None:
+            feet = {}
+            for side, force in measured_foot_forces.items():
+                sole = robot.frame_placement(self._soles[side])
+                feet[side] = FootMeasurement(sole.translation, heading(sole.rotation), force)
+        command = self.reduced.update(t, com, applied, feet)
         references: dict[str, FrameReference] = {}
         for side in Side:
             goal = command.swing.get(side)

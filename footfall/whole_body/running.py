@@ -11,13 +11,13 @@ the next foothold, at the time the preview from the predicted take-off (6.43) gi
 The touch-down is sensed, not assumed: the stance begins at the first tick the ground
 pushes on the landing foot (its measured contact force above a share of the robot's
 weight; the foot that took off may brush the ground early in the flight) while the CoM
-falls, and the stance plan is frozen from the state of that tick, so a touch-down
-earlier or later than previewed does not upset it (Sec. 6.4: every stance is planned from
-its actual touch-down state). The foot that lands is taken where its swing froze, not
-where the target moved after. The landing swing ends at the previewed touch-down time
-coming down at ``touchdown_speed`` and goes on down after it: a foot that arrived at rest
-would spend its last centimetres creeping (a swing's end is flat) and touch the ground
-early, or hover above it when the CoM comes down late.
+falls, on the foot where it is measured to stand, and the stance plan is frozen from the
+state of that tick, so a touch-down earlier, later or elsewhere than previewed does not
+upset it (Sec. 6.4: every stance is planned from its actual touch-down state). The
+landing swing ends at the previewed touch-down time coming down at ``touchdown_speed`` and
+goes on down after it: a foot that arrived at rest would spend its last centimetres
+creeping (a swing's end is flat) and touch the ground early, or hover above it when the
+CoM comes down late.
 
 In stance the force is the part of (6.45) along the leg, from the point foot to the CoM
 (6.46): a force beside the CoM would turn the body, and the whole-body QP, unable to move
@@ -59,7 +59,7 @@ from footfall.running import (
     RunningPhase,
 )
 from footfall.wbc import QpSolver, WbcGains
-from footfall.whole_body.command import BodyCommand, SwingGoal
+from footfall.whole_body.command import BodyCommand, FootMeasurement, SwingGoal
 from footfall.whole_body.embedding import WholeBodyEmbedding
 from footfall.whole_body.swing import heading
 
@@ -86,6 +86,9 @@ class RunningAdapter:
         the sole frame, shape (2,).
     touchdown_speed
         See :data:`TOUCHDOWN_SPEED` [m/s].
+    first_step
+        The swing number of stance 0 (stance k's swing is ``first_step + k``): a run that
+        follows a walk numbers on from the walk's footsteps.
 
     Raises
     ------
@@ -98,6 +101,7 @@ class RunningAdapter:
         running: RunningController,
         sole_offset: npt.ArrayLike = (0.0, 0.0),
         touchdown_speed: float = TOUCHDOWN_SPEED,
+        first_step: int = 0,
     ) -> None:
         if running.touchdown_from_height:
             raise InvalidInputError(
@@ -106,11 +110,11 @@ class RunningAdapter:
             )
         self.running = running
         self.touchdown_speed = touchdown_speed
+        self.first_step = first_step
         self.sole_offset = as_array(sole_offset, "sole_offset", (2,))
         self._contact_force = CONTACT_WEIGHT_SHARE * running.parameters.mass * GRAVITY
-        self._landing: FloatArray | None = None  # the point foot where the landing swing froze
-        self._landing_yaw = 0.0  # the landing swing's heading [rad]
         self.touchdown_times: list[float] = []
+        self.targets: list[FloatArray] = []  # the point foot's target at each touch-down
         self.initial_heading: float | None = running.reference.foothold(0, 0.0).heading
 
     def update(
@@ -118,13 +122,14 @@ class RunningAdapter:
         t: float,
         com: ComState,
         applied_force: npt.ArrayLike | None,
-        foot_forces: Mapping[Side, FloatArray] | None = None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
     ) -> BodyCommand:
         """Return the running command at time ``t`` [s] (see the module docstring)."""
         runner = self.running
-        if runner.phase is RunningPhase.FLIGHT and self._touches_down(t, com, foot_forces):
-            runner.touch_down(t, com, self._landing)
-            self._landing = None
+        landing = self._landed(t, com, feet) if runner.phase is RunningPhase.FLIGHT else None
+        if landing is not None:
+            self.targets.append(runner.target.copy())
+            runner.touch_down(t, com, landing)
             self.touchdown_times.append(t)
         command = runner.update(t, com)
         upcoming = command.footholds[len(runner.placed) :]
@@ -137,9 +142,10 @@ class RunningAdapter:
             swing[self._side(k + 1, t)] = self._goal(k + 1, upcoming[0], runner.touchdown_time)
         else:
             stance = ()
-            landing = runner.touchdown_time
-            swing[self._side(k, t)] = self._goal(k, upcoming[0], landing, landing=True)
-            later = landing + runner.gait(landing).stance_time + runner.gait(landing).flight_time
+            touchdown = runner.touchdown_time
+            swing[self._side(k, t)] = self._goal(k, upcoming[0], touchdown)
+            gait = runner.gait(touchdown)
+            later = touchdown + gait.stance_time + gait.flight_time
             swing[self._side(k + 1, t)] = self._goal(k + 1, upcoming[1], later)
         diagnostics = {
             **command.diagnostics,
@@ -154,44 +160,44 @@ class RunningAdapter:
         return BodyCommand(force, stance, centroidal, swing, heading=yaw)
 
     def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
-        """Learn where the landing foot will touch down (the sole origin [m])."""
-        sole = np.array([position[0], position[1], position[2] - LANDING_GAP])
-        self._landing = sole - self._offset(self._landing_yaw)
+        """Take no note: the landing foot is measured where it touches down."""
 
-    def _touches_down(
-        self, t: float, com: ComState, foot_forces: Mapping[Side, FloatArray] | None
-    ) -> bool:
-        """Return whether the ground pushes up on the landing foot of the falling robot.
+    def _landed(
+        self, t: float, com: ComState, feet: Mapping[Side, FootMeasurement] | None
+    ) -> FloatArray | None:
+        """Return the landed point foot [m], or None while the landing foot is in the air.
+
+        It has landed when the ground pushes on it and the CoM falls.
 
         Raises
         ------
         InvalidInputError
-            No foot forces: a runner cannot tell when it lands.
+            No foot measurements: a runner cannot tell when it lands.
         """
-        if foot_forces is None:
+        if feet is None:
             raise InvalidInputError(
                 "whole-body running senses its touch-downs: pass the measured foot forces"
             )
-        landing = self._side(self.running.stance_index, t)
-        return bool(foot_forces[landing][2] > self._contact_force and com.velocity[2] < 0.0)
+        foot = feet[self._side(self.running.stance_index, t)]
+        if not (foot.force[2] > self._contact_force and com.velocity[2] < 0.0):
+            return None
+        sole = np.array([foot.position[0], foot.position[1], self.running.target[2]])
+        return sole - self._offset(foot.yaw)  # on the ground it aimed at
 
     def _side(self, stance: int, t: float) -> Side:
         return self.running.reference.foothold(stance, t).side
 
-    def _goal(
-        self, stance: int, foothold: FloatArray, time: float, landing: bool = False
-    ) -> SwingGoal:
+    def _goal(self, stance: int, foothold: FloatArray, time: float) -> SwingGoal:
         """Return the swing goal of the foot of ``stance``, landing on ``foothold`` at ``time``.
 
         The swing ends ``LANDING_GAP`` above the foothold, as early as it takes to come down
         from there at the touchdown speed.
         """
         yaw = self.running.reference.foothold(stance, time).heading
-        if landing:
-            self._landing_yaw = yaw
         above = foothold + self._offset(yaw) + np.array([0.0, 0.0, LANDING_GAP])
         end = time - LANDING_GAP / self.touchdown_speed
-        return SwingGoal(above, yaw, end, stance, landing, self.touchdown_speed)
+        step = self.first_step + stance
+        return SwingGoal(above, yaw, end, step, touchdown_speed=self.touchdown_speed)
 
     def sole_target(self, foothold: npt.ArrayLike, yaw: float) -> FloatArray:
         """Return the sole centre [m] whose point foot stands on ``foothold`` [m]."""
@@ -216,6 +222,28 @@ def straight_leg_com_height(description: RobotDescription) -> float:
     return float(model.com[2] - sole[2])
 
 
+def start_running(
+    running: RunningController,
+    sole_offset: npt.ArrayLike,
+    t: float,
+    com: ComState,
+    foot: FootMeasurement,
+    first_step: int = 0,
+) -> RunningAdapter:
+    """Return the adapter of ``running`` with its stance 0 begun now on ``foot``.
+
+    ``running`` senses its touch-downs (``touchdown_from_height=False``); the stance begins
+    at ``t`` [s] from the CoM state ``com`` on the point foot of the sole measured as
+    ``foot``; ``sole_offset`` and ``first_step`` are :class:`RunningAdapter`'s.
+    """
+    adapter = RunningAdapter(running, sole_offset, first_step=first_step)
+    point = as_array(foot.position, "foot.position", (3,)) - adapter.sole_target(
+        np.zeros(3), foot.yaw
+    )
+    running.begin_stance(t, com, point)
+    return adapter
+
+
 def running_embedding(
     robot: RobotModel,
     reference: FootholdReference,
@@ -229,14 +257,14 @@ def running_embedding(
     ``robot``'s state must be current: it stands, and the first stance begins now on the
     foot of the reference's stance 0 (the other lifts and swings to stance 1); the CoM
     must stand below the gait's apex. The point foot is the ankle (the left foot's sole
-    offset; the feet are taken to mirror each other). ``clearance`` is the swings' height above the
-    ground [m].
+    offset; the feet are taken to mirror each other). ``clearance`` is the swings' height
+    above the ground [m].
     """
     running = RunningController(reference, parameters, touchdown_from_height=False)
     description = robot.description
     side = reference.foothold(0, 0.0).side
     sole = robot.frame_placement(sole_frame_name(description, side.value))
-    adapter = RunningAdapter(running, np.array(description.left_foot.sole_offset[:2]))
-    foot = sole.translation - adapter.sole_target(np.zeros(3), heading(sole.rotation))
-    running.begin_stance(0.0, ComState(robot.com.copy(), robot.com_velocity.copy()), foot)
+    foot = FootMeasurement(sole.translation, heading(sole.rotation), np.zeros(3))
+    com = ComState(robot.com.copy(), robot.com_velocity.copy())
+    adapter = start_running(running, description.left_foot.sole_offset[:2], 0.0, com, foot)
     return WholeBodyEmbedding(robot, adapter, wbc_gains, solver, clearance=clearance)

@@ -23,7 +23,7 @@ from footfall.footsteps import Footstep, Gait, Side, Terrain
 from footfall.robot import RobotModel
 from footfall.walking import WalkingController, WalkingParameters
 from footfall.wbc import QpSolver, WbcGains
-from footfall.whole_body.command import BodyCommand, SwingGoal
+from footfall.whole_body.command import BodyCommand, FootMeasurement, SwingGoal
 from footfall.whole_body.embedding import WholeBodyEmbedding
 
 
@@ -53,7 +53,7 @@ class WalkingAdapter:
         t: float,
         com: ComState,
         applied_force: npt.ArrayLike | None,
-        foot_forces: Mapping[Side, FloatArray] | None = None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
     ) -> BodyCommand:
         """Return the walking command at time ``t`` [s] (see the module docstring)."""
         command = self.walking.update(t, com, applied_force)
