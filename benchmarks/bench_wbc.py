@@ -6,7 +6,9 @@ update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task as
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
 Then the whole walking tick (model update, DCM control, swing, QP) over 3 s of the ``walk``
 scenario, beside the spread of one standing tick repeated on a frozen state (the machine's
-own jitter, against which to read the walking tick's 99th percentile), and TSID's and
+own jitter, against which to read the walking tick's 99th percentile), the running tick
+(model update, BID control, swing, QP) over the first second of the ``run`` scenario's
+run after a two-step walk, and TSID's and
 PlaCo's standing ticks on the same robots, run in their own virtual environments
 (``benchmarks/peers``), with our tick as a ratio to theirs.
 One BLAS thread throughout: the tick must run on one core.
@@ -20,6 +22,7 @@ import os
 for _variable in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):  # one core, set before numpy
     os.environ.setdefault(_variable, "1")
 
+import dataclasses
 import json
 import subprocess
 import time
@@ -29,6 +32,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
+from footfall.scenarios.whole_body_run import WholeBodyRunScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.sim.mujoco_sim import MujocoRobot
 from footfall.wbc import hold_standing, standard_controller
@@ -86,6 +90,21 @@ def measure_walking(robot_name: str) -> FloatArray:
         sim.step(tick.result.torques)
         force = sim.ground_reaction_force()
     return 1e3 * np.array(ticks)
+
+
+RUN_TIME = 1.0
+"""Running time measured [s] (today's runner falls within about two seconds)."""
+
+
+def measure_running(robot_name: str) -> FloatArray:
+    """Return the running tick times [ms]: BID control, swing, QP, after a two-step walk."""
+    scenario = WholeBodyRunScenario.from_file("run", robot_name)
+    assert scenario.walk is not None
+    short = dataclasses.replace(scenario, walk=dataclasses.replace(scenario.walk, steps=2))
+    start = 3 * scenario.walk.step_duration  # footstep 3 lands: the run begins
+    run = short.with_duration(start + RUN_TIME).run().runs[0]
+    running = run.log["time"] >= run.metrics["run_start_s"]
+    return 1e3 * run.log["tick_s"][running]
 
 
 def measure_frozen(description: RobotDescription) -> FloatArray:
@@ -158,6 +177,13 @@ def main() -> None:
             f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
             f"{np.percentile(ticks, 99):7.3f} ms p99 (p99/median {_spread(ticks):4.2f}); "
             f"one standing tick repeated on a frozen state: p99/median {_spread(frozen):4.2f}"
+        )
+    print(f"\nRunning (scenario 'run', {RUN_TIME:g} s after a two-step walk): BID, swing, QP:")
+    for description in (TALOS, G1):
+        ticks = measure_running(description.name)
+        print(
+            f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
+            f"{np.percentile(ticks, 99):7.3f} ms p99 over {ticks.size} ticks"
         )
     print("\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md):")
     for name, tick in ours.items():
