@@ -7,8 +7,9 @@ keys of :func:`~footfall.scenarios.common.walking_parameters_from`; the run begi
 touch-down of the last of them, :class:`~footfall.whole_body.WalkToRunAdapter`; without a
 walk it begins at once from standing), the virtual joystick (``[run]``: knot ``times`` [s]
 after the run begins, ``speeds`` [m/s] there, ramped from the CoM's speed when it begins,
-optional ``yaw_rates`` [rad/s], the footholds' ``lateral_offset`` from the path [m] and the
-swings' ``clearance`` [m]) and the gait design of Sec. 6.7.1 (``[gait]``), scaled to the
+optional ``yaw_rates`` [rad/s], the footholds' ``lateral_offset`` from the path [m]
+(default: half the cross-over margin, which is a sole's width and :data:`FOOT_GAP`) and
+the swings' ``clearance`` [m]) and the gait design of Sec. 6.7.1 (``[gait]``), scaled to the
 robot: ``flight_fraction`` f_flight, and as shares of the robot's straight-leg CoM height h
 (:func:`~footfall.whole_body.straight_leg_com_height`) the largest stride
 (``stride``, Δx_stride,max / h), the touch-down leg (``touchdown_leg``, l_leg,TD,max / h) and
@@ -56,6 +57,9 @@ from footfall.whole_body import (
     start_running,
     straight_leg_com_height,
 )
+
+FOOT_GAP = 0.02
+"""Least gap [m] between the soles of feet placed side by side (cross-over avoidance)."""
 
 TORO_HEIGHT = 0.928
 """The straight-leg CoM height [m] the thesis's Toro values are scaled by (Talos's)."""
@@ -138,7 +142,9 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         times = tuple(float(t) for t in run.get("times", list))
         speeds = tuple(float(v) for v in run.get("speeds", list))
         yaw_rates = tuple(float(w) for w in run.get("yaw_rates", list, [0.0] * len(times)))
-        lateral_offset = run.get("lateral_offset", float)
+        # Feet side by side must not touch: the legs keep a sole's width and a gap apart.
+        margin = 2.0 * tables.description.sole.half_width + FOOT_GAP
+        lateral_offset = run.get("lateral_offset", float, 0.5 * margin)
         clearance = run.get("clearance", float, 0.08)
         run.finish()
         gait = tables.table("gait")
@@ -158,6 +164,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             touchdown_height=design.nominal_touchdown_height,
             apex_height=design.nominal_touchdown_height + design.nominal_apex_rise,
             preview=preview,
+            cross_over_margin=margin,
             max_touchdown_leg=design.max_touchdown_leg,
             gait_design=design,
         )
