@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 WALKING = ("walking", "whole-body-walk")
-WHOLE_BODY = ("whole-body-walk", "balance", "stand-reach")
+WHOLE_BODY = ("whole-body-walk", "balance", "stand-reach", "whole-body-run")
 STEPS_TEXT = (
     "steps landed, the closing one not counted (a step advances step_length along the plan; "
     "a plan of steps = N has N + 3 footsteps: two to stand on, N steps, one closing); "
@@ -49,8 +49,10 @@ METRICS: dict[str, Metric] = {
     "steps_taken": Metric("-", STEPS_TEXT, (*WALKING, "running", "transition")),
     "speed_mps": Metric(
         "m/s",
-        "the CoM's net horizontal displacement over the middle half of the walk, per time",
-        ("whole-body-walk",),
+        "the CoM's net horizontal displacement over the middle half of the walk, per time; "
+        "whole-body-run: over the steady window, from the first joystick knot at the top "
+        "speed to the last (0: the run did not get there)",
+        ("whole-body-walk", "whole-body-run"),
     ),
     "dcm_error_rms_m": Metric(
         "m",
@@ -66,7 +68,12 @@ METRICS: dict[str, Metric] = {
         "running: horizontal, from the reference's foothold",
         (*WALKING, "running"),
     ),
-    "foothold_error_rms_m": Metric("m", "RMS of those foothold distances", (*WALKING, "running")),
+    "foothold_error_rms_m": Metric(
+        "m",
+        "RMS of those foothold distances; whole-body-run: of the horizontal distances of "
+        "each landed point foot (the ankle) from its BID target at the touch-down",
+        (*WALKING, "running", "whole-body-run"),
+    ),
     "landing_error_max_m": Metric(
         "m",
         "largest distance of a landed sole from the foothold the controller aimed at "
@@ -110,7 +117,32 @@ METRICS: dict[str, Metric] = {
         ("whole-body-walk",),
     ),
     "com_error_rms_m": Metric(
-        "m", "RMS of the CoM's distance from its reference", ("balance", "stand-reach")
+        "m",
+        "RMS of the CoM's distance from its reference; whole-body-run: horizontal, from the "
+        "joystick's path x_joystick (Sec. 6.8), over the run",
+        ("balance", "stand-reach", "whole-body-run"),
+    ),
+    "run_start_s": Metric(
+        "s",
+        "when the run began: 0 from standing, the hand-over after a walk (None: not yet)",
+        ("whole-body-run",),
+    ),
+    "touchdowns": Metric("-", "sensed running touch-downs", ("whole-body-run",)),
+    "flight_time_min_s": Metric(
+        "s", "shortest flight, take-off to the next sensed touch-down", ("whole-body-run",)
+    ),
+    "flight_fraction": Metric(
+        "-", "flight time over flight and stance time, the run's f_flight", ("whole-body-run",)
+    ),
+    "stance_time_s": Metric("s", "mean stance time of the run", ("whole-body-run",)),
+    "peak_grf_body_weights": Metric(
+        "-", "largest vertical ground reaction force over the robot's weight", ("whole-body-run",)
+    ),
+    "max_joint_speed_ratio": Metric(
+        "-",
+        "largest |q̇| / q̇_max over joints and ticks (MuJoCo does not enforce the URDF's "
+        "velocity limits; the QP's constraint attractors hold them where torques allow)",
+        ("whole-body-run",),
     ),
     "com_error_max_m": Metric(
         "m", "largest distance of the CoM from its reference", ("balance", "stand-reach")

@@ -131,6 +131,7 @@ SHORT_RUNS = {  # one built-in scenario per kind (and force-focus for its own me
     "whole-body-walk": ("walk-push", 1.0),
     "balance": ("stand-push", 0.5),
     "stand-reach": ("stand-reach", 0.5),
+    "whole-body-run": ("run", 4.4),  # its walk hands over to the run at 4.2 s
 }
 
 

@@ -26,7 +26,6 @@ torques and speeds against their limits.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -255,16 +254,17 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             progress=options.progress,
             viewer=options.viewer,
             video=options.video,
+            world=self.settings.world,
         )
         adapter = run.controller.reduced
-        start = 0.0
+        start: float | None = 0.0
         if isinstance(adapter, WalkToRunAdapter):
-            start = math.inf if adapter.handover_time is None else adapter.handover_time
+            start = adapter.handover_time  # None: the walk did not get there
             adapter = adapter.running
         log = dict(run.log)
         metrics: dict[str, Any] = {"robot": self.robot, "fell": run.fell}
         metrics["run_start_s"] = start
-        if log and adapter is not None:
+        if log and adapter is not None and start is not None:
             log["touchdown_times"] = np.array(adapter.touchdown_times)
             log["footholds"] = np.array(adapter.running.placed).reshape(-1, 3)
             log["foothold_targets"] = np.array(adapter.targets).reshape(-1, 3)
