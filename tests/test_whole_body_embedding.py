@@ -126,3 +126,19 @@ def test_a_second_frame_task_on_a_frame_is_refused(robot: RobotModel) -> None:
     hand = FrameTask("gripper_left_base_link", 1.0, (-10.0, -10.0), FrameAxes.POSITION)
     with pytest.raises(InvalidInputError, match="has a frame task already"):
         WholeBodyEmbedding(robot, Scripted(robot), extra_tasks=(hand, hand))
+
+
+def test_a_stance_foot_that_is_no_side_is_refused_by_name(robot: RobotModel) -> None:
+    class Hopping(Scripted):
+        def update(
+            self,
+            t: float,
+            com: ComState,
+            applied_force: npt.ArrayLike | None,
+            feet: Mapping[Side, FootMeasurement] | None = None,
+        ) -> BodyCommand:
+            centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
+            return BodyCommand(self.weight, ("front",), centroidal)  # type: ignore[arg-type]
+
+    with pytest.raises(InvalidInputError, match="unknown feet \\['front'\\]"):
+        WholeBodyEmbedding(robot, Hopping(robot)).update(0.0)

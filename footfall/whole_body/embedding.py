@@ -170,7 +170,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
         Raises
         ------
         InvalidInputError
-            A frame target names a frame that has no frame task.
+            A frame target names a frame that has no frame task, or the stance a foot that
+            is no :class:`~footfall.footsteps.Side`.
         """
         robot = self.robot
         com = ComState(robot.com, robot.com_velocity)
@@ -208,6 +209,11 @@ class WholeBodyEmbedding(Generic[Reduced]):
         for frame, task in self._frame_tasks.items():
             task.reference = references.get(frame)
         self.wbc.com_wrench.external_force = command.external_force
+        strangers = [side for side in command.stance if side not in self._soles]
+        if strangers:
+            raise InvalidInputError(
+                f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
+            )
         result = self.wbc.controller.solve(tuple(self._soles[side] for side in command.stance))
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
             self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))
