@@ -175,7 +175,11 @@ METRICS: dict[str, Metric] = {
     "intersection_spread_m.steady_state": Metric(
         "m", "median range of the last five stances", ("running",)
     ),
-    "per_step": Metric("-", "a table, one entry per touchdown (keys below)", ("running",)),
+    "per_step": Metric(
+        "-",
+        "a table, one entry per touchdown whose flight ended within the run (keys below)",
+        ("running",),
+    ),
     "per_step.touchdown_time_s": Metric("s", "time of each touchdown", ("running",)),
     "per_step.stance_time_s": Metric("s", "T_s, each stance's duration", ("running",)),
     "per_step.flight_time_s": Metric("s", "T_f, each flight's duration", ("running",)),
