@@ -4,6 +4,7 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError
@@ -12,6 +13,7 @@ from footfall.running import (
     RunningController,
     RunningParameters,
     RunningPhase,
+    apex_height,
     ballistic_state,
     time_to_touchdown,
 )
@@ -51,3 +53,22 @@ def test_sensed_contact_waits_for_the_foot() -> None:
     assert sensed.touchdown_time > sensed.stance_end_time  # the next one, after a flight
     with pytest.raises(InvalidInputError, match="stance 0 goes on"):
         sensed.touch_down(late, com)
+
+
+def test_a_touchdown_above_the_apex_takes_off_to_just_above_itself() -> None:
+    """A robot may land early from a high flight: the stance is planned, not refused."""
+    controller = runner(False)
+    controller.update(0.0, APEX)
+    high = ComState(np.array([0.3, 0.0, 1.10]), np.array([2.0, 0.0, -0.5]))  # apex 1.03
+    controller.touch_down(0.1, high)
+
+    def rhs(t: float, s: np.ndarray) -> np.ndarray:
+        force = controller.update(t, ComState(s[:3], s[3:])).external_force
+        return np.concatenate((s[3:], force / PARAMETERS.mass + [0.0, 0.0, -9.81]))
+
+    end = controller.stance_end_time - 1e-9
+    state = np.concatenate((high.position, high.velocity))
+    stance = solve_ivp(rhs, (0.1, end), state, rtol=1e-11, atol=1e-11)
+    z, vz = stance.y[2, -1], stance.y[5, -1]
+    expected = 1.10 + PARAMETERS.min_apex_clearance  # above the touch-down, by the guard's
+    assert apex_height(z, vz) == pytest.approx(expected, abs=1e-6)

@@ -320,13 +320,12 @@ class RunningController:
             return feet, desired
 
         def vertical(feet: FloatArray) -> tuple[PreviewedStance, ...]:
+            # A touch-down above the apex (a robot landing early from a high flight) takes
+            # off to an apex just above itself: no stance takes off downwards to its apex.
+            clearance = self.parameters.min_apex_clearance
+            apex = max(gait.apex_height, position[2] - feet[0, 2] + clearance)
             return vertical_preview(
-                position[2],
-                velocity[2],
-                feet[:, 2],
-                [gait.stance_time] * n,
-                offsets[1:],
-                gait.apex_height,
+                position[2], velocity[2], feet[:, 2], [gait.stance_time] * n, offsets[1:], apex
             )
 
         feet, desired = footholds([gait.flight_time] * (n - 1))
