@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -250,3 +252,20 @@ def test_joint_limit_rows_the_torques_cannot_meet_are_dropped_not_the_tick(
     assert np.all(np.abs(result.torques) <= robot.torque_limits + 1e-9)
     robot.update(robot.reference_configuration, np.zeros(robot.nv))
     assert not standing_solve(wbc).joint_limits_relaxed  # an ordinary tick keeps its rows
+
+
+def test_without_torque_limits_the_qp_asks_what_the_task_needs(robot: RobotModel) -> None:
+    """A sideways push of 1.5 body weights needs more than the joints have (Sec. 6.8's Toro)."""
+    push = 1.5 * robot.total_mass * 9.81
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    limited = standard_controller(robot)
+    free = standard_controller(
+        robot, replace(WbcGains.for_robot(robot.description), torque_limits=False)
+    )
+    ratios = []
+    for wbc in (limited, free):
+        result = wbc.controller.solve(hold_standing(wbc, (0.0, push)))
+        assert result.status is SolveStatus.OPTIMAL
+        ratios.append(float(np.max(np.abs(result.torques) / robot.torque_limits)))
+    assert ratios[0] == pytest.approx(1.0)
+    assert ratios[1] > 1.5

@@ -272,3 +272,21 @@ def test_a_robot_stands_with_slow_damped_motors_and_a_late_noisy_state(tmp_path:
     # The log is the true state: the CoM moves smoothly (second difference per 1 ms tick
     # ~1e-6 m standing; the measured one would jump by the 1 mm noise).
     assert np.abs(np.diff(result.log["com"], n=2, axis=0)).max() < 1e-4
+
+
+def test_torque_limits_false_lifts_the_controllers_and_the_motors_limits(tmp_path: Path) -> None:
+    path = tmp_path / "unlimited.toml"
+    path.write_text('base = "walk"\n[wbc]\ntorque_limits = false\n')
+    scenario = WholeBodyWalkScenario.from_file(path, "talos")
+    assert not scenario.settings.wbc_gains.torque_limits
+    assert not scenario.settings.world.motor_limits
+    assert "motors without torque limits" in scenario.summary()
+    limited, free = (
+        build_mujoco_model(get_robot("talos"), visuals=False, world=world)
+        for world in (NOMINAL, scenario.settings.world)
+    )
+    assert limited.actuator_ctrllimited.all()
+    assert not free.actuator_ctrllimited.any()
+    path.write_text('base = "walk"\n[wbc]\ntorque_limits = "no"\n')
+    with pytest.raises(ScenarioError, match="torque_limits"):
+        WholeBodyWalkScenario.from_file(path, "talos")

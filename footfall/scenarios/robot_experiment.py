@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
 import pinocchio as pin
@@ -114,7 +114,10 @@ class RobotTables:
         table = self.table("wbc")
         solver = table.get("solver", str, "daqp")
         get_solver(solver)  # an unknown name fails here, by name
-        gains = table.numbers_into(WbcGains.for_robot(self.description))
+        torque_limits = table.get("torque_limits", bool, True)
+        gains = replace(
+            table.numbers_into(WbcGains.for_robot(self.description)), torque_limits=torque_limits
+        )
         table.finish()
         for name in WbcGains.number_fields():  # weights, gains, limits: none negative
             value = getattr(gains, name)
@@ -270,6 +273,8 @@ class WholeBodySettings:
         gains, solver = tables.wbc()
         model = model or RobotModel(tables.description)
         world = tables.world()
+        if not gains.torque_limits:  # a robot without them: its motors have none either
+            world = replace(world, motor_limits=False)
         try:
             links = {f.name for f in model.model.frames if f.type == pin.FrameType.BODY}
             check_world_bodies(world, tables.description, links)

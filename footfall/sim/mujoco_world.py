@@ -368,7 +368,7 @@ def build_mujoco_model(
         actuator = spec.add_actuator(name=joint.name, target=joint.name)
         actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
         actuator.gainprm[0] = 1.0
-        if limit > 0.0:
+        if limit > 0.0 and world.motor_limits:
             actuator.ctrllimited = True
             actuator.ctrlrange = [-limit, limit]
     if world.changes_model:

@@ -101,6 +101,10 @@ class WorldDifference:
         Pure delay [s] between a commanded torque and the motor's (whole time steps).
     torque_time_constant
         T [s] of the motors' first-order torque response; 0: immediate.
+    motor_limits
+        The motors saturate at the URDF's effort limits; False: motors without torque
+        limits (the thesis's Toro simulations, Sec. 6.8; ``[wbc] torque_limits = false``
+        lifts the controller's and these together).
     """
 
     mass_scale: float = 1.0
@@ -114,6 +118,7 @@ class WorldDifference:
     joint_armature: float = 0.0
     torque_delay: float = 0.0
     torque_time_constant: float = 0.0
+    motor_limits: bool = True
 
     def __post_init__(self) -> None:
         scales = (("mass_scale", self.mass_scale), *self.body_mass_scales)
@@ -150,7 +155,9 @@ class WorldDifference:
     @property
     def changes_model(self) -> bool:
         """Whether the MuJoCo model differs from the nominal one (the motors aside)."""
-        return replace(self, torque_delay=0.0, torque_time_constant=0.0) != NOMINAL
+        return (
+            replace(self, torque_delay=0.0, torque_time_constant=0.0, motor_limits=True) != NOMINAL
+        )
 
     @property
     def changes_actuation(self) -> bool:
@@ -178,6 +185,8 @@ class WorldDifference:
         ):
             if value:
                 parts.append(f"{name} {value:g} {unit}")
+        if not self.motor_limits:
+            parts.append("motors without torque limits")
         return ", ".join(parts)
 
 

@@ -45,8 +45,9 @@ class WbcGains:
     """Weights, gains and limits of the whole-body controller and its standard tasks.
 
     Weights are per task row; the thesis balances them by hand, these work for Talos and G1.
-    The controller itself reads the regularization, ``max_contact_force`` and
-    ``joint_limit_poles``; :func:`~footfall.wbc.standard_controller` the rest.
+    The controller itself reads the regularization, ``max_contact_force``,
+    ``torque_limits`` and ``joint_limit_poles``; :func:`~footfall.wbc.standard_controller`
+    the rest.
     """
 
     com_force_weight: float = 1.0  # [1/N²]
@@ -71,6 +72,8 @@ class WbcGains:
     # (RobotDescription.sole_margin).
     sole_margin: float | None = None
     max_contact_force: float = 3000.0  # ρ_max [N]
+    # False: no torque bounds in the QP, as the thesis simulated Toro (Sec. 6.8).
+    torque_limits: bool = True
     joint_limit_poles: AttractorPoles = field(
         default_factory=lambda: AttractorPoles((-30.0, -30.0), -50.0)
     )
@@ -195,6 +198,9 @@ class WholeBodyController:
             m.lowerPositionLimit[7:], m.upperPositionLimit[7:], m.velocityLimit[6:]
         )
         self._last_torques = np.zeros(robot.nv - 6)
+        self.torque_limits = (
+            robot.torque_limits if self.gains.torque_limits else np.full(robot.nv - 6, np.inf)
+        )  # τ_max [N m] of the QP
 
     def build(self, active: Sequence[str]) -> WbcProblem:
         """Return this tick's rows and QP for the contacts named ``active`` (by frame).
@@ -225,7 +231,7 @@ class WholeBodyController:
         regularization = np.concatenate(
             (np.full(n_act, g.torque_regularization), np.full(n_rho, g.force_regularization))
         )  # (4.28)
-        limit = robot.torque_limits
+        limit = self.torque_limits
         lower = np.concatenate((-limit, np.zeros(n_rho)))
         upper = np.concatenate((limit, np.full(n_rho, g.max_contact_force)))
         bounds = acceleration_bounds(
@@ -250,7 +256,7 @@ class WholeBodyController:
             free = problem._replace(A=np.zeros((0, n)), a_lower=np.zeros(0), a_upper=np.zeros(0))
             solution = self.solver.solve(free)
         if solution.u is None:
-            limit = self.robot.torque_limits
+            limit = self.torque_limits
             return WbcResult(
                 np.clip(self._last_torques, -limit, limit),
                 np.zeros(n_rho),
