@@ -28,7 +28,7 @@ def run(leaning: bool, k_F: float = 8.0, duration: float = 6.0, limit: float = m
     tracker = DcmTracker(MASS, DZ_VRP, DcmTrackingGains.from_dcm_gain(3.0, B))
     x, v = np.array([0.0, 0.0, DZ_VRP]), np.zeros(3)
     observer = DisturbanceObserver(MASS, k_F, v, limit)
-    estimates, ecmps = [], []
+    estimates, ecmps, coms = [], [], []
     reference = planner.reference(sequence, 0.0)
     for k in range(round(duration / DT)):
         estimate = observer.update(v)
@@ -38,12 +38,13 @@ def run(leaning: bool, k_F: float = 8.0, duration: float = 6.0, limit: float = m
         x, v = x + DT * v + 0.5 * DT**2 * a, v + DT * a
         estimates.append(estimate)
         ecmps.append(command.ecmp)
-    return np.array(estimates), np.array(ecmps), reference
+        coms.append(x)
+    return np.array(estimates), np.array(ecmps), reference, np.array(coms)
 
 
 @pytest.mark.parametrize("k_F", [4.0, 10.0])
 def test_a_constant_force_is_estimated_at_rate_k_F(k_F: float) -> None:
-    estimates, _, _ = run(leaning=True, k_F=k_F, duration=3.0)
+    estimates, _, _, _ = run(leaning=True, k_F=k_F, duration=3.0)
     t = DT * np.arange(len(estimates))
     # (5.70): F̂ = F (1 − e^(−k_F t)), one sample late in discrete time.
     expected = UNKNOWN * (1.0 - np.exp(-k_F * np.maximum(t - DT, 0.0)))[:, None]
@@ -51,12 +52,17 @@ def test_a_constant_force_is_estimated_at_rate_k_F(k_F: float) -> None:
 
 
 def test_with_leaning_the_commanded_ecmp_returns_to_its_reference() -> None:
-    _, ecmps, reference = run(leaning=True, duration=3.0)
-    np.testing.assert_allclose(ecmps[-1], reference.ecmp, atol=1e-3)
+    """Horizontally, as (5.85) says; the vertical part of the force is fed forward, so the
+    CoM holds its height instead of rising by (b²/m) F_z (see lean_offset)."""
+    _, ecmps, reference, coms = run(leaning=True, duration=3.0)
+    np.testing.assert_allclose(ecmps[-1][:2], reference.ecmp[:2], atol=1e-3)
+    assert coms[-1][2] == pytest.approx(DZ_VRP, abs=1e-3)
+    lean = -(B**2 / MASS) * UNKNOWN[2]  # what a vertical lean would have raised it by
+    assert abs(lean) > 0.005
 
 
 def test_without_leaning_an_ecmp_offset_stays() -> None:
-    _, ecmps, reference = run(leaning=False, duration=3.0)
+    _, ecmps, reference, _ = run(leaning=False, duration=3.0)
     # Steady state of (5.63) under F: ξ − ξ_ref = bF/(m k_ξ), eCMP offset that plus b²F/m.
     expected = reference.ecmp + (B / (MASS * 3.0) + B**2 / MASS) * UNKNOWN
     np.testing.assert_allclose(ecmps[-1], expected, atol=1e-3)
@@ -64,7 +70,7 @@ def test_without_leaning_an_ecmp_offset_stays() -> None:
 
 
 def test_force_limit_caps_the_estimate_without_windup() -> None:
-    estimates, _, _ = run(leaning=True, k_F=8.0, duration=4.0, limit=30.0)
+    estimates, _, _, _ = run(leaning=True, k_F=8.0, duration=4.0, limit=30.0)
     norms = np.linalg.norm(estimates, axis=1)
     assert norms.max() == pytest.approx(30.0)
     # The force stops at 3 s; without anti-windup the estimate would stay saturated.

@@ -29,7 +29,7 @@ from footfall.walking.step_adjustment import (
     point_foot_target,
     step_adjustment,
 )
-from footfall.walking.tracking import DcmCommand, DcmTracker, DcmTrackingGains
+from footfall.walking.tracking import DcmCommand, DcmTracker, DcmTrackingGains, lean_offset
 
 __all__ = [
     "CapturePointPlan",
@@ -54,6 +54,7 @@ __all__ = [
     "external_force_from_ecmp",
     "external_force_from_vrp",
     "gravity_force",
+    "lean_offset",
     "lip_frequency",
     "phase_shape",
     "point_foot_target",

@@ -32,7 +32,7 @@ from footfall.walking.step_adjustment import (
     point_foot_target,
     step_adjustment,
 )
-from footfall.walking.tracking import DcmTracker, DcmTrackingGains
+from footfall.walking.tracking import DcmTracker, DcmTrackingGains, lean_offset
 
 
 class StepAdjustment(str, Enum):
@@ -307,7 +307,7 @@ class WalkingController:
         self._last_time = time
         self._last_force = command.external_force
         dcm = com.position + self.planner.b * com.velocity
-        lean = -(self.planner.b**2 / p.mass) * force_estimate if p.leaning else np.zeros(3)
+        lean = lean_offset(force_estimate if p.leaning else None, self.planner.b, p.mass)
         return CentroidalCommand(
             external_force=command.external_force,
             support=sequence.phases[reference.phase].support,
@@ -380,7 +380,7 @@ class WalkingController:
         phases = self.planner.previewed_phases(sequence, next_phase)
         final_dcm = self.planner.boundary_dcms(phases)[1][0]
         ground = self.terrain or FlatTerrain(float(self.planned[self._placed].position[2]))
-        shift = -(b**2 / m) * force_estimate if p.leaning else np.zeros(3)
+        shift = lean_offset(force_estimate if p.leaning else None, b, m)
         try:
             target = point_foot_target(
                 x, x + b * xd, final_dcm, phases[0].duration, b, p.dz_vrp, ground, shift

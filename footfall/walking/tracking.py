@@ -12,6 +12,14 @@ With an estimate F̂ of an unknown perturbation force the references are shifted
 −(b²/m) F̂ (5.78)–(5.79), so the robot leans into the force, and the force that the law
 asks of the legs excludes what the perturbation already provides; for r₁ = 0 this is
 (5.85)–(5.86).
+
+Only the horizontal part of F̂ shifts the references (:func:`lean_offset`). Leaning is a
+tilt of the body into a force; a vertical estimate, say the weight of a payload or of a
+robot heavier than its model, would instead raise the DCM and CoM targets by
+(b²/m) |F̂_z| (8.8 cm on Talos for 10 % more mass), stretching the legs until the robot
+falls (measured: Talos at 3.6 s of ``walk-model-error``). The feed-forward −F̂ in
+F_ext,des carries the vertical part in full, so the legs hold the extra weight at the
+planned height.
 """
 
 from __future__ import annotations
@@ -27,6 +35,19 @@ from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
 from footfall.walking.dcm import gravity_force, time_constant
 from footfall.walking.planner import DcmReference
+
+
+def lean_offset(force_estimate: npt.ArrayLike | None, b: float, mass: float) -> FloatArray:
+    """Return the reference shift −(b²/m) F̂ of leaning (5.78)–(5.79), horizontal only [m].
+
+    None or zero: no shift. The vertical part of F̂ does not shift (see the module
+    docstring).
+    """
+    if force_estimate is None:
+        return np.zeros(3)
+    shift = -(b**2 / mass) * as_array(force_estimate, "F_hat", (3,))
+    shift[2] = 0.0
+    return shift
 
 
 @dataclass(frozen=True)
@@ -91,16 +112,16 @@ class DcmTracker:
         """Return the desired VRP and external force for the CoM state and reference.
 
         Implements (5.47) / (5.52), and with ``force_estimate`` F̂ [N] the leaning law:
-        references shifted by −(b²/m) F̂, and F_ext,des = (m/b²)(x − r_vrp,des) − F_g − F̂
-        (the total force less gravity and the estimated perturbation), which for r₁ = 0 is
-        (5.86).
+        references shifted by :func:`lean_offset`, and F_ext,des = (m/b²)(x − r_vrp,des)
+        − F_g − F̂ (the total force less gravity and the estimated perturbation), which
+        for r₁ = 0 is (5.86).
         """
         x = as_array(position, "CoM position", (3,))
         xd = as_array(velocity, "CoM velocity", (3,))
         b, m = self.b, self.mass
         xi = x + b * xd  # (5.20)
         F_hat = np.zeros(3) if force_estimate is None else as_array(force_estimate, "F_hat", (3,))
-        shift = -(b**2 / m) * F_hat  # (5.78)–(5.79)
+        shift = lean_offset(F_hat, b, m)  # (5.78)–(5.79)
         vrp = (
             reference.vrp
             + shift
