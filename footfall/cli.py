@@ -202,7 +202,13 @@ def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     from footfall.report import plot_push_envelope, write_metrics
     from footfall.scenarios.bisection import EnvelopeEntry, check_bounds
     from footfall.scenarios.experiment import PerturbedExperiment
-    from footfall.scenarios.push_envelope import check_directions, directions, push_envelope
+    from footfall.scenarios.push_envelope import (
+        PHASES,
+        check_directions,
+        directions,
+        horizontal_directions,
+        push_envelope,
+    )
     from footfall.scenarios.registry import load_scenario
 
     if args.scenario is None and args.robot is None:
@@ -210,9 +216,17 @@ def _envelope_on(engine: Engine, args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario or STANDING_SCENARIO, args.robot)
     if not isinstance(scenario, PerturbedExperiment):
         raise ScenarioError(f"{scenario.name} is a {scenario.kind} scenario, which takes no pushes")
-    phases = tuple(args.phases.split(",")) if args.phases else None
+    phases = None
+    if args.phases:
+        phases = tuple(PHASES) if args.phases == "all" else tuple(args.phases.split(","))
     moments = scenario.push_moments(args.step, phases)
-    chosen = tuple(args.directions.split(",")) if args.directions else scenario.push_directions
+    chosen = scenario.push_directions
+    if args.directions:
+        chosen = (
+            horizontal_directions()
+            if args.directions == "horizontal"
+            else tuple(args.directions.split(","))
+        )
     check_directions(chosen)
     max_speed = args.max_speed or scenario.max_push_speed
     check_bounds(max_speed, args.iterations)
@@ -444,13 +458,13 @@ def build_parser() -> argparse.ArgumentParser:
     envelope.add_argument("--iterations", type=int, default=6, help="bisection steps")
     envelope.add_argument(
         "--directions",
-        help="comma-separated subset, e.g. left,forward (default: whole body forward, back, "
-        "left, right; point mass all ten)",
+        help="comma-separated subset, e.g. left,forward, or horizontal for the eight compass "
+        "directions (default: whole body forward, back, left, right; point mass all ten)",
     )
     envelope.add_argument(
         "--phases",
-        help="walking: comma-separated subset of early,mid,late (default: whole body mid, "
-        "point mass all three)",
+        help="walking: comma-separated subset of double-support,early-single,mid-single,"
+        "late-single,pre-touchdown, or all (default: whole body mid-single, point mass all)",
     )
     envelope.add_argument("--workers", type=int, help="processes (default: all cores)")
     envelope.add_argument(

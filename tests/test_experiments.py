@@ -12,6 +12,7 @@ import pytest
 
 from footfall.cli import main
 from footfall.errors import InvalidInputError, ScenarioError
+from footfall.footsteps import straight_walk
 from footfall.scenarios import registry
 from footfall.scenarios.bisection import bisect_limit
 from footfall.scenarios.common import builtin_scenarios, walking_parameters_from
@@ -24,6 +25,7 @@ from footfall.scenarios.experiment import (
     RunOptions,
     ScenarioFile,
 )
+from footfall.scenarios.push_envelope import step_moments
 from footfall.scenarios.registry import KINDS, load_scenario, scenario_kind
 from footfall.scenarios.stand import BalanceScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
@@ -197,4 +199,28 @@ def test_a_standing_envelope_refuses_steps_and_phases() -> None:
     with pytest.raises(ScenarioError, match="no steps or step phases"):
         scenario.push_moments(3, None)
     with pytest.raises(ScenarioError, match="no steps or step phases"):
-        scenario.push_moments(None, ("early",))
+        scenario.push_moments(None, ("early-single",))
+
+
+def test_step_phases_lie_in_double_and_single_support_of_the_step() -> None:
+    footsteps = straight_walk(4, 0.2, 0.2, 0.6)  # touchdowns every 0.6 s
+    step = 2
+    start = footsteps[step].touchdown_time
+    moments = step_moments(footsteps, step, None, double_support=0.2)
+    single = start + 0.2  # single support: 0.4 s to the next touchdown
+    assert moments == pytest.approx(
+        {
+            "double-support": start + 0.1,
+            "early-single": single + 0.08,
+            "mid-single": single + 0.2,
+            "late-single": single + 0.32,
+            "pre-touchdown": single + 0.38,
+        }
+    )
+    assert moments["pre-touchdown"] > footsteps[step + 1].touchdown_time - 0.1 * 0.4
+    # On point feet the double-support moment is the touchdown.
+    assert step_moments(footsteps, step, ("double-support",)) == {"double-support": start}
+    with pytest.raises(InvalidInputError, match="no single support"):
+        step_moments(footsteps, step, None, double_support=0.6)
+    with pytest.raises(InvalidInputError, match="unknown phase 'mid'"):
+        step_moments(footsteps, step, ("mid",))

@@ -252,7 +252,7 @@ def test_keys_take_brackets_or_dots() -> None:
 
 def test_push_envelope_gives_the_same_entries_on_every_engine() -> None:
     scenario = replace(WalkingScenario.from_file("point-mass-stairs"), duration=4.0)
-    moments = scenario.push_moments(2, ("mid",))
+    moments = scenario.push_moments(2, ("mid-single",))
     told: list[str] = []
 
     def envelope(engine: SerialEngine | ProcessEngine) -> list[Any]:

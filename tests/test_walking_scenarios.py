@@ -150,7 +150,7 @@ def test_push_envelope_brackets_the_survivable_push() -> None:
     scenario = replace(WalkingScenario.from_file("point-mass-stairs"), duration=6.0)
     (entry,) = push_envelope(
         scenario,
-        scenario.push_moments(4, ("mid",)),
+        scenario.push_moments(4, ("mid-single",)),
         max_speed=2.0,
         iterations=3,
         settle_time=2.0,

@@ -256,6 +256,11 @@ class PointFootGait:
 
     final_duration: float = 0.5
 
+    @property
+    def double_support(self) -> float:
+        """Return the double support after each touchdown [s]: none on point feet."""
+        return 0.0
+
     def sequence(self, footsteps: tuple[Footstep, ...]) -> ContactSequence:
         """Return the contact sequence of ``footsteps``."""
         return point_foot_sequence(footsteps, self.final_duration)
@@ -269,6 +274,11 @@ class FiniteFootGait:
     heel_offset: float = 0.05
     toe_offset: float = 0.08
     final_duration: float = 1.0
+
+    @property
+    def double_support(self) -> float:
+        """Return the double support after each touchdown [s]."""
+        return self.double_support_duration
 
     def sequence(self, footsteps: tuple[Footstep, ...]) -> ContactSequence:
         """Return the contact sequence of ``footsteps``."""

@@ -30,8 +30,9 @@ class Bracket:
 class EnvelopeEntry:
     """A push envelope's bracket for one direction and moment of the step.
 
-    ``phase`` is the moment's name ("early", "mid", "late", or "standing"); ``survived``
-    and ``failed`` are velocity changes [m/s] (``failed`` inf if none failed).
+    ``phase`` is the moment's name (a step phase of ``push_envelope.PHASES``, or
+    "standing"); ``survived`` and ``failed`` are velocity changes [m/s] (``failed`` inf if
+    none failed).
     """
 
     direction: str

@@ -2,7 +2,7 @@
 
 Beyond the thesis, for any experiment whose scenario lists perturbations: point-mass
 walking, whole-body walking and standing in MuJoCo alike. For each direction (8 horizontal
-ones and up/down) and each moment (a time; for walking, early, mid and late in a step),
+ones and up/down) and each moment (a time; for walking, the :data:`PHASES` of a step),
 the velocity change Δv of a push is bisected (:func:`~footfall.scenarios.bisection.bisect_limit`)
 between one that the robot survives and one that it does not. A run counts as survived
 when the robot has not fallen ``settle_time`` after the push. The bisections (one per
@@ -28,11 +28,25 @@ from footfall.scenarios.engine import Engine, open_engine
 from footfall.scenarios.experiment import PerturbedExperiment
 from footfall.sim import Push
 
-PHASES = {"early": 0.2, "mid": 0.5, "late": 0.8}
-"""Moments of a step, as fractions of its duration."""
+PHASES = {
+    "double-support": ("double", 0.5),
+    "early-single": ("single", 0.2),
+    "mid-single": ("single", 0.5),
+    "late-single": ("single", 0.8),
+    "pre-touchdown": ("single", 0.95),
+}
+"""Moments of a step: a share of its double support (from the touchdown) or of its single
+support (from the end of the double support to the next touchdown); "pre-touchdown" lies
+in the last 10 % before the next foot lands. On point feet, without double support, the
+double-support moment is the touchdown."""
 
 
 P = TypeVar("P", bound=PerturbedExperiment)
+
+
+def horizontal_directions() -> tuple[str, ...]:
+    """Return the names of the 8 horizontal compass directions of :func:`directions`."""
+    return tuple(name for name, unit in directions().items() if unit[2] == 0.0)
 
 
 def directions() -> dict[str, FloatArray]:
@@ -57,16 +71,21 @@ def directions() -> dict[str, FloatArray]:
 
 
 def step_moments(
-    footsteps: Sequence[Footstep], step: int | None, phases: Sequence[str] | None = None
+    footsteps: Sequence[Footstep],
+    step: int | None,
+    phases: Sequence[str] | None = None,
+    double_support: float = 0.0,
 ) -> dict[str, float]:
     """Return the push times [s] of ``phases`` (default all) in the stance of footstep ``step``.
 
-    ``step`` defaults to the middle footstep; its stance lasts until the next touchdown.
+    ``step`` defaults to the middle footstep; its stance lasts until the next touchdown,
+    the first ``double_support`` [s] of it on both feet (:data:`PHASES`).
 
     Raises
     ------
     InvalidInputError
-        A step without a following one, or an unknown phase.
+        A step without a following one, an unknown phase, or a double support as long as
+        the step.
     """
     index = len(footsteps) // 2 if step is None else step
     if not 0 <= index < len(footsteps) - 1:
@@ -77,7 +96,18 @@ def step_moments(
             raise InvalidInputError(f"unknown phase {name!r}; choose from {tuple(PHASES)}")
     start = footsteps[index].touchdown_time
     length = footsteps[index + 1].touchdown_time - start
-    return {name: start + PHASES[name] * length for name in chosen}
+    if not 0.0 <= double_support < length:
+        raise InvalidInputError(
+            f"a double support of {double_support} s leaves no single support in a {length} s step"
+        )
+    spans = {
+        "double": (start, double_support),
+        "single": (start + double_support, length - double_support),
+    }
+    return {
+        name: spans[PHASES[name][0]][0] + PHASES[name][1] * spans[PHASES[name][0]][1]
+        for name in chosen
+    }
 
 
 def check_directions(names: Sequence[str] | None) -> None:

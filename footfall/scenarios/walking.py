@@ -85,8 +85,8 @@ class WalkingScenario(PerturbedExperiment):
         return self.parameters.mass
 
     def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
-        """Return early, mid and late in footstep ``step``'s stance (default the middle one)."""
-        return step_moments(self.footsteps, step, phases)
+        """Return the step phases' times in footstep ``step``'s stance (default the middle one)."""
+        return step_moments(self.footsteps, step, phases, self.gait.double_support)
 
     def summary(self) -> str:
         """Return the steps, duration, rate and perturbations of the run."""

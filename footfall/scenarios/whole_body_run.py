@@ -191,7 +191,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
 
     def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
         """Return a push time in the middle of the run (the phase is where it falls)."""
-        return {"mid": 0.5 * self.duration}
+        return {"mid-run": 0.5 * self.duration}
 
     def joystick(self, t: float, com: ComState, yaw: float, side: Side) -> Joystick:
         """Return the virtual joystick of a run that begins at ``t`` [s] on foot ``side``.

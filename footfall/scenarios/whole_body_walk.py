@@ -138,7 +138,9 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
 
     def push_moments(self, step: int | None, phases: Sequence[str] | None) -> dict[str, float]:
         """Return push times in footstep ``step``'s stance (default: mid-stance of the middle)."""
-        return step_moments(self.footsteps, step, phases or ("mid",))
+        return step_moments(
+            self.footsteps, step, phases or ("mid-single",), self.gait.double_support
+        )
 
     def envelope_variants(self) -> dict[str, WholeBodyWalkScenario]:
         """Return the walk with step adjustment on and off."""
