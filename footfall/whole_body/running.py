@@ -29,10 +29,15 @@ torque of the stance foot (G1's ankles hold 35 N m, its sole centre lies 3.5 cm 
 them). Each sole target is its foothold moved by ``sole_offset``, the sole centre's place
 in the foot frame, turned by the foothold's heading.
 
-The impact needs no special handling here: the BID force is zero at touch-down and take-off
-(6.9), so the contact force rises from zero over the stance instead of jumping, and the
-landing foot's swing ends at rest in the world, so the sole meets the ground without
-sliding.
+Impacts: the BID force is zero at touch-down and take-off (6.9), so the commanded
+contact force rises from zero over the stance, and the landing sole meets the ground at
+``touchdown_speed`` with no horizontal speed. Both were measured against the first
+choices: a sole arriving at rest (the sextic's flat end) still hit the ground at
+0.4–0.7 m/s, the last millimetres of that end lying inside the contact margin, and a
+contact sensed by the total force took the foot that had just taken off, brushing the
+ground, for the landing one and held the other in the air as a contact; the BID plan
+then overshot its apex by 5 cm. What is left is the leg's own impact (a few N s in the
+first 10 ms) and feet that land tilted; the README says how far the robots run.
 """
 
 from __future__ import annotations
