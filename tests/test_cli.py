@@ -8,6 +8,7 @@ import footfall
 from footfall import errors
 from footfall.cli import main
 from footfall.scenarios import OrientationScenario, run_orientation_tracking
+from footfall.scenarios.bisection import EnvelopeEntry
 
 
 def test_orientation_writes_metrics_log_and_plot(
@@ -52,3 +53,23 @@ def test_every_named_error_derives_from_footfall_error() -> None:
     assert len(named) > 5
     assert all(issubclass(error, footfall.FootfallError) for error in named)
     assert issubclass(errors.ShapeMismatchError, ValueError)
+
+
+def test_push_envelope_takes_all_phases_and_the_horizontal_directions(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from footfall.scenarios import push_envelope as envelope
+
+    asked: list[tuple[dict[str, float], tuple[str, ...]]] = []
+
+    def record(variant, moments, max_speed, iterations, settle, chosen, **_):  # type: ignore[no-untyped-def]
+        asked.append((dict(moments), tuple(chosen)))
+        return [EnvelopeEntry(d, phase, 0.1, 0.2) for d in chosen for phase in moments]
+
+    monkeypatch.setattr(envelope, "push_envelope", record)
+    args = ["push-envelope", "walk-push", "--robot", "g1", "--phases", "all"]
+    assert main([*args, "--directions", "horizontal", "--out", str(tmp_path)]) == 0
+    moments, chosen = asked[0]  # the first variant's (step adjustment on)
+    assert tuple(moments) == tuple(envelope.PHASES)
+    assert sorted(chosen) == sorted(envelope.horizontal_directions())
+    assert len(chosen) == 8
