@@ -4,14 +4,16 @@ Each tick (after ``RobotModel.update``), :meth:`WholeBodyEmbedding.update`
 
 1. asks the reduced controller for its :class:`~footfall.whole_body.BodyCommand`, feeding
    it the contact force applied since the last tick: measured (force sensors in the feet)
-   or, without a measurement, the contact force the QP asked for last tick;
+   or, without a measurement, the contact force the QP asked for last tick; with the
+   measured force on each foot, also each foot's sole and force
+   (:class:`~footfall.whole_body.FootMeasurement`);
 2. maps the feet (:class:`~footfall.footsteps.Side`) to the robot's sole frames by name
    (``sole_frame_name`` of its description): a foot in stance is an active contact (its
    zero-acceleration rows at the stance weight, footnote 4 of chapter 4); a swinging foot
    follows a :class:`~footfall.whole_body.SwingTrajectory` (4.14)–(4.17), planned from
-   where the foot is when a new swing goal appears and re-targeted while the goal moves,
-   until it freezes shortly before touchdown, which the reduced controller is told when it
-   asks to be;
+   where the foot is when a new swing goal appears and re-targeted (and re-timed) while
+   the goal moves, until it freezes shortly before touchdown, which the reduced
+   controller is told when it asks to be;
 3. turns the torso towards the commanded heading over each new swing, keeping its
    orientation relative to the heading (a quaternion spline, tracked by (4.25));
 4. sets frame targets (hands, a foot lifted by a script, the torso) on the frame tasks of
