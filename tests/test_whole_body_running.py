@@ -143,3 +143,19 @@ def test_a_handover_outside_the_walk_is_refused() -> None:
     for handover in (1, len(footsteps) - 1):
         with pytest.raises(InvalidInputError, match="hand-over footstep"):
             WalkToRunAdapter(walking, handover, lambda *_: adapter())
+
+
+def test_without_a_walk_the_run_begins_at_once_from_standing(tmp_path: Path) -> None:
+    path = tmp_path / "hop.toml"
+    path.write_text(
+        'kind = "whole-body-run"\nname = "hop"\ndescription = "hop in place"\nduration = 0.45\n'
+        "[run]\ntimes = [1.0]\nspeeds = [0.0]\n"
+        "[gait]\nflight_fraction = 0.35\ntouchdown_leg = 0.97\ntouchdown_height = 0.96\n"
+        "apex_rise = 0.02\n"
+    )
+    run = WholeBodyRunScenario.from_file(path, "g1").run().runs[0]
+    assert run.metrics["run_start_s"] == 0.0
+    assert run.log["in_stance"][0, 0] == 1.0  # stance 0 on the left foot at t = 0
+    assert run.log["stance_side"][0, 0] == 1.0
+    assert not run.metrics["fell"]
+    assert run.metrics["touchdowns"] >= 1  # after the first flight

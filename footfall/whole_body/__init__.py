@@ -30,7 +30,6 @@ from footfall.whole_body.command import (
 from footfall.whole_body.embedding import BodyTick, WholeBodyEmbedding
 from footfall.whole_body.running import (
     RunningAdapter,
-    running_embedding,
     start_running,
     straight_leg_com_height,
 )
@@ -58,7 +57,6 @@ __all__ = [
     "foot_lifts",
     "heading",
     "mean_yaw",
-    "running_embedding",
     "start_running",
     "straight_leg_com_height",
     "walking_embedding",

@@ -57,16 +57,11 @@ from footfall.footsteps import Side
 from footfall.robot import RobotDescription, RobotModel
 from footfall.robot.model import sole_frame_name
 from footfall.running import (
-    FootholdReference,
     Joystick,
     RunningController,
-    RunningParameters,
     RunningPhase,
 )
-from footfall.wbc import QpSolver, WbcGains
 from footfall.whole_body.command import BodyCommand, FootMeasurement, SwingGoal
-from footfall.whole_body.embedding import WholeBodyEmbedding
-from footfall.whole_body.swing import heading
 
 CONTACT_WEIGHT_SHARE = 0.1
 """A touch-down is sensed when the ground pushes up with this share of the robot's weight."""
@@ -247,29 +242,3 @@ def start_running(
     )
     running.begin_stance(t, com, point)
     return adapter
-
-
-def running_embedding(
-    robot: RobotModel,
-    reference: FootholdReference,
-    parameters: RunningParameters,
-    clearance: float,
-    wbc_gains: WbcGains | None = None,
-    solver: str | QpSolver = "daqp",
-) -> WholeBodyEmbedding[RunningAdapter]:
-    """Return a robot that starts running from standing, BID in the whole-body QP.
-
-    ``robot``'s state must be current: it stands, and the first stance begins now on the
-    foot of the reference's stance 0 (the other lifts and swings to stance 1); the CoM
-    must stand below the gait's apex. The point foot is the ankle (the left foot's sole
-    offset; the feet are taken to mirror each other). ``clearance`` is the swings' height
-    above the ground [m].
-    """
-    running = RunningController(reference, parameters, touchdown_from_height=False)
-    description = robot.description
-    side = reference.foothold(0, 0.0).side
-    sole = robot.frame_placement(sole_frame_name(description, side.value))
-    foot = FootMeasurement(sole.translation, heading(sole.rotation), np.zeros(3))
-    com = ComState(robot.com.copy(), robot.com_velocity.copy())
-    adapter = start_running(running, description.left_foot.sole_offset[:2], 0.0, com, foot)
-    return WholeBodyEmbedding(robot, adapter, wbc_gains, solver, clearance=clearance)
