@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from footfall._typing import FloatArray
 from footfall.errors import FootfallError, ScenarioError
@@ -415,3 +416,18 @@ def scenario_errors(source: str | Path) -> Iterator[None]:
         raise
     except FootfallError as error:
         raise ScenarioError(f"scenario {source}: {error}") from error
+
+
+def stance_edges(
+    in_stance: npt.ArrayLike,
+) -> tuple[npt.NDArray[np.intp], npt.NDArray[np.intp]]:
+    """Return the ticks at which stances begin and end in a log's stance flags.
+
+    ``in_stance`` holds one flag per tick (> 0.5: in stance; NaN: neither); a stance begins
+    at the first tick in stance after one that is not, and ends at the first tick out of
+    it. A stance at the first tick has no beginning here, one at the last no end.
+    """
+    stance = np.asarray(in_stance) > 0.5
+    starts = np.flatnonzero(stance[1:] & ~stance[:-1]) + 1
+    ends = np.flatnonzero(~stance[1:] & stance[:-1]) + 1
+    return starts, ends

@@ -34,6 +34,7 @@ from footfall.scenarios.common import (
     perturbations_from,
     recovery_steps,
     running_parameters_from,
+    stance_edges,
     terrain_from,
 )
 from footfall.scenarios.config import Table
@@ -123,10 +124,8 @@ def _step_table(log: Mapping[str, FloatArray], feet: FloatArray) -> dict[str, li
 
     Only stances whose flight ended in a touch-down within the run.
     """
-    in_stance = log["in_stance"][:, 0] > 0.5
     t, com = log["time"], log["com"]
-    starts = list(np.nonzero(in_stance[1:] & ~in_stance[:-1])[0] + 1)
-    ends = list(np.nonzero(~in_stance[1:] & in_stance[:-1])[0] + 1)
+    starts, ends = (list(edges) for edges in stance_edges(log["in_stance"][:, 0]))
     table: dict[str, list[float]] = {
         "touchdown_time_s": [],
         "stance_time_s": [],

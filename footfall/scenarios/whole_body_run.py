@@ -40,10 +40,10 @@ from footfall.errors import ScenarioError
 from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.robot import RobotModel
 from footfall.running import GaitDesign, Joystick, RunningController, RunningParameters
-from footfall.scenarios.common import walking_parameters_from
+from footfall.scenarios.common import stance_edges
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
-from footfall.scenarios.whole_body_walk import standing_feet
+from footfall.scenarios.whole_body_walk import robot_walking_parameters, standing_feet
 from footfall.sim import Perturbation
 from footfall.sim.loop import run_whole_body
 from footfall.walking import WalkingController, WalkingParameters
@@ -104,12 +104,7 @@ class Walk:
         gait = FiniteFootGait(
             double_support_duration=table.get("double_support_duration", float, 0.2)
         )
-        base = WalkingParameters(
-            mass=model.total_mass,
-            dz_vrp=float(model.com[2]),
-            max_adjustment=tables.description.max_step_adjustment,
-        )
-        parameters = walking_parameters_from(table, base)
+        parameters = robot_walking_parameters(table, model)
         table.finish()
         return cls(steps, step_length, step_duration, gait, parameters)
 
@@ -287,9 +282,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         t = log["time"][ticks]
         if not t.size:
             return {"duration_s": float(log["time"][-1]), "touchdowns": 0}
-        stance = log["in_stance"][ticks, 0] > 0.5
-        starts = np.flatnonzero(stance[1:] & ~stance[:-1]) + 1
-        ends = np.flatnonzero(~stance[1:] & stance[:-1]) + 1
+        starts, ends = stance_edges(log["in_stance"][ticks, 0])
         flights = [
             float(t[s] - t[e]) for e in ends for s in starts[starts > e][:1]
         ]  # take-off to the next touch-down

@@ -38,6 +38,7 @@ from footfall.scenarios.common import (
     terrain_from,
     walking_parameters_from,
 )
+from footfall.scenarios.config import Table
 from footfall.scenarios.experiment import PLAIN, ExperimentResult, Run, RunOptions, ScenarioFile
 from footfall.scenarios.push_envelope import step_moments
 from footfall.scenarios.robot_experiment import RobotTables, WholeBodyExperiment, WholeBodySettings
@@ -58,6 +59,21 @@ def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
         for side in (Side.LEFT, Side.RIGHT)
     )
     return left, right
+
+
+def robot_walking_parameters(table: Table, model: RobotModel) -> WalkingParameters:
+    """Return the DCM walker's parameters of ``table`` for the robot of ``model``.
+
+    The mass and Δz_vrp are the robot's (standing in its reference posture), the largest
+    step adjustment its description's reach; ``table`` sets the rest
+    (:func:`~footfall.scenarios.common.walking_parameters_from`).
+    """
+    base = WalkingParameters(
+        mass=model.total_mass,
+        dz_vrp=float(model.com[2]),
+        max_adjustment=model.description.max_step_adjustment,
+    )
+    return walking_parameters_from(table, base)
 
 
 @dataclass(frozen=True)
@@ -106,12 +122,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
         )
         check_plan_start(footsteps, left, right)
         control = tables.table("control")
-        base = WalkingParameters(
-            mass=model.total_mass,
-            dz_vrp=float(model.com[2]),
-            max_adjustment=tables.description.max_step_adjustment,
-        )
-        parameters = walking_parameters_from(control, base)
+        parameters = robot_walking_parameters(control, model)
         clearance = control.get("clearance", float, 0.05)
         control.finish()
         return cls(

@@ -182,7 +182,7 @@ class RunningAdapter:
         if not (foot.force[2] > self._contact_force and com.velocity[2] < 0.0):
             return None
         sole = np.array([foot.position[0], foot.position[1], self.running.target[2]])
-        return sole - self._offset(foot.yaw)  # on the ground it aimed at
+        return self.point_foot(sole, foot.yaw)  # on the ground it aimed at
 
     def _side(self, stance: int, t: float) -> Side:
         return self.running.reference.foothold(stance, t).side
@@ -199,9 +199,9 @@ class RunningAdapter:
         step = self.first_step + stance
         return SwingGoal(above, yaw, end, step, touchdown_speed=self.touchdown_speed)
 
-    def sole_target(self, foothold: npt.ArrayLike, yaw: float) -> FloatArray:
-        """Return the sole centre [m] whose point foot stands on ``foothold`` [m]."""
-        return as_array(foothold, "foothold", (3,)) + self._offset(yaw)
+    def point_foot(self, sole: npt.ArrayLike, yaw: float) -> FloatArray:
+        """Return the point foot [m] of a sole centred at ``sole`` [m], turned by ``yaw``."""
+        return as_array(sole, "sole", (3,)) - self._offset(yaw)
 
     def _offset(self, yaw: float) -> FloatArray:
         """Return the sole offset [m] turned by ``yaw`` [rad], shape (3,)."""
@@ -237,8 +237,5 @@ def start_running(
     ``foot``; ``sole_offset`` and ``first_step`` are :class:`RunningAdapter`'s.
     """
     adapter = RunningAdapter(running, sole_offset, first_step=first_step)
-    point = as_array(foot.position, "foot.position", (3,)) - adapter.sole_target(
-        np.zeros(3), foot.yaw
-    )
-    running.begin_stance(t, com, point)
+    running.begin_stance(t, com, adapter.point_foot(foot.position, foot.yaw))
     return adapter
