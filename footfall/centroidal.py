@@ -43,6 +43,18 @@ class ComState:
         object.__setattr__(self, "position", as_array(self.position, "CoM position", (3,)))
         object.__setattr__(self, "velocity", as_array(self.velocity, "CoM velocity", (3,)))
 
+    @classmethod
+    def unchecked(cls, position: FloatArray, velocity: FloatArray) -> ComState:
+        """Return the state of a simulator's own arrays, without the checks of the constructor.
+
+        For a loop that builds a state each tick from float64 arrays of shape (3,) it made
+        itself and never changes afterwards; the checks would cost more than the tick.
+        """
+        state = object.__new__(cls)
+        object.__setattr__(state, "position", position)
+        object.__setattr__(state, "velocity", velocity)
+        return state
+
 
 @dataclass(frozen=True)
 class CentroidalCommand:

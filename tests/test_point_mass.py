@@ -136,3 +136,25 @@ def test_targets_computed_only_at_touch_down_give_the_same_walk() -> None:
     assert len(eager.footholds) >= 8
     np.testing.assert_array_equal(lazy.footholds, eager.footholds)
     np.testing.assert_array_equal(np.array(lazy.com), np.array(eager.com))
+
+
+def test_an_overstretched_leg_ends_the_run_at_its_first_tick() -> None:
+    # Standing on a foot at the origin, the CoM coasts sideways at 1 m/s under a force that
+    # holds its weight: the leg first exceeds 1.6 m at the first tick with 1 + (k dt)^2 > 1.6^2.
+    def holds_weight(t: float, com: ComState, _: object) -> CentroidalCommand:
+        return CentroidalCommand(np.array([0.0, 0.0, MASS * 9.81]), (0,), np.zeros((1, 3)), 0)
+
+    start = ComState(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    log = simulate_point_mass(holds_weight, start, MASS, FlatTerrain(), 3.0, project=False)
+    first = int(np.floor(np.sqrt(1.6**2 - 1.0) / 1e-3)) + 1
+    assert log.fall_reason == "leg overstretched"
+    assert len(log.time) == first + 1
+
+
+def test_a_non_finite_commanded_force_is_refused() -> None:
+    def nan_force(t: float, com: ComState, _: object) -> CentroidalCommand:
+        return CentroidalCommand(np.full(3, np.nan), (0,), np.zeros((1, 3)), 0)
+
+    start = ComState(np.array([0.0, 0.0, 1.0]), np.zeros(3))
+    with pytest.raises(NonFiniteValueError):
+        simulate_point_mass(nan_force, start, MASS, FlatTerrain(), 1.0, project=False)

@@ -21,7 +21,7 @@ import numpy as np
 from footfall._checks import as_positive_duration
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState, point_foot_leg_force
-from footfall.errors import InfeasibleGaitError
+from footfall.errors import InfeasibleGaitError, NonFiniteValueError
 from footfall.footsteps import Terrain
 from footfall.sim.perturbations import Perturbation, Push, perturbation_force, pushes_between
 
@@ -107,17 +107,19 @@ def simulate_point_mass(
     step = as_positive_duration(dt, "dt")
     steps = round(as_positive_duration(duration, "duration") / step)
     falls = falls or FallCriteria()
+    half_step_squared = 0.5 * step**2
+    # x and ẋ are new arrays each tick, never changed in place: the log keeps them as rows.
     x, xd = initial.position.copy(), initial.velocity.copy()
     log = SimulationLog()
     feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
     force = _ZERO
-    pushes = [p for p in perturbations if isinstance(p, Push)]
+    kicks = _push_ticks([p for p in perturbations if isinstance(p, Push)], step)
     forces = [p for p in perturbations if not isinstance(p, Push)]
-    checked = 0  # ticks whose CoM height above the ground has been checked
+    checked = 0  # ticks checked for a fall
     for k in range(steps + 1):
         t = k * step
         try:
-            command = controller(t, ComState(x, xd), force)
+            command = controller(t, ComState.unchecked(x, xd), force)
         except InfeasibleGaitError as error:
             log.fell, log.fall_reason = True, f"no feasible plan: {error}"
             break
@@ -131,31 +133,29 @@ def simulate_point_mass(
             foot = feet[index][1]
             desired = command.external_force
             force = point_foot_leg_force(desired, x, foot) if project else desired.copy()
-            leg = x - foot
-            if leg @ leg > falls.max_leg_length**2:
-                log.fell, log.fall_reason = True, "leg overstretched"
         disturbance = perturbation_force(forces, t) if forces else _ZERO
         log.time.append(t)
-        log.com.append(x.copy())
-        log.com_velocity.append(xd.copy())
+        log.com.append(x)
+        log.com_velocity.append(xd)
         log.stance_foot.append(foot)
         log.applied_force.append(force)
         log.perturbation.append(disturbance)
         for name, value in command.diagnostics.items():
             log.diagnostics.setdefault(name, []).append(value)
-        if log.fell or k == steps or k - checked >= GROUND_CHECK_TICKS:
-            checked = _check_ground(log, terrain, falls.min_height, checked)
+        if k == steps or k - checked >= FALL_CHECK_TICKS:
+            checked = _check_falls(log, terrain, falls, checked)
         if log.fell or k == steps:
             break
         acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
-        x = x + step * xd + 0.5 * step**2 * acceleration
+        x = x + step * xd + half_step_squared * acceleration
         xd = xd + step * acceleration
-        if pushes:
-            xd += pushes_between(pushes, t, t + step)
+        kick = kicks.get(k)
+        if kick is not None:
+            xd = xd + kick
         if progress is not None and k % 1000 == 0:
             progress(k / steps)
     if log.fell and log.fall_reason.startswith("no feasible plan"):
-        _check_ground(log, terrain, falls.min_height, checked)  # a fall may have come first
+        _check_falls(log, terrain, falls, checked)  # a fall may have come first
     landed = len(log.time)
     log.footholds = np.array([feet[i][1] for i in sorted(feet) if feet[i][0] < landed]).reshape(
         -1, 3
@@ -163,35 +163,67 @@ def simulate_point_mass(
     return log
 
 
+def _push_ticks(pushes: Sequence[Push], step: float) -> dict[int, FloatArray]:
+    """Return the summed velocity change [m/s] of the pushes that end each tick, by tick.
+
+    Tick k, from t = k Δt, ends with the pushes of t ≤ time < t + Δt, the test of
+    :func:`~footfall.sim.perturbations.pushes_between` made here once for the ticks near
+    each push instead of at every tick.
+    """
+    ticks: dict[int, FloatArray] = {}
+    for push in pushes:
+        near = round(push.time / step)
+        for k in range(max(0, near - 2), near + 3):
+            if k not in ticks and k * step <= push.time < k * step + step:
+                ticks[k] = pushes_between(pushes, k * step, k * step + step)
+    return ticks
+
+
 _ZERO = np.zeros(3)
 _ZERO.flags.writeable = False  # shared by the log's rows
 _NO_FOOT = np.full(3, np.nan)  # the stance foot of a tick in flight
 _NO_FOOT.flags.writeable = False
 
-GROUND_CHECK_TICKS = 50
-"""Ticks between checks of the CoM height above the ground, each over the ticks since the last.
+FALL_CHECK_TICKS = 50
+"""Ticks between fall checks, each over the ticks since the last.
 
-The ground under the CoM is looked up for many ticks at once (a terrain evaluates arrays
-about as fast as one point); a fall found inside a batch cuts the log back to the first tick
-too close to the ground, so the run ends where a check at every tick would have ended it.
+The ground under the CoM and the legs' lengths are checked for many ticks at once (a
+terrain evaluates arrays about as fast as one point); a fall found inside a batch cuts the
+log back to its first tick, so the run ends where a check at every tick would have ended
+it.
 """
 
 
-def _check_ground(log: SimulationLog, terrain: Terrain, min_height: float, checked: int) -> int:
-    """Check the CoM height of the ticks from ``checked`` on; cut the log at a fall.
+def _check_falls(log: SimulationLog, terrain: Terrain, falls: FallCriteria, checked: int) -> int:
+    """Check the ticks from ``checked`` on for a fall; cut the log at the first.
 
-    Returns the number of ticks checked.
+    A tick whose CoM is too close to the ground counts as that, even if its leg is also
+    overstretched. Returns the number of ticks checked.
+
+    Raises
+    ------
+    NonFiniteValueError
+        The CoM state became NaN or infinite (the controller commanded such a force).
     """
     com = np.array(log.com[checked:])
     if com.size == 0:
         return checked
-    low = np.nonzero(com[:, 2] - terrain.height(com[:, 0], com[:, 1]) < min_height)[0]
-    if low.size == 0:
+    velocity = np.array(log.com_velocity[checked:])
+    if not (np.isfinite(com).all() and np.isfinite(velocity).all()):
+        start = log.time[checked]
+        raise NonFiniteValueError(f"the CoM state became NaN or infinite after t = {start} s")
+    leg = com - np.array(log.stance_foot[checked:])  # NaN in flight: never overstretched
+    too_low = com[:, 2] - terrain.height(com[:, 0], com[:, 1]) < falls.min_height
+    overstretched = np.einsum("ij,ij->i", leg, leg) > falls.max_leg_length**2
+    fallen = np.nonzero(too_low | overstretched)[0]
+    if fallen.size == 0:
         return len(log.com)
-    end = checked + int(low[0]) + 1
+    first = int(fallen[0])
+    end = checked + first + 1
     del log.time[end:]
     arrays = [log.com, log.com_velocity, log.stance_foot, log.applied_force, log.perturbation]
     for values in [*arrays, *log.diagnostics.values()]:
         del values[end:]
-    log.fell, log.fall_reason = True, "CoM too close to the ground"
+    log.fell = True
+    log.fall_reason = "CoM too close to the ground" if too_low[first] else "leg overstretched"
     return end
