@@ -169,11 +169,13 @@ class WalkingController:
             parameters.observer_force_limit,
         )
         self._footholds = np.array([f.position for f in self.planned])
+        self._footholds.flags.writeable = False  # shared by the commands, see _set_foothold
         self._placed = 0
         self._next_fixed = False  # the next foothold is where its swing foot will land
         self._sequence_cache: tuple[int, ContactSequence, FloatArray, FloatArray] | None = None
         self._last_time: float | None = None
-        self._last_force = -gravity_force(parameters.mass)
+        self._gravity = gravity_force(parameters.mass)  # F_g [N]
+        self._last_force = -self._gravity
         self._next_adjustment_time = -math.inf
         self.targets_every_tick = targets_every_tick
         # The inputs of the last point-foot adjustment not yet computed: t, CoM, F̂, sequence.
@@ -202,7 +204,7 @@ class WalkingController:
         """
         if self._placed >= len(self.planned):
             raise InvalidInputError("every footstep has been placed; none left to fix")
-        self._footholds[self._placed] = as_array(position, "position", (3,))
+        self._set_foothold(as_array(position, "position", (3,)))
         self._next_fixed = True
 
     def sequence(self) -> ContactSequence:
@@ -272,6 +274,7 @@ class WalkingController:
         """
         time = as_scalar(t, "t")
         p = self.parameters
+        x, xd = com.position, com.velocity
         if self._last_time is not None:
             dt = time - self._last_time
             if dt <= 0.0:
@@ -283,17 +286,16 @@ class WalkingController:
                 if applied_external_force is None
                 else as_array(applied_external_force, "applied_external_force", (3,))
             )
-            self.observer.integrate(applied + gravity_force(p.mass), dt)
-        force_estimate = self.observer.update(com.velocity)
+            self.observer.advance(applied + self._gravity, dt)
+        force_estimate = self.observer.estimate_from(xd)
         self._place_footsteps(time)
         sequence, v_start, v_end = self._sequence()
         reference = self.planner.reference(sequence, time)
-        command = self.tracker.command(
-            com.position, com.velocity, reference, force_estimate if p.leaning else None
-        )
+        dcm = x + self.planner.b * xd  # (5.20)
+        command = self.tracker.track(x, dcm, reference, force_estimate if p.leaning else None)
         if self._placed < len(self.planned) and not self._next_fixed:
             if p.step_adjustment is StepAdjustment.OFFSET:
-                self._adjust_by_offset(com, reference, sequence, v_start, v_end)
+                self._adjust_by_offset(dcm, reference, sequence, v_start, v_end)
             elif (
                 p.step_adjustment is StepAdjustment.POINT_FOOT
                 and time >= self._next_adjustment_time
@@ -301,22 +303,20 @@ class WalkingController:
                 if self.targets_every_tick:
                     self._adjust_point_foot(time, com, force_estimate, sequence)
                 else:
-                    state = ComState(com.position.copy(), com.velocity.copy())
+                    state = ComState(x.copy(), xd.copy())
                     self._pending = (time, state, force_estimate.copy(), sequence)
                 self._next_adjustment_time = time + p.adjustment_period
         self._last_time = time
         self._last_force = command.external_force
-        dcm = com.position + self.planner.b * com.velocity
-        lean = lean_offset(force_estimate if p.leaning else None, self.planner.b, p.mass)
         return CentroidalCommand(
             external_force=command.external_force,
             support=sequence.phases[reference.phase].support,
-            footholds=self.footholds,
+            footholds=self._footholds,
             phase=reference.phase,
             diagnostics={
                 "dcm": dcm,
                 "dcm_ref": reference.dcm,
-                "dcm_target": reference.dcm + lean,  # the reference shifted by (5.79)
+                "dcm_target": reference.dcm + command.lean,  # the reference shifted by (5.79)
                 "dcm_ref_velocity": reference.dcm_velocity,
                 "vrp_ref": reference.vrp,
                 "ecmp_ref": reference.ecmp,
@@ -335,11 +335,21 @@ class WalkingController:
             offset *= self.parameters.max_adjustment / distance
         x, y = planned[0] + offset[0], planned[1] + offset[1]
         z = planned[2] if self.terrain is None else self.terrain.height_at(x, y)
-        self._footholds[self._placed] = (x, y, z)
+        self._set_foothold(np.array([x, y, z]))
+
+    def _set_foothold(self, position: FloatArray) -> None:
+        """Put the next footstep's foothold at ``position`` [m] in a new array of footholds.
+
+        Commands share the array of their tick (read-only), so it is never changed in place.
+        """
+        footholds = self._footholds.copy()
+        footholds[self._placed] = position
+        footholds.flags.writeable = False
+        self._footholds = footholds
 
     def _adjust_by_offset(
         self,
-        com: ComState,
+        dcm: FloatArray,
         reference: DcmReference,
         sequence: ContactSequence,
         v_start: FloatArray,
@@ -353,7 +363,7 @@ class WalkingController:
         if affected.size == 0:
             return
         alpha = adjustment_gains(phases, v_start[k : k + n], v_end[k : k + n], self.planner.b)
-        dcm_error = com.position + self.planner.b * com.velocity - reference.dcm
+        dcm_error = dcm - reference.dcm
         offset = step_adjustment(dcm_error, float(alpha[affected[0]]))  # (5.67)
         self._set_next_target(self.planned[self._placed].position + offset)
 

@@ -63,18 +63,27 @@ class DisturbanceObserver:
 
     def update(self, velocity: npt.ArrayLike) -> FloatArray:
         """Return F̂_k (5.75) for the measured CoM velocity ẋ_k [m/s], limited in norm."""
-        momentum = self.mass * as_array(velocity, "velocity", (3,))
-        raw = self.gain * (momentum - self._momentum)  # (5.75)
-        norm = float(np.linalg.norm(raw))
-        if norm > self.force_limit:
-            raw *= self.force_limit / norm
-            self._momentum = momentum - raw / self.gain  # anti-windup
-        self._estimate = raw
-        return raw.copy()
+        return self.estimate_from(as_array(velocity, "velocity", (3,))).copy()
 
     def integrate(self, known_force: npt.ArrayLike, dt: float) -> None:
         """Advance p̂ by (5.76) with F_known = F_ext + F_g [N] applied over ``dt`` [s]."""
-        step = as_positive_duration(dt, "dt")
-        self._momentum = (
-            self._momentum + (as_array(known_force, "known_force", (3,)) + self._estimate) * step
-        )
+        self.advance(as_array(known_force, "known_force", (3,)), as_positive_duration(dt, "dt"))
+
+    def estimate_from(self, velocity: FloatArray) -> FloatArray:
+        """:meth:`update` for a checked velocity [m/s]; returns the estimate it keeps [N].
+
+        For a controller that checked its inputs once; the caller must not change the array.
+        """
+        momentum = self.mass * velocity
+        raw = self.gain * (momentum - self._momentum)  # (5.75)
+        if self.force_limit < math.inf:
+            norm = math.sqrt(float(raw @ raw))
+            if norm > self.force_limit:
+                raw *= self.force_limit / norm
+                self._momentum = momentum - raw / self.gain  # anti-windup
+        self._estimate = raw
+        return raw
+
+    def advance(self, known_force: FloatArray, dt: float) -> None:
+        """:meth:`integrate` for a checked force [N] and a positive ``dt`` [s]."""
+        self._momentum = self._momentum + (known_force + self._estimate) * dt

@@ -94,7 +94,7 @@ class DcmPlanner:
             raise InvalidInputError(f"preview must be at least one phase, got {preview}")
         self.preview = preview
         self._offset = np.array([0.0, 0.0, self.dz_vrp])
-        self._cache: tuple[ContactSequence, int, FloatArray, FloatArray] | None = None
+        self._cache: _PhaseConstants | None = None  # of the last reference's phase
 
     def _vrp(self, ecmp: FloatArray) -> FloatArray:
         return ecmp + self._offset  # (5.28), (5.38)
@@ -128,18 +128,14 @@ class DcmPlanner:
         """Return the DCM reference at time ``t`` [s] (held at rest after the last phase)."""
         k = sequence.phase_index(t)
         cache = self._cache
-        if cache is not None and cache[0] is sequence and cache[1] == k:
-            initial, final = cache[2], cache[3]
-        else:  # the boundary DCMs change only with the phase or the plan
-            initial, final = self.boundary_dcms(self.previewed_phases(sequence, k))
-            self._cache = (sequence, k, initial, final)
+        if cache is None or cache.sequence is not sequence or cache.phase != k:
+            cache = self._cache = self._phase_constants(sequence, k)
         phase = sequence.phases[k]
         t1 = min(max(t - phase.start_time, 0.0), phase.duration)
         eps, s = phase_shape(t1, phase.duration, self.b)
-        r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
-        dcm = r_ini + eps * (final[0] - r_ini) + s * (r_end - r_ini)  # (5.44)
+        dcm = cache.vrp_start + eps * cache.to_final_dcm + s * cache.vrp_change  # (5.44)
         weight = quintic_blend_weights(t1, phase.duration)[0]
-        ecmp = phase.ecmp_start + weight * (phase.ecmp_end - phase.ecmp_start)  # (5.34)
+        ecmp = phase.ecmp_start + weight * cache.ecmp_change  # (5.34)
         vrp = self._vrp(ecmp)
         return DcmReference(
             dcm=dcm,
@@ -148,6 +144,36 @@ class DcmPlanner:
             ecmp=ecmp,
             phase=k,
             time_in_phase=t1,
-            phase_initial_dcms=initial,
-            phase_final_dcms=final,
+            phase_initial_dcms=cache.initial,
+            phase_final_dcms=cache.final,
         )
+
+    def _phase_constants(self, sequence: ContactSequence, k: int) -> _PhaseConstants:
+        """Return what the reference needs of phase ``k`` of ``sequence`` at every instant."""
+        initial, final = self.boundary_dcms(self.previewed_phases(sequence, k))
+        phase = sequence.phases[k]
+        r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
+        return _PhaseConstants(
+            sequence,
+            k,
+            initial,
+            final,
+            r_ini,
+            final[0] - r_ini,
+            r_end - r_ini,
+            phase.ecmp_end - phase.ecmp_start,
+        )
+
+
+@dataclass(frozen=True)
+class _PhaseConstants:
+    """The terms of (5.34) and (5.44) that change only with the phase or the plan."""
+
+    sequence: ContactSequence
+    phase: int
+    initial: FloatArray  # ξ_ref,ini,i of the previewed phases [m], (n, 3)
+    final: FloatArray  # ξ_ref,end,i [m], (n, 3)
+    vrp_start: FloatArray  # r_vrp,ini,1 [m]
+    to_final_dcm: FloatArray  # ξ_ref,end,1 − r_vrp,ini,1 [m]
+    vrp_change: FloatArray  # r_vrp,end,1 − r_vrp,ini,1 [m]
+    ecmp_change: FloatArray  # r_ecmp,end,1 − r_ecmp,ini,1 [m]

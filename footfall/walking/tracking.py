@@ -45,7 +45,12 @@ def lean_offset(force_estimate: npt.ArrayLike | None, b: float, mass: float) -> 
     """
     if force_estimate is None:
         return np.zeros(3)
-    shift = -(b**2 / mass) * as_array(force_estimate, "F_hat", (3,))
+    return _lean_shift(as_array(force_estimate, "F_hat", (3,)), b, mass)
+
+
+def _lean_shift(force_estimate: FloatArray, b: float, mass: float) -> FloatArray:
+    """:func:`lean_offset` of a checked F̂ [N]."""
+    shift = -(b**2 / mass) * force_estimate
     shift[2] = 0.0
     return shift
 
@@ -84,11 +89,14 @@ class DcmCommand:
         F_ext,des [N]: what the contacts must apply.
     ecmp
         r_ecmp,des = x − (b²/m) F_ext,des [m].
+    lean
+        The shift of the references by leaning, :func:`lean_offset` of F̂ [m].
     """
 
     vrp: FloatArray
     external_force: FloatArray
     ecmp: FloatArray
+    lean: FloatArray
 
 
 class DcmTracker:
@@ -101,6 +109,7 @@ class DcmTracker:
         self.dz_vrp = float(dz_vrp)
         self.b = time_constant(dz_vrp)
         self.gains = gains
+        self._weight = gravity_force(self.mass)  # F_g [N]
 
     def command(
         self,
@@ -118,15 +127,32 @@ class DcmTracker:
         """
         x = as_array(position, "CoM position", (3,))
         xd = as_array(velocity, "CoM velocity", (3,))
-        b, m = self.b, self.mass
-        xi = x + b * xd  # (5.20)
-        F_hat = np.zeros(3) if force_estimate is None else as_array(force_estimate, "F_hat", (3,))
-        shift = lean_offset(F_hat, b, m)  # (5.78)–(5.79)
+        F_hat = None if force_estimate is None else as_array(force_estimate, "F_hat", (3,))
+        return self.track(x, x + self.b * xd, reference, F_hat)
+
+    def track(
+        self,
+        position: FloatArray,
+        dcm: FloatArray,
+        reference: DcmReference,
+        force_estimate: FloatArray | None,
+    ) -> DcmCommand:
+        """:meth:`command` for a checked x [m], ξ = x + b ẋ (5.20) [m] and F̂ [N].
+
+        For a controller that checked its inputs once and has ξ at hand.
+        """
+        x, xi, b, m = position, dcm, self.b, self.mass
+        F_hat = _NO_FORCE if force_estimate is None else force_estimate
+        shift = _lean_shift(F_hat, b, m)  # (5.78)–(5.79)
         vrp = (
             reference.vrp
             + shift
             + self.gains.r1 * (x - xi)
             + self.gains.r2 * (xi - (reference.dcm + shift))
         )  # (5.47) on the shifted references
-        external_force = m / b**2 * (x - vrp) - gravity_force(m) - F_hat  # (5.32), (5.86)
-        return DcmCommand(vrp, external_force, x - b**2 / m * external_force)
+        external_force = m / b**2 * (x - vrp) - self._weight - F_hat  # (5.32), (5.86)
+        return DcmCommand(vrp, external_force, x - b**2 / m * external_force, shift)
+
+
+_NO_FORCE = np.zeros(3)
+_NO_FORCE.flags.writeable = False
