@@ -211,6 +211,7 @@ class RunningController:
         self._height_row = _read_only(np.array([self._touchdown_height]))
         self._previous: tuple[float, FloatArray, FloatArray] | None = None  # last (t, x, v)
         self._takeoff: float | None = None  # [s] start of the current flight
+        self._takeoff_gait: tuple[float, GaitParameters] | None = None  # (take-off, its gait)
 
     @property
     def touchdown_height(self) -> float:
@@ -243,6 +244,12 @@ class RunningController:
             return design_gait(self.reference.speed(t), p.gait_design)
         flight = math.sqrt(8.0 * (p.apex_height - p.touchdown_height) / 9.81)
         return GaitParameters(p.touchdown_height, p.apex_height, p.stance_time, flight)
+
+    def _flight_gait(self, takeoff: float) -> GaitParameters:
+        """Return :meth:`gait` at the take-off [s] of the current flight, found once per flight."""
+        if self._takeoff_gait is None or self._takeoff_gait[0] != takeoff:
+            self._takeoff_gait = (takeoff, self.gait(takeoff))
+        return self._takeoff_gait[1]
 
     # -- planning ---------------------------------------------------------------------------
 
@@ -462,7 +469,7 @@ class RunningController:
                     x[2],
                     v[2],
                     floor,
-                    self.gait(self._takeoff).touchdown_height,
+                    self._flight_gait(self._takeoff).touchdown_height,
                     self.parameters.min_apex_clearance,
                 )
         else:

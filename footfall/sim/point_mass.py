@@ -146,7 +146,10 @@ def simulate_point_mass(
             checked = _check_falls(log, terrain, falls, checked)
         if log.fell or k == steps:
             break
-        acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
+        if force is _ZERO and disturbance is _ZERO:
+            acceleration = GRAVITY_VECTOR  # a free flight: what the sum below would give
+        else:
+            acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
         x = x + step * xd + half_step_squared * acceleration
         xd = xd + step * acceleration
         kick = kicks.get(k)

@@ -380,7 +380,9 @@ class WalkingController:
         while tau < touchdown - 1e-9:
             h = min(p.prediction_step, touchdown - tau)
             reference = self.planner.reference(sequence, tau)
-            command = self.tracker.command(x, xd, reference, force_estimate if p.leaning else None)
+            command = self.tracker.track(
+                x, x + b * xd, reference, force_estimate if p.leaning else None
+            )
             leg = point_foot_leg_force(command.external_force, x, stance)  # (5.87)
             acceleration = (leg + force_estimate) / m + gravity_force(1.0)
             x = x + h * xd + 0.5 * h**2 * acceleration

@@ -144,12 +144,11 @@ class DcmTracker:
         x, xi, b, m = position, dcm, self.b, self.mass
         F_hat = _NO_FORCE if force_estimate is None else force_estimate
         shift = _lean_shift(F_hat, b, m)  # (5.78)–(5.79)
-        vrp = (
-            reference.vrp
-            + shift
-            + self.gains.r1 * (x - xi)
-            + self.gains.r2 * (xi - (reference.dcm + shift))
-        )  # (5.47) on the shifted references
+        # (5.47) on the shifted references; r₁ = 0 for (5.61), the thesis's choice
+        vrp = reference.vrp + shift
+        if self.gains.r1 != 0.0:
+            vrp = vrp + self.gains.r1 * (x - xi)
+        vrp = vrp + self.gains.r2 * (xi - (reference.dcm + shift))
         external_force = m / b**2 * (x - vrp) - self._weight - F_hat  # (5.32), (5.86)
         return DcmCommand(vrp, external_force, x - b**2 / m * external_force, shift)
 
