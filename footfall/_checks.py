@@ -76,10 +76,11 @@ def _all_finite(array: FloatArray) -> bool:
     Σ x² is finite exactly when every x is, unless it overflows (|x| ≳ 1e154, where numpy
     warns of the overflow), so only a non-finite sum is confirmed entry by entry. One dot
     product instead of a ufunc and a reduction: twice as fast on the small arrays of a
-    control tick, where these checks run some forty times.
+    control tick, where these checks run some forty times (``ndarray.dot``, the BLAS
+    product of ``@`` at half its call cost on such arrays).
     """
     flat = array.ravel()
-    return math.isfinite(flat @ flat) or bool(np.isfinite(flat).all())
+    return math.isfinite(flat.dot(flat)) or bool(np.isfinite(flat).all())
 
 
 def as_scalar(value: float, name: str) -> float:

@@ -99,9 +99,10 @@ def point_foot_leg_force(
     """
     x = np.asarray(com, dtype=np.float64)
     leg = np.asarray(foot, dtype=np.float64) - x
-    length = math.sqrt(float(leg @ leg))
+    # ndarray.dot: the BLAS product of @, at half its call cost on 3-vectors (a tick's).
+    length = math.sqrt(float(leg.dot(leg)))
     if not length > 0.0:
         raise InvalidInputError("the leg direction is undefined: CoM at the foot, or NaN")
     u = leg / length
-    along = float(u @ np.asarray(desired_force, dtype=np.float64))
+    along = float(u.dot(np.asarray(desired_force, dtype=np.float64)))
     return along * u if along < 0.0 else np.zeros(3)

@@ -548,7 +548,8 @@ class RunningController:
 
     def _stance_force(self, t: float) -> FloatArray:
         """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the frozen plan."""
-        acceleration = self._stance_polynomial @ time_vector(t - self._stance_start, ORDER, 2)
+        t_s = t - self._stance_start
+        acceleration = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))  # @, cheaper
         return self.parameters.mass * acceleration + self._weight_support
 
     def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:

@@ -77,7 +77,7 @@ class DisturbanceObserver:
         momentum = self.mass * velocity
         raw = self.gain * (momentum - self._momentum)  # (5.75)
         if self.force_limit < math.inf:
-            norm = math.sqrt(float(raw @ raw))
+            norm = math.sqrt(float(raw.dot(raw)))  # |F̂|; .dot: the product of @, cheaper
             if norm > self.force_limit:
                 raw *= self.force_limit / norm
                 self._momentum = momentum - raw / self.gain  # anti-windup
