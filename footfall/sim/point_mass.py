@@ -146,10 +146,9 @@ def simulate_point_mass(
             checked = _check_falls(log, terrain, falls, checked)
         if log.fell or k == steps:
             break
-        if force is _ZERO and disturbance is _ZERO:
-            acceleration = GRAVITY_VECTOR  # a free flight: what the sum below would give
-        else:
-            acceleration = (force + disturbance) / mass + GRAVITY_VECTOR
+        # Zero terms skipped (a tick without perturbation, a flight): the same accelerations.
+        total = force if disturbance is _ZERO else force + disturbance
+        acceleration = GRAVITY_VECTOR if total is _ZERO else total / mass + GRAVITY_VECTOR
         x = x + step * xd + half_step_squared * acceleration
         xd = xd + step * acceleration
         kick = kicks.get(k)
