@@ -48,7 +48,7 @@ class ComState:
         """Return the state of a simulator's own arrays, without the checks of the constructor.
 
         For a loop that builds a state each tick from float64 arrays of shape (3,) it made
-        itself and never changes afterwards; the checks would cost more than the tick.
+        itself and never changes afterwards: the checks would be much of its tick.
         """
         state = object.__new__(cls)
         object.__setattr__(state, "position", position)

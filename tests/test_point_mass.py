@@ -158,3 +158,17 @@ def test_a_non_finite_commanded_force_is_refused() -> None:
     start = ComState(np.array([0.0, 0.0, 1.0]), np.zeros(3))
     with pytest.raises(NonFiniteValueError):
         simulate_point_mass(nan_force, start, MASS, FlatTerrain(), 1.0, project=False)
+
+
+def test_a_fall_before_a_non_finite_state_ends_the_run_as_a_fall() -> None:
+    # Free fall from 1 m; the CoM comes within 0.3 m of the ground at 0.378 s, and from
+    # 0.39 s on, in the same batch of fall checks, a NaN force is applied: the run ends at
+    # the fall, as a check at every tick would have ended it.
+    def falls_then_nan(t: float, com: ComState, _: object) -> CentroidalCommand:
+        force = np.full(3, np.nan) if t >= 0.39 else np.zeros(3)
+        return CentroidalCommand(force, (0,) if t >= 0.39 else (), np.zeros((1, 3)), 0)
+
+    start = ComState(np.array([0.0, 0.0, 1.0]), np.zeros(3))
+    log = simulate_point_mass(falls_then_nan, start, MASS, FlatTerrain(), 1.0, project=False)
+    assert log.fall_reason == "CoM too close to the ground"
+    assert len(log.time) == int(np.ceil(np.sqrt(2.0 * 0.7 / 9.81) / 1e-3)) + 1

@@ -205,20 +205,24 @@ def _check_falls(log: SimulationLog, terrain: Terrain, falls: FallCriteria, chec
     Raises
     ------
     NonFiniteValueError
-        The CoM state became NaN or infinite (the controller commanded such a force).
+        The CoM state became NaN or infinite before any fall (the controller commanded
+        such a force).
     """
     com = np.array(log.com[checked:])
     if com.size == 0:
         return checked
     velocity = np.array(log.com_velocity[checked:])
-    if not (np.isfinite(com).all() and np.isfinite(velocity).all()):
-        start = log.time[checked]
-        raise NonFiniteValueError(f"the CoM state became NaN or infinite after t = {start} s")
-    leg = com - np.array(log.stance_foot[checked:])  # NaN in flight: never overstretched
+    finite = np.isfinite(com).all(axis=1) & np.isfinite(velocity).all(axis=1)
+    rows = int(np.argmin(finite)) if not finite.all() else len(com)  # before any non-finite
+    com = com[:rows]
+    leg = com - np.array(log.stance_foot[checked : checked + rows])  # NaN in flight: no fall
     too_low = com[:, 2] - terrain.height(com[:, 0], com[:, 1]) < falls.min_height
     overstretched = np.einsum("ij,ij->i", leg, leg) > falls.max_leg_length**2
     fallen = np.nonzero(too_low | overstretched)[0]
     if fallen.size == 0:
+        if rows < finite.size:
+            at = log.time[checked + rows]
+            raise NonFiniteValueError(f"the CoM state became NaN or infinite at t = {at} s")
         return len(log.com)
     first = int(fallen[0])
     end = checked + first + 1
