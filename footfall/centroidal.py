@@ -62,6 +62,9 @@ class CentroidalCommand:
         Index of the current transition phase.
     diagnostics
         Named reference and internal quantities for logs and plots, each an array.
+    force_estimate
+        F̂ [N], shape (3,): the estimate of the unknown force on the CoM that
+        ``external_force`` leaves to it; None where the controller uses none.
     """
 
     external_force: FloatArray
@@ -69,6 +72,7 @@ class CentroidalCommand:
     footholds: FloatArray
     phase: int
     diagnostics: dict[str, FloatArray] = field(default_factory=dict)
+    force_estimate: FloatArray | None = None
 
 
 def point_foot_leg_force(

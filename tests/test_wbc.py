@@ -18,6 +18,7 @@ from footfall.wbc import (
     contact_maps,
     get_solver,
     hold_standing,
+    input_dynamics,
     standard_controller,
 )
 
@@ -61,6 +62,30 @@ def test_solution_accelerations_equal_forward_dynamics_with_the_contact_forces(
     data = robot.model.createData()
     qdd = pin.aba(robot.model, data, q, v, tau)  # Pinocchio's forward dynamics
     np.testing.assert_allclose(result.accelerations, qdd, atol=1e-8, rtol=1e-8)
+
+
+def test_a_com_force_in_the_dynamics_is_a_heavier_robots_missing_weight(
+    robot: RobotModel,
+) -> None:
+    # A robot with every body's mass and inertia × 1.1: at rest its h is Pinocchio's
+    # gravity of that scaled model. The controller's nominal model with the observer's
+    # estimate F̂ = 0.1 m g (down) on its CoM must predict the same free acceleration.
+    q, _ = perturbed_state(robot)
+    v = np.zeros(robot.nv)
+    robot.update(q, v)
+    heavier = robot.model.copy()
+    for index, inertia in enumerate(heavier.inertias):
+        heavier.inertias[index] = pin.Inertia(
+            1.1 * inertia.mass, inertia.lever, 1.1 * inertia.inertia
+        )
+    gravity_heavier = pin.computeGeneralizedGravity(heavier, heavier.createData(), q)
+    maps = contact_maps(robot, ())
+    missing_weight = np.array([0.0, 0.0, -0.1 * robot.total_mass * 9.81])
+    nominal = input_dynamics(robot, maps).multibody_acceleration
+    estimated = input_dynamics(robot, maps, missing_weight).multibody_acceleration
+    expected = -robot.inverse_mass_matrix @ gravity_heavier
+    assert not np.allclose(nominal, expected, atol=1e-3)  # the missing weight matters
+    np.testing.assert_allclose(estimated, expected, atol=1e-8)
 
 
 def test_friction_pyramids_and_torque_limits_hold(robot: RobotModel) -> None:

@@ -259,6 +259,18 @@ def test_the_observer_finds_an_unmodelled_payloads_weight(tmp_path: Path) -> Non
     assert np.abs(estimate[:2]).max() < 5.0
 
 
+def test_talos_walks_at_its_height_in_a_world_ten_percent_heavier() -> None:
+    # The first 2.5 s of walk-model-error: with F̂ only in F_ext,des the QP's model
+    # accelerated up to make the extra force, the CoM rose 4 cm by 2 s, the hips and arms
+    # hit their torque limits and Talos fell at 5.9 s. With F̂ in the QP's equations of
+    # motion the joints carry the missing weight and the CoM stays at its height.
+    result = load_scenario("walk-model-error", "talos").with_duration(2.5).run()
+    assert result.metrics["fell"] is False
+    assert result.metrics["dcm_error_rms_m"] < 0.015
+    height = result.log["com"][:, 2]
+    assert np.abs(height - height[0]).max() < 0.015
+
+
 def test_a_robot_stands_with_slow_damped_motors_and_a_late_noisy_state(tmp_path: Path) -> None:
     path = tmp_path / "sluggish.toml"
     path.write_text(

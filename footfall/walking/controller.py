@@ -313,6 +313,7 @@ class WalkingController:
             support=sequence.phases[reference.phase].support,
             footholds=self.footholds,
             phase=reference.phase,
+            force_estimate=force_estimate if p.leaning else None,
             diagnostics={
                 "dcm": dcm,
                 "dcm_ref": reference.dcm,

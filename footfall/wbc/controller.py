@@ -202,10 +202,12 @@ class WholeBodyController:
             robot.torque_limits if self.gains.torque_limits else np.full(robot.nv - 6, np.inf)
         )  # τ_max [N m] of the QP
 
-    def build(self, active: Sequence[str]) -> WbcProblem:
+    def build(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcProblem:
         """Return this tick's rows and QP for the contacts named ``active`` (by frame).
 
-        Call ``robot.update`` first.
+        Call ``robot.update`` first. ``com_force`` [N] is a known force on the CoM besides
+        the contacts, added to the equations of motion (:func:`~footfall.wbc.input_dynamics`):
+        the estimate of a disturbance the contacts need not carry.
 
         Raises
         ------
@@ -220,7 +222,7 @@ class WholeBodyController:
                 f"no contact on frame {error.args[0]!r}; contacts: {', '.join(self.contacts)}"
             ) from None
         maps = contact_maps(robot, stance)
-        dynamics = input_dynamics(robot, maps)
+        dynamics = input_dynamics(robot, maps, com_force)
         context = TaskContext(robot, dynamics, maps)
         rows = [contact.rows(context) for contact in stance]
         for task in self.tasks:
@@ -242,12 +244,13 @@ class WholeBodyController:
         problem = assemble(rows, regularization, lower, upper, dynamics.Q[6:], a_lower, a_upper)
         return WbcProblem(rows, problem, maps, dynamics)
 
-    def solve(self, active: Sequence[str]) -> WbcResult:
+    def solve(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcResult:
         """Return the torques for the robot's current state and the ``active`` contacts.
 
-        Call ``robot.update`` and set the tasks' references first.
+        Call ``robot.update`` and set the tasks' references first. ``com_force``: see
+        :meth:`build`.
         """
-        _, problem, maps, dynamics = self.build(active)
+        _, problem, maps, dynamics = self.build(active, com_force)
         n_act, n_rho = dynamics.n_act, maps.generalized.shape[1]
         solution = self.solver.solve(problem)
         relaxed = solution.u is None and problem.A.shape[0] > 0

@@ -18,7 +18,8 @@ Each tick (after ``RobotModel.update``), :meth:`WholeBodyEmbedding.update`
    orientation relative to the heading (a quaternion spline, tracked by (4.25));
 4. sets frame targets (hands, a foot lifted by a script, the torso) on the frame tasks of
    those frames, and the CoM wrench task's F_ext,des;
-5. solves the whole-body QP (:mod:`footfall.wbc`) for the active contacts.
+5. solves the whole-body QP (:mod:`footfall.wbc`) for the active contacts, the reduced
+   controller's estimate of the unknown force on the CoM in its equations of motion.
 
 It knows no gait: walking, balance and running are adapters
 (:class:`~footfall.whole_body.ReducedController`) in files of their own.
@@ -216,7 +217,9 @@ class WholeBodyEmbedding(Generic[Reduced]):
             raise InvalidInputError(
                 f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
             )
-        result = self.wbc.controller.solve(tuple(self._soles[side] for side in command.stance))
+        result = self.wbc.controller.solve(
+            tuple(self._soles[side] for side in command.stance), command.disturbance
+        )
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
             self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))
         return BodyTick(command, command.stance, references, result)

@@ -80,7 +80,14 @@ class WalkingAdapter:
             )
             heading = self._swing_heading(index)
         stance = tuple(side for side in Side if side in in_support)
-        return BodyCommand(command.external_force, stance, command, swing, heading=heading)
+        return BodyCommand(
+            command.external_force,
+            stance,
+            command,
+            swing,
+            heading=heading,
+            disturbance=command.force_estimate,
+        )
 
     def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
         """Fix the next foothold where its swing foot will land."""
