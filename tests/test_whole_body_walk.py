@@ -52,9 +52,24 @@ def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Pa
     assert metrics["foothold_error_max_m"] < 0.02
     assert metrics["max_torque_ratio"] <= 1.0 + 1e-9
     assert metrics["qp_failures"] == 0
-    # Standing soles stay put (Talos without its sole margin: 37 mm and 16°).
-    assert metrics["stance_slip_max_m"] < 0.02
-    assert metrics["stance_twist_max_deg"] < 8.0
+    # Standing soles stay put within issue 14's bounds on μ ≥ 0.6, 5 mm and 2° (with
+    # MuJoCo's default soft friction G1's slid 10 mm and turned 4° in each single support).
+    assert metrics["stance_slip_max_m"] < 0.005
+    assert metrics["stance_twist_max_deg"] < 2.0
+
+
+@pytest.mark.parametrize("robot", ["talos", "g1"])
+def test_on_slippery_ground_a_pyramid_inside_the_grounds_cone_keeps_the_soles(
+    robot: str, tmp_path: Path
+) -> None:
+    # μ = 0.3, lower than walk-slippery's 0.4, the controller's pyramid 0.7 × 0.3 as
+    # walk-slippery's rule says; issue 14's bounds on μ = 0.4 are 15 mm and 5°.
+    path = tmp_path / "icy.toml"
+    path.write_text(SHORT_WALK + "\n[world]\nfriction = 0.3\n[wbc]\nfriction = 0.21\n")
+    metrics = WholeBodyWalkScenario.from_file(path, robot).run().metrics
+    assert metrics["fell"] is False
+    assert metrics["stance_slip_max_m"] < 0.015
+    assert metrics["stance_twist_max_deg"] < 5.0
 
 
 def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path: Path) -> None:

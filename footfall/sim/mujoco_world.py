@@ -14,6 +14,13 @@ loss are zeroed so that the simulated robot is the rigid-body model the controll
 a scenario's ``[world]`` table makes it differ on purpose (:mod:`footfall.sim.world`).
 Time step 1 ms.
 
+Friction is Coulomb's, hard: elliptic friction cones with ``impratio`` =
+:data:`FRICTION_IMPRATIO`, as MuJoCo Menagerie's legged robots have it. MuJoCo's default
+(pyramidal cones, ``impratio`` 1) gives its friction the normal force's softness, and a
+sole creeps under any tangential load: on μ = 1 the standing soles of ``walk`` slid 10 mm
+(Talos) and 14 mm (G1) and turned 3° and 5° per step while their contact forces stayed
+within a tenth of the friction limit; with hard friction, 2 mm and 0.1–0.5°.
+
 For display only (no contact, no mass: ``contype = conaffinity = 0`` and the inertias are
 the URDF's): the URDF's visual elements (:func:`add_visuals`; STL/OBJ meshes, boxes,
 cylinders, spheres) in geom group :data:`VISUAL_GROUP`, or capsules along the links for a
@@ -59,6 +66,9 @@ STAIR_WIDTH = 4.0
 
 GROUND_FRICTION = [1.0, 0.005, 0.0001]
 """MuJoCo's sliding, torsional and rolling friction of floor, treads and soles."""
+
+FRICTION_IMPRATIO = 100.0
+"""MuJoCo's ratio of frictional to normal constraint impedance (with elliptic cones)."""
 
 VISUAL_GROUP = 2
 """Geom group of the display-only geoms (MuJoCo's viewer and renderer show groups 0–2)."""
@@ -335,6 +345,8 @@ def build_mujoco_model(
     urdf = re.sub(r"(<robot[^>]*>)", r"\1" + _COMPILER, dynamics_urdf(description).text, count=1)
     spec = mujoco.MjSpec.from_string(urdf)
     spec.option.timestep = timestep
+    spec.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC  # hard friction: see the module docstring
+    spec.option.impratio = FRICTION_IMPRATIO
     robot_root = spec.worldbody.first_body()
     robot_root.add_freejoint(name="root")
     add_terrain(spec, terrain or FlatTerrain())

@@ -67,6 +67,8 @@ class WbcGains:
     # Regularization keeps H well conditioned (cond < 1e12) for the active-set solver.
     torque_regularization: float = 1e-4
     force_regularization: float = 1e-5
+    # μ of the QP's friction pyramids: the ground's friction as the controller knows it,
+    # times 0.7 for what it does not (0.7 against MuJoCo's 1.0; walk-slippery: 0.7 × 0.4).
     friction: float = 0.7
     # Contact corners this far inside the sole's edges [m]; None: the robot's
     # (RobotDescription.sole_margin).
