@@ -102,6 +102,16 @@ METRICS: dict[str, Metric] = {
     "max_torque_ratio": Metric(
         "-", "largest |τ| / τ_max over joints and ticks (1: some joint at its limit)", WHOLE_BODY
     ),
+    "max_upper_body_torque_ratio": Metric(
+        "-",
+        "largest |τ| / τ_max over the arms, waist and head (the joints not in a leg)",
+        ("whole-body-walk",),
+    ),
+    "upper_body_torque_limited_share": Metric(
+        "-",
+        "share of ticks with an arm, waist or head joint at its torque limit (|τ| ≥ 0.99 τ_max)",
+        ("whole-body-walk",),
+    ),
     "qp_failures": Metric("-", "ticks whose QP found no solution", WHOLE_BODY),
     "tick_ms_median": Metric(
         "ms", "median controller time per 1 ms tick (model update, controller, QP)", WHOLE_BODY

@@ -45,9 +45,23 @@ def test_walks_a_few_steps_within_the_acceptance_bounds(robot: str, tmp_path: Pa
     assert scenario.footsteps[2].position[0] - scenario.footsteps[1].position[0] == (
         pytest.approx(0.3 if robot == "talos" else 0.2)
     )
-    metrics = scenario.run().metrics
+    result = scenario.run()
+    metrics = result.metrics
     assert metrics["fell"] is False
     assert metrics["steps_taken"] == 3  # and the closing one
+    # The upper body's torque ratios, by joint name (both robots name leg joints so).
+    model = RobotModel(get_robot(robot))
+    upper = np.array(
+        [
+            "leg" not in name and "hip" not in name and "knee" not in name and "ankle" not in name
+            for name in model.joint_names
+        ]
+    )
+    ratio = np.abs(result.log["joint_torques"][:, upper]) / model.torque_limits[upper]
+    assert metrics["max_upper_body_torque_ratio"] == pytest.approx(ratio.max())
+    assert metrics["upper_body_torque_limited_share"] == pytest.approx(
+        np.mean(ratio.max(axis=1) >= 0.99)
+    )
     assert metrics["dcm_error_rms_m"] < 0.02
     assert metrics["foothold_error_max_m"] < 0.02
     assert metrics["max_torque_ratio"] <= 1.0 + 1e-9

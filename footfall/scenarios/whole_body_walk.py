@@ -51,6 +51,9 @@ from footfall.whole_body import WalkingAdapter, WholeBodyEmbedding, walking_embe
 SETTLE_TIME = 1.0
 """Simulated time after the last touchdown [s], by default."""
 
+TORQUE_LIMITED = 0.99
+"""A joint whose |τ| / τ_max reaches this is at its torque limit [-]."""
+
 
 def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
     """Return the left and right sole centres [m] of the robot in its reference posture."""
@@ -201,6 +204,12 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             log["dcm"] = dcm(log["com"], log["com_velocity"], b)  # the true DCM (5.20)
             log["ecmp_realised"] = log["com"] - b**2 / m * log["applied_force"]  # (5.27)
             log["landed_footholds"] = self._landed(log)
+            robot = run.controller.robot
+            upper_body = ~robot.leg_joints()  # arms, waist, head
+            log["upper_body_torque_ratio"] = np.max(
+                np.abs(log["joint_torques"][:, upper_body]) / robot.torque_limits[upper_body],
+                axis=1,
+            )
             metrics.update(self._metrics(log, run.fell))
         else:  # lost at the first tick
             metrics.update({"fell": True, "duration_s": 0.0, "steps_taken": 0})
@@ -260,6 +269,10 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             ),
             **stance_slip(log),
             "max_torque_ratio": float(log["torque_ratio"].max()),
+            "max_upper_body_torque_ratio": float(log["upper_body_torque_ratio"].max()),
+            "upper_body_torque_limited_share": float(
+                np.mean(log["upper_body_torque_ratio"] >= TORQUE_LIMITED)
+            ),
             "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
             "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
             "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
