@@ -95,7 +95,7 @@ class BodyCommand:
     heading
         Torso yaw [rad] to turn to over a swing that starts now; None: keep the torso's
         reference.
-    disturbance
+    force_estimate
         The reduced controller's estimate F̂ [N] of the unknown force on the CoM, shape (3,),
         which ``external_force`` already leaves to it (5.86): the whole-body model adds it
         to its equations of motion, so that the joints carry it too (a heavier robot's
@@ -110,7 +110,7 @@ class BodyCommand:
     swing: dict[Side, SwingGoal] = field(default_factory=dict)
     frame_targets: dict[str, FrameReference] = field(default_factory=dict)
     heading: float | None = None
-    disturbance: FloatArray | None = None
+    force_estimate: FloatArray | None = None
 
 
 class ReducedController(Protocol):

@@ -218,7 +218,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
             )
         result = self.wbc.controller.solve(
-            tuple(self._soles[side] for side in command.stance), command.disturbance
+            tuple(self._soles[side] for side in command.stance), command.force_estimate
         )
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
             self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))

@@ -86,7 +86,7 @@ class WalkingAdapter:
             command,
             swing,
             heading=heading,
-            disturbance=command.force_estimate,
+            force_estimate=command.force_estimate,
         )
 
     def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
