@@ -14,6 +14,7 @@ from footfall.math import from_rotation_matrix
 from footfall.robot import TALOS, RobotModel
 from footfall.wbc import FrameReference, SolveStatus
 from footfall.whole_body import BodyCommand, FootMeasurement, SwingGoal, WholeBodyEmbedding
+from footfall.whole_body.embedding import missing_weight
 from footfall.whole_body.swing import FROZEN_BEFORE_TOUCHDOWN
 
 LEFT, RIGHT = "footfall_left_sole", "footfall_right_sole"
@@ -142,3 +143,10 @@ def test_a_stance_foot_that_is_no_side_is_refused_by_name(robot: RobotModel) -> 
 
     with pytest.raises(InvalidInputError, match="unknown feet \\['front'\\]"):
         WholeBodyEmbedding(robot, Hopping(robot)).update(0.0)
+
+
+def test_only_the_vertical_part_of_a_force_estimate_is_weight_for_the_qp() -> None:
+    # A heavier robot's or a payload's weight acts like gravity, on every body; a push
+    # acts at a point the estimate does not know (see missing_weight).
+    np.testing.assert_array_equal(missing_weight(np.array([30.0, -20.0, -88.0])), [0, 0, -88.0])
+    assert missing_weight(None) is None

@@ -97,9 +97,10 @@ class BodyCommand:
         reference.
     force_estimate
         The reduced controller's estimate F̂ [N] of the unknown force on the CoM, shape (3,),
-        which ``external_force`` already leaves to it (5.86): the whole-body model adds it
-        to its equations of motion, so that the joints carry it too (a heavier robot's
-        missing weight); None: no estimate.
+        which ``external_force`` already leaves to it (5.86): the whole-body model adds its
+        vertical part to its equations of motion, so that the joints carry it too (a
+        heavier robot's missing weight; :func:`~footfall.whole_body.embedding.missing_weight`);
+        None: no estimate.
     centroidal
         The reduced controller's own command (footholds, phase, diagnostics), for logs.
     """

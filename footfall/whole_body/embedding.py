@@ -18,8 +18,9 @@ Each tick (after ``RobotModel.update``), :meth:`WholeBodyEmbedding.update`
    orientation relative to the heading (a quaternion spline, tracked by (4.25));
 4. sets frame targets (hands, a foot lifted by a script, the torso) on the frame tasks of
    those frames, and the CoM wrench task's F_ext,des;
-5. solves the whole-body QP (:mod:`footfall.wbc`) for the active contacts, the reduced
-   controller's estimate of the unknown force on the CoM in its equations of motion.
+5. solves the whole-body QP (:mod:`footfall.wbc`) for the active contacts, the vertical
+   part of the reduced controller's estimate of the unknown force on the CoM in its
+   equations of motion (:func:`missing_weight`).
 
 It knows no gait: walking, balance and running are adapters
 (:class:`~footfall.whole_body.ReducedController`) in files of their own.
@@ -62,6 +63,21 @@ from footfall.whole_body.command import (
 from footfall.whole_body.swing import SwingTrajectory, heading, yaw_quaternion
 
 Reduced = TypeVar("Reduced", bound=ReducedController)
+
+
+def missing_weight(force_estimate: FloatArray | None) -> FloatArray | None:
+    """Return the part of an estimated force F̂ [N] the QP's model takes as weight.
+
+    The vertical part: weight the model lacks (a robot heavier than its model, a payload)
+    pulls on the bodies as gravity does, which the QP spreads over them by mass (J_comᵀ F,
+    :mod:`footfall.wbc.dynamics`). A horizontal force acts at a point the observer cannot
+    know: a push on the pelvis (``lean``), spread over the legs too, had the QP squeeze the
+    feet apart until the lighter one slid at μ = 1, and Talos fell at 11.9 s. The whole of
+    F̂ is fed forward in F_ext,des either way (5.86). None: no estimate.
+    """
+    if force_estimate is None:
+        return None
+    return np.array([0.0, 0.0, force_estimate[2]])
 
 
 @dataclass(frozen=True)
@@ -218,7 +234,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
             )
         result = self.wbc.controller.solve(
-            tuple(self._soles[side] for side in command.stance), command.force_estimate
+            tuple(self._soles[side] for side in command.stance),
+            missing_weight(command.force_estimate),
         )
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
             self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))
