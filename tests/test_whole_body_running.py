@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from footfall.centroidal import ComState
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidInputError, ScenarioError
 from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
@@ -159,3 +159,32 @@ def test_without_a_walk_the_run_begins_at_once_from_standing(tmp_path: Path) -> 
     assert run.log["stance_side"][0, 0] == 1.0
     assert not run.metrics["fell"]
     assert run.metrics["touchdowns"] >= 1  # after the first flight
+
+
+def test_the_walk_closes_in_to_the_runs_footholds_over_its_narrowing_steps() -> None:
+    scenario = WholeBodyRunScenario.from_file(RUN, "g1")
+    assert scenario.walk is not None
+    walk = replace(scenario.walk, narrowing_steps=4)
+    left, right = np.array([0.0, 0.12, 0.0]), np.array([0.0, -0.12, 0.0])
+    offset = scenario.lateral_offset
+    footsteps = walk.footsteps(left, right, offset)
+    plain = replace(walk, narrowing_steps=0).footsteps(left, right, offset)
+    assert len(footsteps) == len(plain) == walk.steps + 5  # standing two, steps + 2, closing
+    half_widths = [abs(f.position[1]) for f in footsteps]
+    assert half_widths[:2] == pytest.approx([0.12, 0.12])  # the feet stand where they stand
+    assert half_widths[2:5] == pytest.approx([0.12 - k / 4 * (0.12 - offset) for k in (1, 2, 3)])
+    assert half_widths[5:] == pytest.approx([offset] * (len(footsteps) - 5))
+    for narrowed, straight in zip(footsteps, plain, strict=True):  # only y moves
+        assert narrowed.side is straight.side
+        assert narrowed.position[[0, 2]] == pytest.approx(straight.position[[0, 2]])
+        assert narrowed.touchdown_time == straight.touchdown_time
+    assert [abs(f.position[1]) for f in plain] == pytest.approx([0.12] * len(plain))
+
+
+def test_a_negative_narrowing_is_refused(tmp_path: Path) -> None:
+    path = tmp_path / "run.toml"
+    text = RUN.read_text()
+    assert "narrowing_steps = 4" in text
+    path.write_text(text.replace("narrowing_steps = 4", "narrowing_steps = -1"))
+    with pytest.raises(ScenarioError, match="narrowing_steps"):
+        WholeBodyRunScenario.from_file(path, "g1")

@@ -2,8 +2,10 @@
 
 Beside the tables every whole-body scenario has (:mod:`footfall.scenarios.robot_experiment`),
 a file may give a walk to start with (``[walk]``: ``steps`` straight ahead of
-``step_length`` [m] and ``step_duration`` [s], ``double_support_duration`` [s] and the DCM
-keys of :func:`~footfall.scenarios.common.walking_parameters_from`; the run begins at the
+``step_length`` [m] and ``step_duration`` [s], ``double_support_duration`` [s],
+``narrowing_steps`` (:meth:`Walk.footsteps`: over how many steps the feet close in to the
+run's lateral offset) and the DCM keys of
+:func:`~footfall.scenarios.common.walking_parameters_from`; the run begins at the
 touch-down of the last of them, :class:`~footfall.whole_body.WalkToRunAdapter`; without a
 walk it begins at once from standing), the virtual joystick (``[run]``: knot ``times`` [s]
 after the run begins, ``speeds`` [m/s] there, ramped from the CoM's speed when it begins,
@@ -37,7 +39,7 @@ import numpy as np
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY, ComState
 from footfall.errors import ScenarioError
-from footfall.footsteps import FiniteFootGait, Side, straight_walk
+from footfall.footsteps import FiniteFootGait, Footstep, Side, straight_walk
 from footfall.robot import RobotModel
 from footfall.running import GaitDesign, Joystick, RunningController, RunningParameters
 from footfall.scenarios.common import stance_edges
@@ -74,6 +76,9 @@ class Walk:
         Steps before the run begins, at the touch-down of the last.
     step_length, step_duration
         [m], [s].
+    narrowing_steps
+        Steps over which the feet close in from where they stand to the run's lateral
+        offset (0: the walk keeps its width); see :meth:`footsteps`.
     gait
         Finite-foot transition phases.
     parameters
@@ -83,6 +88,7 @@ class Walk:
     steps: int
     step_length: float
     step_duration: float
+    narrowing_steps: int
     gait: FiniteFootGait
     parameters: WalkingParameters
 
@@ -101,12 +107,48 @@ class Walk:
             raise ScenarioError(f"'walk.steps' must be at least 1, got {steps}")
         step_length = table.get("step_length", float)
         step_duration = table.get("step_duration", float)
+        narrowing_steps = table.get("narrowing_steps", int, 0)
+        if narrowing_steps < 0:
+            raise ScenarioError(f"'walk.narrowing_steps' must be at least 0, got {narrowing_steps}")
         gait = FiniteFootGait(
             double_support_duration=table.get("double_support_duration", float, 0.2)
         )
         parameters = robot_walking_parameters(table, model)
         table.finish()
-        return cls(steps, step_length, step_duration, gait, parameters)
+        return cls(steps, step_length, step_duration, narrowing_steps, gait, parameters)
+
+    def footsteps(
+        self, left: FloatArray, right: FloatArray, lateral_offset: float
+    ) -> tuple[Footstep, ...]:
+        """Return the walk's footsteps from the soles standing at ``left``, ``right`` [m].
+
+        Straight ahead, on past the hand-over. Footstep k of the walk (k ≥ 1) stands
+        ``lateral_offset`` [m] beside the path, as the run's will, from k =
+        ``narrowing_steps`` on, and closer to the standing width before, linearly: a
+        foothold as wide as the standing feet pushes the first running stance's CoM
+        sideways at up to 0.5 m/s (measured on G1), where the run's feet, nearly under the
+        CoM, push it little.
+        """
+        middle = 0.5 * (left + right)
+        width = float(left[1] - right[1])
+        footsteps = straight_walk(
+            self.steps + 2,  # the plan goes on past the hand-over
+            self.step_length,
+            width,
+            self.step_duration,
+            start=(float(middle[0]), float(middle[1]), 0.0),
+        )
+        if not self.narrowing_steps:
+            return footsteps
+        narrowed = list(footsteps[:2])  # the standing feet
+        for k, footstep in enumerate(footsteps[2:], start=1):
+            share = min(1.0, k / self.narrowing_steps)
+            half = 0.5 * width + share * (lateral_offset - 0.5 * width)
+            x, _, z = footstep.position
+            narrowed.append(
+                footstep.moved_to([x, middle[1] + half * footstep.side.lateral_sign, z])
+            )
+        return tuple(narrowed)
 
 
 @dataclass(frozen=True)
@@ -223,14 +265,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
                 robot, runner(0.0, com, Side.LEFT, sole, 0), gains, solver, clearance=self.clearance
             )
         walk = self.walk
-        middle = 0.5 * (left + right)
-        footsteps = straight_walk(
-            walk.steps + 2,  # the plan goes on past the hand-over
-            walk.step_length,
-            float(left[1] - right[1]),
-            walk.step_duration,
-            start=(float(middle[0]), float(middle[1]), 0.0),
-        )
+        footsteps = walk.footsteps(left, right, self.lateral_offset)
         walking = WalkingController(
             footsteps, walk.gait, walk.parameters, initial_velocity=robot.com_velocity
         )
