@@ -124,10 +124,10 @@ class Walk:
 
         Straight ahead, on past the hand-over. Footstep k of the walk (k ≥ 1) stands
         ``lateral_offset`` [m] beside the path, as the run's will, from k =
-        ``narrowing_steps`` on, and closer to the standing width before, linearly: a
-        foothold as wide as the standing feet pushes the first running stance's CoM
-        sideways at up to 0.5 m/s (measured on G1), where the run's feet, nearly under the
-        CoM, push it little.
+        ``narrowing_steps`` on, and closer to the standing width before, linearly: along
+        the leg (6.46), a foothold as wide as the standing feet pushes the first running
+        stance's CoM sideways, where the run's feet, nearly under the CoM, push it little
+        (README: running).
         """
         middle = 0.5 * (left + right)
         width = float(left[1] - right[1])
