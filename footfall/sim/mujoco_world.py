@@ -17,9 +17,8 @@ Time step 1 ms.
 Friction is Coulomb's, hard: elliptic friction cones with ``impratio`` =
 :data:`FRICTION_IMPRATIO`, as MuJoCo Menagerie's legged robots have it. MuJoCo's default
 (pyramidal cones, ``impratio`` 1) gives its friction the normal force's softness, and a
-sole creeps under any tangential load: on μ = 1 the standing soles of ``walk`` slid 10 mm
-(Talos) and 14 mm (G1) and turned 3° and 5° per step while their contact forces stayed
-within a tenth of the friction limit; with hard friction, 2 mm and 0.1–0.5°.
+sole creeps under any tangential load, even one far inside the friction cone (the README
+gives the slip measured on ``walk`` with either).
 
 For display only (no contact, no mass: ``contype = conaffinity = 0`` and the inertias are
 the URDF's): the URDF's visual elements (:func:`add_visuals`; STL/OBJ meshes, boxes,

@@ -292,7 +292,8 @@ class WalkingController:
         sequence, v_start, v_end = self._sequence()
         reference = self.planner.reference(sequence, time)
         dcm = x + self.planner.b * xd  # (5.20)
-        command = self.tracker.track(x, dcm, reference, force_estimate if p.leaning else None)
+        leaned = force_estimate if p.leaning else None  # the estimate leaning acts on
+        command = self.tracker.track(x, dcm, reference, leaned)
         if self._placed < len(self.planned) and not self._next_fixed:
             if p.step_adjustment is StepAdjustment.OFFSET:
                 self._adjust_by_offset(dcm, reference, sequence, v_start, v_end)
@@ -313,7 +314,7 @@ class WalkingController:
             support=sequence.phases[reference.phase].support,
             footholds=self._footholds,
             phase=reference.phase,
-            force_estimate=force_estimate if p.leaning else None,
+            force_estimate=leaned,
             diagnostics={
                 "dcm": dcm,
                 "dcm_ref": reference.dcm,

@@ -72,8 +72,8 @@ def missing_weight(force_estimate: FloatArray | None) -> FloatArray | None:
     pulls on the bodies as gravity does, which the QP spreads over them by mass (J_comᵀ F,
     :mod:`footfall.wbc.dynamics`). A horizontal force acts at a point the observer cannot
     know: a push on the pelvis (``lean``), spread over the legs too, had the QP squeeze the
-    feet apart until the lighter one slid at μ = 1, and Talos fell at 11.9 s. The whole of
-    F̂ is fed forward in F_ext,des either way (5.86). None: no estimate.
+    feet apart until the lighter one slid (CHANGELOG). The whole of F̂ is fed forward in
+    F_ext,des either way (5.86). None: no estimate.
     """
     if force_estimate is None:
         return None
