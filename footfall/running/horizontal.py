@@ -19,7 +19,7 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY
-from footfall.math import right_pseudo_inverse, time_vector
+from footfall.math import time_vector
 from footfall.running.vertical import VerticalPlan
 
 ORDER = 5
@@ -33,7 +33,7 @@ def boundary_matrix(stance_time: float, flight_time: float) -> FloatArray:
     for zero horizontal force at both ends; the printed (6.18) shows t_χ̇ there, a typo.
     """
     T = stance_time
-    return np.vstack(
+    return np.array(
         [
             time_vector(0.0, ORDER, 0),
             time_vector(0.0, ORDER, 1),
@@ -135,21 +135,29 @@ def stance_maps(vertical: VerticalPlan, floor: float, flight_time: float) -> Sta
     """Return the maps (6.36)–(6.39) of a stance with ``vertical`` plan over ``floor`` [m].
 
     ``flight_time`` [s] is T_f of the flight that follows, from the vertical take-off.
+
+    (6.36) takes B⁺, but any right inverse G of B (B G = I) gives the same Ω G: Ω removes
+    every component along B's null direction r, the only freedom among right inverses.
+    G = [B₅⁻¹; 0], with B₅ the first five columns of B (invertible for T_s > 0: its
+    determinant is −12 T_s⁴ (T_s + 2 T_f)), is one 5 × 5 inverse that also gives r (6.11),
+    where B⁺ would take a singular value decomposition per stance and tick.
     """
     T = vertical.stance_time
     B = boundary_matrix(T, flight_time)
-    B_plus = right_pseudo_inverse(B)
-    r = np.append(-np.linalg.solve(B[:, :ORDER], B[:, ORDER]), 1.0)  # (6.11)
+    B5_inverse = np.linalg.inv(B[:, :ORDER])
+    r = np.append(-B5_inverse @ B[:, ORDER], 1.0)  # (6.11)
     M = spread_matrix(vertical, floor)
-    Omega = np.eye(ORDER + 1) - np.outer(r, r @ M) / float(r @ M @ r)  # (6.35)–(6.36)
+    G = np.vstack((B5_inverse, np.zeros(ORDER)))
+    Mr = M @ r  # M is symmetric: rᵀ M = (M r)ᵀ
+    Omega_G = G - np.outer(r, Mr @ G) / float(r @ Mr)  # (6.35)–(6.36)
     e = mean_intersection_map(vertical, floor)
-    Pi, pi = B_plus[:, :2], B_plus[:, 4]
-    e_plus = Omega @ pi / float(e @ Omega @ pi)  # (6.37)
-    A_td = (np.eye(ORDER + 1) - np.outer(e_plus, e)) @ Omega @ Pi
-    S = np.vstack(
+    Omega_Pi, Omega_pi = Omega_G[:, :2], Omega_G[:, 4]
+    e_plus = Omega_pi / float(e @ Omega_pi)  # (6.37)
+    A_td = Omega_Pi - np.outer(e_plus, e @ Omega_Pi)
+    S = np.array(
         [
             time_vector(T, ORDER, 0) + flight_time * time_vector(T, ORDER, 1),
             time_vector(T, ORDER, 1),
         ]
     )  # (6.39)
-    return StanceMaps(A_td, e_plus, S, e, Omega @ B_plus, M)
+    return StanceMaps(A_td, e_plus, S, e, Omega_G, M)
