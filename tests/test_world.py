@@ -299,6 +299,15 @@ def test_torque_limits_false_lifts_the_controllers_and_the_motors_limits(tmp_pat
     )
     assert limited.actuator_ctrllimited.all()
     assert not free.actuator_ctrllimited.any()
+    # What reaches the joints: three times each effort limit, clamped only by the limited
+    # motors (MuJoCo's URDF import also limits a joint's actuator force; that must go too).
+    effort = limited.actuator_ctrlrange[:, 1]
+    for model, expected in ((limited, effort), (free, 3.0 * effort)):
+        data = mujoco.MjData(model)
+        data.ctrl[:] = 3.0 * effort
+        mujoco.mj_forward(model, data)
+        dofs = model.jnt_dofadr[model.actuator_trnid[:, 0]]
+        np.testing.assert_allclose(data.qfrc_actuator[dofs], expected)
     path.write_text('base = "walk"\n[wbc]\ntorque_limits = "no"\n')
     with pytest.raises(ScenarioError, match="torque_limits"):
         WholeBodyWalkScenario.from_file(path, "talos")

@@ -376,6 +376,9 @@ def build_mujoco_model(
         set_joint_damping(joint, 0.0)
         joint.frictionloss = 0.0
         limit = float(joint.actfrcrange[1]) if joint.actfrclimited else 0.0
+        # MuJoCo's URDF import also clamps the joint's total actuator force to the effort
+        # limit (actfrcrange): the motor's ctrlrange below is the one limit we keep.
+        joint.actfrclimited = False
         actuator = spec.add_actuator(name=joint.name, target=joint.name)
         actuator.trntype = mujoco.mjtTrn.mjTRN_JOINT
         actuator.gainprm[0] = 1.0
