@@ -137,6 +137,14 @@ def test_g1_walks_then_runs_with_sensed_touchdowns() -> None:
         assert log["in_stance"][k - 2, 0] == 0.0
 
 
+def test_a_scenario_that_ends_before_the_handover_reports_no_run(tmp_path: Path) -> None:
+    scenario = WholeBodyRunScenario.from_file(RUN, "g1").with_duration(0.2)
+    result = scenario.run()
+    assert result.runs[0].metrics["run_start_s"] is None
+    assert "touchdowns" not in result.runs[0].metrics
+    assert scenario.figures(result, tmp_path) == []  # no joystick path, no footholds
+
+
 def test_a_handover_outside_the_walk_is_refused() -> None:
     footsteps = straight_walk(3, 0.2, 0.2, 0.6)
     walking = WalkingAdapter(WalkingController(footsteps, FiniteFootGait(), WALKING))

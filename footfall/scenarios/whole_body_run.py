@@ -304,8 +304,12 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         return ExperimentResult(self, (Run(self.name, log, metrics),))
 
     def figures(self, result: ExperimentResult, out_dir: Path) -> list[Path]:
-        """Draw a Fig. 6.14-like plot: CoM against the joystick, footholds, GRF vs plan."""
-        if not result.log:
+        """Draw a Fig. 6.14-like plot: CoM against the joystick, footholds, GRF vs plan.
+
+        Nothing when the run never began (the walk fell, or the scenario ended, before the
+        hand-over): there is no joystick path or foothold to draw.
+        """
+        if not result.log or result.runs[0].metrics["run_start_s"] is None:
             return []
         return [plot_whole_body_run(result.log, self.label, out_dir)]
 
