@@ -9,9 +9,14 @@ export OMP_NUM_THREADS := 1
 
 .PHONY: demo test lint bench clean
 
-$(STAMP): pyproject.toml
+# The build requirements go into the venv itself (read from pyproject.toml), so that the
+# editable install rebuilds footfall._core on import after its C++ changed.
+$(STAMP): pyproject.toml CMakeLists.txt
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[dev,video,sweep]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check $$($(BIN)/python -c \
+	  "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']))")
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-build-isolation \
+	  --config-settings=editable.rebuild=true -e '.[dev,video,sweep]'
 	touch $(STAMP)
 
 demo: $(STAMP)

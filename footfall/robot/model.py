@@ -73,7 +73,6 @@ class RobotModel:
         self.joint_names: tuple[str, ...] = tuple(self.model.names[2:])
         self._q = self.reference_configuration.copy()
         self._v = np.zeros(self.model.nv)
-        self._zero_acceleration = np.zeros(self.model.nv)  # q̈ = 0 for the drifts
         self._jacobians: dict[str, FloatArray] = {}
         self.update(self._q, self._v)
 
@@ -180,10 +179,9 @@ class RobotModel:
         m, d = self.model, self.data
         self._q = as_array(q, "q", (m.nq,)).copy()
         self._v = as_array(v, "v", (m.nv,)).copy()
-        # One pass for kinematics, Jacobians, M (symmetrised), h, the CoM quantities and
-        # A_g; M⁻¹ by the O(n²) articulated-body algorithm; then the centroidal drift at
-        # q̈ = 0, whose kinematic pass leaves data.a at zero acceleration for the frame
-        # drifts.
+        # One pass for kinematics at zero acceleration (data.a: the frame drifts), Jacobians,
+        # M (symmetrised), h, the CoM quantities, A_g and its derivative Ȧ_g; M⁻¹ by the
+        # O(n²) articulated-body algorithm.
         pin.computeAllTerms(m, d, self._q, self._v)
         self._mass_matrix = _frozen(d.M)
         self._nonlinear = _frozen(d.nle)
@@ -192,8 +190,7 @@ class RobotModel:
         self._com_jacobian = _frozen(d.Jcom)
         self._centroidal = _frozen(d.Ag)
         self._inverse_mass_matrix = _frozen(pin.computeMinverse(m, d, self._q))
-        pin.computeCentroidalMomentumTimeVariation(m, d, self._q, self._v, self._zero_acceleration)
-        self._centroidal_drift = _frozen(d.dhg.vector)
+        self._centroidal_drift = _frozen(d.dAg @ self._v)
         pin.updateFramePlacements(m, d)
         self._jacobians.clear()  # computed again on first use
 

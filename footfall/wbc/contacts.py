@@ -26,9 +26,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
-from footfall.math import skew
 from footfall.robot.model import RobotModel
 from footfall.wbc.tasks.base import TaskContext, TaskRows, acceleration_rows
 
@@ -134,20 +134,16 @@ class ContactMaps(NamedTuple):
 def contact_maps(robot: RobotModel, contacts: tuple[SoleContact, ...]) -> ContactMaps:
     """Return the maps of ρ for the robot's current state (after ``robot.update``).
 
-    Order of ρ: contact by contact, corner by corner, edge by edge.
+    Order of ρ: contact by contact, corner by corner, edge by edge. Computed in
+    :mod:`footfall._core` (the module docstring gives the formulas).
     """
-    if not contacts:
-        return ContactMaps(np.zeros((robot.nv, 0)), np.zeros((6, 0)), ())
-    generalized, wrench, sole_wrenches = [], [], []
-    for contact in contacts:
-        placement = robot.frame_placement(contact.frame)
-        R, origin = placement.rotation, placement.translation
-        # B_w = diag(R, R) B: force and moment rows rotated in one product.
-        basis = (R @ contact.basis.reshape(2, 3, -1)).reshape(6, -1)
-        J = robot.frame_jacobian(contact.frame)  # hybrid: velocity of the sole origin
-        generalized.append(J.T @ basis)
-        about_com = basis.copy()
-        about_com[3:] += skew(origin - robot.com) @ basis[:3]  # (4.4) about the CoM
-        wrench.append(about_com)
-        sole_wrenches.append(basis)
-    return ContactMaps(np.hstack(generalized), np.hstack(wrench), tuple(sole_wrenches))
+    placements = [robot.frame_placement(contact.frame) for contact in contacts]
+    generalized, com_wrench, sole_wrenches = _core.contact_maps(
+        [placement.rotation for placement in placements],
+        [placement.translation for placement in placements],
+        [robot.frame_jacobian(contact.frame) for contact in contacts],
+        [contact.basis for contact in contacts],
+        robot.com,
+        robot.nv,
+    )
+    return ContactMaps(generalized, com_wrench, sole_wrenches)

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, NamedTuple
 
-import numpy as np
-
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.robot.model import RobotModel
 
@@ -50,12 +49,13 @@ def input_dynamics(
     τA_u = [S_act, Σ J_ciᵀ u_i] with S_act the joints' unit torques, so the torque columns
     of Q are the joint columns of M⁻¹ and only the contact columns need a product.
     ``com_force`` [N], shape (3,), is a known force on the CoM besides the contacts (see
-    the module docstring); None: none.
+    the module docstring); None: none. Computed in :mod:`footfall._core`.
     """
-    inverse = robot.inverse_mass_matrix
-    n_act = robot.nv - 6
-    Q = np.hstack((inverse[:, 6:], inverse @ contacts.generalized))
-    generalized = -robot.nonlinear_effects
-    if com_force is not None:
-        generalized = generalized + robot.com_jacobian.T @ com_force
-    return InputDynamics(Q, inverse @ generalized, n_act)
+    Q, multibody_acceleration = _core.input_dynamics(
+        robot.inverse_mass_matrix,
+        robot.nonlinear_effects,
+        contacts.generalized,
+        robot.com_jacobian,
+        com_force,
+    )
+    return InputDynamics(Q, multibody_acceleration, robot.nv - 6)

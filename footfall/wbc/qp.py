@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.wbc.tasks.base import TaskRows
@@ -43,6 +44,8 @@ def assemble(
 ) -> QpProblem:
     """Return the QP of (4.30)–(4.31) for the tasks, regularization weights and bounds.
 
+    H and f are summed task by task in :mod:`footfall._core`.
+
     Raises
     ------
     InvalidInputError
@@ -54,11 +57,12 @@ def assemble(
     n = lower.size
     if regularization.shape != (n,) or not np.all(regularization > 0.0):
         raise InvalidInputError(f"regularization needs {n} positive weights (4.28)")
-    D = np.vstack([task.D for task in tasks])  # all tasks stacked: H = Dᵀ W D, f = Dᵀ W d
-    WD = np.concatenate([task.weights for task in tasks])[:, None] * D
-    H = D.T @ WD
-    H.flat[:: n + 1] += regularization  # (4.28): W_reg on the diagonal
-    f = WD.T @ np.concatenate([task.d for task in tasks])
+    H, f = _core.assemble(
+        [task.D for task in tasks],
+        [task.d for task in tasks],
+        [task.weights for task in tasks],
+        regularization,
+    )
     if A is None or a_lower is None or a_upper is None:
         return QpProblem(H, f, lower, upper, np.zeros((0, n)), np.zeros(0), np.zeros(0))
     return QpProblem(H, f, lower, upper, A, a_lower, a_upper)

@@ -32,6 +32,7 @@ from typing import TYPE_CHECKING, NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import ShapeMismatchError
@@ -115,16 +116,6 @@ def task_weights(weight: npt.ArrayLike, size: int) -> FloatArray:
     return array
 
 
-def _rows(
-    name: str, D: FloatArray, d: FloatArray, weight: npt.ArrayLike, per_input_change: bool
-) -> TaskRows:
-    """Return the rows with W per unit of input change (row i: w/‖D_i‖²) or as given."""
-    weights = task_weights(weight, D.shape[0])
-    if per_input_change:
-        weights = weights / np.maximum(np.einsum("ij,ij->i", D, D), 1e-12)
-    return TaskRows(name, D, d, weights)
-
-
 def acceleration_rows(
     name: str,
     jacobian: FloatArray,
@@ -139,10 +130,18 @@ def acceleration_rows(
     ``weight`` is per unit of input change (see the module docstring), or, with
     ``per_input_change`` false, per squared unit of task acceleration.
     """
-    a_des = as_array(desired, f"{name} desired acceleration", (jacobian.shape[0],))
-    D = jacobian @ dynamics.Q
-    d = a_des - drift - jacobian @ dynamics.multibody_acceleration
-    return _rows(name, D, d, weight, per_input_change)
+    rows = jacobian.shape[0]
+    a_des = as_array(desired, f"{name} desired acceleration", (rows,))
+    D, d, weights = _core.acceleration_rows(
+        jacobian,
+        drift,
+        a_des,
+        dynamics.Q,
+        dynamics.multibody_acceleration,
+        task_weights(weight, rows),
+        per_input_change,
+    )
+    return TaskRows(name, D, d, weights)
 
 
 def joint_acceleration_rows(
@@ -159,6 +158,11 @@ def joint_acceleration_rows(
     """
     n_act = dynamics.n_act
     a_des = as_array(desired, f"{name} desired acceleration", (n_act,))
-    joints = slice(dynamics.Q.shape[0] - n_act, None)  # after the base's six
-    d = a_des - dynamics.multibody_acceleration[joints]
-    return _rows(name, dynamics.Q[joints], d, weight, per_input_change)
+    D, d, weights = _core.joint_acceleration_rows(
+        a_des,
+        dynamics.Q,
+        dynamics.multibody_acceleration,
+        task_weights(weight, n_act),
+        per_input_change,
+    )
+    return TaskRows(name, D, d, weights)

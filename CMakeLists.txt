@@ -1,0 +1,56 @@
+# footfall._core: the compiled whole-body tick, built by scikit-build-core (pyproject.toml).
+#
+# Eigen comes from the cmeel-eigen wheel and nanobind from its wheel (both build
+# requirements); DAQP's C solver from its source distribution on PyPI, fetched with pip at
+# configure time. Nothing of theirs is kept in this repository.
+cmake_minimum_required(VERSION 3.18)
+project(footfall_core LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
+
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
+  OUTPUT_VARIABLE CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+list(PREPEND CMAKE_PREFIX_PATH "${CMEEL_PREFIX}")
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+execute_process(
+  COMMAND "${Python_EXECUTABLE}" -m nanobind --cmake_dir
+  OUTPUT_VARIABLE nanobind_ROOT OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+find_package(nanobind CONFIG REQUIRED)
+
+# The build machine's instruction set by default (AVX2 and FMA where it has them), since
+# footfall is built where it runs; a wheel for other machines sets e.g. x86-64.
+set(FOOTFALL_CORE_ARCH "native" CACHE STRING "-march of footfall._core and DAQP")
+
+# DAQP's sdist holds its complete C solver (csrc/); pip prepares its metadata with
+# setuptools and Cython, which are build requirements for that reason.
+set(DAQP_VERSION 0.11.0)
+set(DAQP_DIR "${CMAKE_BINARY_DIR}/_daqp/daqp-${DAQP_VERSION}")
+if(NOT EXISTS "${DAQP_DIR}/csrc/src/daqp.c")
+  execute_process(
+    COMMAND "${Python_EXECUTABLE}" -m pip download "daqp==${DAQP_VERSION}" --no-binary :all:
+            --no-deps --no-build-isolation --disable-pip-version-check --quiet
+            -d "${CMAKE_BINARY_DIR}/_daqp"
+    COMMAND_ERROR_IS_FATAL ANY)
+  file(ARCHIVE_EXTRACT INPUT "${CMAKE_BINARY_DIR}/_daqp/daqp-${DAQP_VERSION}.tar.gz"
+       DESTINATION "${CMAKE_BINARY_DIR}/_daqp")
+endif()
+file(GLOB DAQP_SOURCES "${DAQP_DIR}/csrc/src/*.c")
+add_library(daqp STATIC ${DAQP_SOURCES})
+target_include_directories(daqp PUBLIC "${DAQP_DIR}/csrc/include")
+# DAQP's own flags (its setup.py), for the same instruction set
+target_compile_options(daqp PRIVATE -O3 -fassociative-math -fno-signed-zeros -fno-trapping-math
+                                    "-march=${FOOTFALL_CORE_ARCH}")
+set_target_properties(daqp PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/core/daqp_qp.cpp)
+target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)
+target_compile_options(_core PRIVATE -O3 "-march=${FOOTFALL_CORE_ARCH}")
+install(TARGETS _core LIBRARY DESTINATION footfall)

@@ -1,0 +1,88 @@
+#include "wbc.hpp"
+
+namespace footfall {
+
+namespace {
+
+Matrix3 skew(const Vector3& x) {
+  Matrix3 s;
+  s << 0.0, -x.z(), x.y(), x.z(), 0.0, -x.x(), -x.y(), x.x(), 0.0;
+  return s;
+}
+
+}  // namespace
+
+ContactMaps contact_maps(const std::vector<SoleState>& soles, const Vector3& com, Eigen::Index nv) {
+  Eigen::Index n_rho = 0;
+  for (const SoleState& sole : soles) n_rho += sole.basis.cols();
+  ContactMaps maps{Matrix(nv, n_rho), Matrix(6, n_rho), {}};
+  maps.sole_wrenches.reserve(soles.size());
+  Eigen::Index start = 0;
+  for (const SoleState& sole : soles) {
+    const Eigen::Index k = sole.basis.cols();
+    Matrix world(6, k);  // B_w = diag(R, R) B
+    world.topRows<3>().noalias() = sole.rotation * sole.basis.topRows<3>();
+    world.bottomRows<3>().noalias() = sole.rotation * sole.basis.bottomRows<3>();
+    // A force u at p + R c does the virtual work of the wrench [u; R c × u] at p.
+    maps.generalized.middleCols(start, k).noalias() = sole.jacobian.transpose() * world;
+    // (4.4): moments about the CoM, shifted from the sole origin by (p − x_com) × u.
+    auto about_com = maps.com_wrench.middleCols(start, k);
+    about_com = world;
+    about_com.bottomRows<3>().noalias() += skew(sole.origin - com) * world.topRows<3>();
+    maps.sole_wrenches.push_back(std::move(world));
+    start += k;
+  }
+  return maps;
+}
+
+InputDynamics input_dynamics(const Ref<Matrix>& inverse_mass_matrix, const Ref<Vector>& nonlinear,
+                             const Ref<Matrix>& generalized, const Ref<Matrix>& com_jacobian,
+                             const std::optional<Vector3>& com_force) {
+  const Eigen::Index nv = inverse_mass_matrix.rows(), n_act = nv - 6, n_rho = generalized.cols();
+  InputDynamics dynamics{Matrix(nv, n_act + n_rho), Vector(nv)};
+  // τA_u = [S_act, Σ J_ciᵀ u_i]: the torque columns of Q are M⁻¹'s joint columns.
+  dynamics.Q.leftCols(n_act) = inverse_mass_matrix.rightCols(n_act);
+  dynamics.Q.rightCols(n_rho).noalias() = inverse_mass_matrix * generalized;
+  Vector force = -nonlinear;
+  if (com_force) force.noalias() += com_jacobian.transpose() * *com_force;
+  dynamics.multibody_acceleration.noalias() = inverse_mass_matrix * force;
+  return dynamics;
+}
+
+Vector input_change_weights(const Ref<Matrix>& D, const Ref<Vector>& weights) {
+  return weights.cwiseQuotient(D.rowwise().squaredNorm().cwiseMax(1e-12));
+}
+
+TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift,
+                           const Ref<Vector>& desired, const Ref<Matrix>& Q,
+                           const Ref<Vector>& multibody_acceleration, const Ref<Vector>& weights,
+                           bool per_input_change) {
+  TaskRows rows{jacobian * Q, desired - drift - jacobian * multibody_acceleration, weights};
+  if (per_input_change) rows.weights = input_change_weights(rows.D, weights);
+  return rows;
+}
+
+TaskRows joint_acceleration_rows(const Ref<Vector>& desired, const Ref<Matrix>& Q,
+                                 const Ref<Vector>& multibody_acceleration,
+                                 const Ref<Vector>& weights, bool per_input_change) {
+  const Eigen::Index n_act = desired.size();  // the joints follow the base's six
+  TaskRows rows{Q.bottomRows(n_act), desired - multibody_acceleration.tail(n_act), weights};
+  if (per_input_change) rows.weights = input_change_weights(rows.D, weights);
+  return rows;
+}
+
+Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
+                   const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization) {
+  const Eigen::Index n = regularization.size();
+  Objective objective{Matrix::Zero(n, n), Vector::Zero(n)};
+  Matrix weighted;  // W_i D_i
+  for (std::size_t i = 0; i < maps.size(); ++i) {
+    weighted = weights[i].asDiagonal() * maps[i];
+    objective.H.noalias() += maps[i].transpose() * weighted;
+    objective.f.noalias() += weighted.transpose() * targets[i];
+  }
+  objective.H.diagonal() += regularization;  // (4.28): W_reg on the diagonal
+  return objective;
+}
+
+}  // namespace footfall

@@ -1,0 +1,79 @@
+// The per-tick formulas of the whole-body controller (thesis chapter 4), on Eigen matrices.
+//
+// Pinocchio's results (M⁻¹, h, Jacobians, drifts, placements) come in as matrices; nothing
+// here depends on Pinocchio. Python (footfall.wbc) calls these through footfall._core.
+#pragma once
+
+#include <Eigen/Dense>
+
+#include <optional>
+#include <vector>
+
+namespace footfall {
+
+using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Vector = Eigen::VectorXd;
+using Matrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
+using Vector3 = Eigen::Vector3d;
+
+// Contiguous rows (or vectors), so that Eigen vectorises the products.
+template <typename T>
+using Ref = Eigen::Ref<const T>;
+
+// One sole in contact: its world placement, hybrid Jacobian and wrench basis in the sole frame.
+struct SoleState {
+  Matrix3 rotation;  // R, sole to world
+  Vector3 origin;    // p [m], world
+  Matrix jacobian;   // J (6 × nv), hybrid, linear rows first
+  Matrix basis;      // B (6 × k): columns [u_i; c_i × u_i] in the sole frame
+};
+
+struct ContactMaps {
+  Matrix generalized;                // Σ J_ciᵀ u_i (nv × n_ρ), (4.5)
+  Matrix com_wrench;                 // ^comA_ρ (6 × n_ρ), (4.12)
+  std::vector<Matrix> sole_wrenches; // per contact, B_w = diag(R, R) B (6 × k)
+};
+
+// (4.1)–(4.4), (4.12): the maps of the stacked force magnitudes ρ.
+ContactMaps contact_maps(const std::vector<SoleState>& soles, const Vector3& com, Eigen::Index nv);
+
+struct InputDynamics {
+  Matrix Q;                        // M⁻¹ τA_u (nv × n_u), (4.7)
+  Vector multibody_acceleration;   // q̈_MB = M⁻¹ (J_comᵀ F − h), (4.7)
+};
+
+// (4.5)–(4.7): q̈ = q̈_MB + Q u for u = [τ_act; ρ].
+InputDynamics input_dynamics(const Ref<Matrix>& inverse_mass_matrix, const Ref<Vector>& nonlinear,
+                             const Ref<Matrix>& generalized, const Ref<Matrix>& com_jacobian,
+                             const std::optional<Vector3>& com_force);
+
+struct TaskRows {
+  Matrix D;
+  Vector d;
+  Vector weights;
+};
+
+// Row weights per unit of input change: w_i / max(‖D_i‖², 1e-12).
+Vector input_change_weights(const Ref<Matrix>& D, const Ref<Vector>& weights);
+
+// (4.21), (4.24): a_des = J q̈ + J̇v as D u = d with D = J Q, d = a_des − J̇v − J q̈_MB.
+TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift,
+                           const Ref<Vector>& desired, const Ref<Matrix>& Q,
+                           const Ref<Vector>& multibody_acceleration, const Ref<Vector>& weights,
+                           bool per_input_change);
+
+// (4.27): q̈_act,des = S_post q̈ as D = Q's joint rows, d = q̈_des − q̈_MB,act.
+TaskRows joint_acceleration_rows(const Ref<Vector>& desired, const Ref<Matrix>& Q,
+                                 const Ref<Vector>& multibody_acceleration,
+                                 const Ref<Vector>& weights, bool per_input_change);
+
+struct Objective {
+  Matrix H;
+  Vector f;
+};
+
+// (4.28)–(4.30): H = Σ D_iᵀ W_i D_i + W_reg, f = Σ D_iᵀ W_i d_i.
+Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
+                   const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization);
+
+}  // namespace footfall
