@@ -4,9 +4,14 @@ Prints, for each robot, the median and 99th percentile [ms] of one control tick:
 update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
 (contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
-Then the whole walking tick (model update, DCM control, swing, QP) over 3 s of the ``walk``
-scenario, beside the spread of one standing tick repeated on a frozen state (the machine's
-own jitter, against which to read the walking tick's 99th percentile), the running tick
+Then the standing tick with the posture task written in Python (a user's task, beside the
+compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
+swing, QP) over 3 s of the ``walk`` scenario, in three runs, each against its floor measured
+in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
+(computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts, through its
+bindings) plus one warm-started DAQP solve timed in C++ (``footfall._core``). Beside it the
+spread of one standing tick repeated on a frozen state (the machine's own jitter, against
+which to read the walking tick's 99th percentile), the running tick
 (model update, BID control, swing, QP) over the first second of the ``run`` scenario's
 run after a two-step walk, and TSID's and
 PlaCo's standing ticks on the same robots, run in their own virtual environments
@@ -29,13 +34,27 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 
+from footfall import _core
 from footfall._typing import FloatArray
+from footfall.math import pole_placement_gains
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
+from footfall.robot.model import HYBRID, sole_frame_name
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.sim.mujoco_sim import MujocoRobot
-from footfall.wbc import hold_standing, standard_controller
+from footfall.wbc import (
+    QpProblem,
+    QpSolution,
+    StandardWbc,
+    Task,
+    TaskContext,
+    TaskRows,
+    hold_standing,
+    standard_controller,
+)
+from footfall.wbc.solvers import DaqpSolver
 
 TICKS = 300
 
@@ -69,17 +88,38 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
 
 
 WALK_TICKS = 3000
+WALK_RUNS = 3
 
 
-def measure_walking(robot_name: str) -> FloatArray:
-    """Return the walking tick times [ms]: DCM control, swing, QP, over 3 s of ``walk``."""
+class RecordingDaqp(DaqpSolver):
+    """The DAQP backend, keeping the last problem it solved (for the floor's replay)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.problems: list[QpProblem] = []
+
+    def solve(self, problem: QpProblem) -> QpSolution:
+        self.problems.append(problem)
+        del self.problems[:-1]  # the last is all a tick's floor needs
+        return super().solve(problem)
+
+
+def measure_walking(robot_name: str) -> tuple[FloatArray, FloatArray]:
+    """Return the walking tick times [ms] over 3 s of ``walk``, and their floor's [ms].
+
+    The tick: model update, DCM control, swing, QP. The floor, tick by tick on the same
+    states and QPs afterwards: :func:`pinocchio_times` plus DAQP's warm update and solve
+    timed in C++.
+    """
     scenario = WholeBodyWalkScenario.from_file("walk", robot_name)
     description = get_robot(robot_name)
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot, scenario.terrain)
     robot.update(*sim.state())
     walker = scenario.embedding(robot, scenario.settings.solver)
-    ticks = []
+    recorder = RecordingDaqp()
+    walker.wbc.controller.solver = recorder
+    ticks, states, problems = [], [], []
     force = None
     for _ in range(WALK_TICKS):
         q, v = sim.state()
@@ -87,9 +127,37 @@ def measure_walking(robot_name: str) -> FloatArray:
         robot.update(q, v)
         tick = walker.update(sim.time, force)
         ticks.append(time.perf_counter() - start)
+        states.append((q, v))
+        problems.append(recorder.problems[-1])  # the one solved (after any relaxed retry)
         sim.step(tick.result.torques)
         force = sim.ground_reaction_force()
-    return 1e3 * np.array(ticks)
+    workspace = _core.DaqpWorkspace()
+    qp = [workspace.solve(*problem)[3] for problem in problems]
+    floor = pinocchio_times(robot, states) + np.array(qp)
+    return 1e3 * np.array(ticks), 1e3 * floor
+
+
+def pinocchio_times(robot: RobotModel, states: list[tuple[FloatArray, FloatArray]]) -> FloatArray:
+    """Return the times [s] of the Pinocchio algorithms a tick runs, state by state.
+
+    computeAllTerms, computeMinverse, and the hybrid Jacobian and classical acceleration of
+    both soles and the torso: called through Pinocchio's Python bindings, which add about a
+    microsecond per call to the compiled algorithms.
+    """
+    model, data = robot.model, robot.data
+    description = robot.description
+    names = [sole_frame_name(description, side) for side in ("left", "right")]
+    frames = [robot.frame_id(name) for name in (*names, description.torso_frame)]
+    times = []
+    for q, v in states:
+        start = time.perf_counter()
+        pin.computeAllTerms(model, data, q, v)
+        pin.computeMinverse(model, data, q)
+        for frame in frames:
+            pin.getFrameJacobian(model, data, frame, HYBRID)
+            pin.getFrameClassicalAcceleration(model, data, frame, HYBRID)
+        times.append(time.perf_counter() - start)
+    return np.array(times)
 
 
 RUN_TIME = 1.0
@@ -107,25 +175,59 @@ def measure_running(robot_name: str) -> FloatArray:
     return 1e3 * run.log["tick_s"][running]
 
 
-def measure_frozen(description: RobotDescription) -> FloatArray:
+def measure_frozen(
+    description: RobotDescription, python_posture: bool = False, ticks: int = WALK_TICKS
+) -> FloatArray:
     """Return the times [ms] of one standing tick repeated on a frozen state.
 
     The work is identical every time, so the spread is the machine's alone (scheduling,
-    caches, frequency): the yardstick for the walking tick's 99th percentile.
+    caches, frequency): the yardstick for the walking tick's 99th percentile. With
+    ``python_posture`` the posture task is :class:`PythonPosture`.
     """
     robot = RobotModel(description)
     q, v = MujocoRobot(description, robot).state()
     robot.update(q, v)
     wbc = standard_controller(robot)
+    if python_posture:
+        tasks = wbc.controller.tasks
+        tasks[tasks.index(wbc.posture)] = PythonPosture(wbc)
     contacts = hold_standing(wbc)
     wbc.controller.solve(contacts)  # the first, cold QP solve is not timed
-    ticks = []
-    for _ in range(WALK_TICKS):
+    times = []
+    for _ in range(ticks):
         start = time.perf_counter()
         robot.update(q, v)
         wbc.controller.solve(contacts)
-        ticks.append(time.perf_counter() - start)
-    return 1e3 * np.array(ticks)
+        times.append(time.perf_counter() - start)
+    return 1e3 * np.array(times)
+
+
+class PythonPosture(Task):
+    """The posture task (4.26)–(4.27) as a user would write it: NumPy, no compiled rows."""
+
+    def __init__(self, wbc: StandardWbc) -> None:
+        self.name = "posture"
+        self.reference = wbc.posture.reference
+        self.weights = wbc.posture.weights
+        self.k_p, self.k_d = pole_placement_gains(wbc.controller.gains.posture_poles)
+
+    def rows(self, context: TaskContext) -> TaskRows:
+        robot, dynamics = context.robot, context.dynamics
+        desired = self.k_p * (robot.q[7:] - self.reference) + self.k_d * robot.v[6:]
+        d = desired - dynamics.multibody_acceleration[6:]
+        return TaskRows(self.name, dynamics.Q[6:], d, self.weights)
+
+
+def python_task_cost(description: RobotDescription) -> tuple[float, float]:
+    """Return the standing tick's medians [ms], built-in posture then Python posture.
+
+    Alternated over five rounds of 600 ticks, so that the machine's drifts hit both alike.
+    """
+    built_in, python = [], []
+    for _ in range(5):
+        built_in.append(measure_frozen(description, ticks=600))
+        python.append(measure_frozen(description, python_posture=True, ticks=600))
+    return float(np.median(built_in)), float(np.median(python))
 
 
 PEERS = Path(__file__).parent / "peers"
@@ -144,6 +246,12 @@ def peer_tick(library: str, robot: str) -> dict[str, object] | None:
         return None
     result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
     return result
+
+
+def _runs(values: list[float], spec: str = ".3f") -> str:
+    """Return the median over runs with the runs' range: 'median (min–max)'."""
+    low, mid, high = min(values), float(np.median(values)), max(values)
+    return f"{mid:{spec}} ({low:{spec}}–{high:{spec}})"
 
 
 def _spread(times: FloatArray) -> float:
@@ -169,14 +277,31 @@ def main() -> None:
             print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
             if backend == "daqp":
                 ours[description.name] = float(np.median(parts["tick"]))
-    print("\nWalking (scenario 'walk', 3 s): model update, DCM control, swing, QP, per tick:")
+    print("\nStanding tick with the posture task written in Python (NumPy) instead:")
     for description in (TALOS, G1):
-        ticks = measure_walking(description.name)
+        built_in, python = python_task_cost(description)
+        print(
+            f"  {description.name:6s} {built_in:7.3f} ms built-in, {python:7.3f} ms with the Python"
+            f" posture task (+{1e3 * (python - built_in):5.1f} µs, {python / built_in:4.2f} ×)"
+        )
+    print(
+        f"\nWalking (scenario 'walk', 3 s, {WALK_RUNS} runs): model update, DCM control, swing,"
+        " QP, per tick, against its floor (Pinocchio's algorithms + one warm DAQP solve):"
+    )
+    for description in (TALOS, G1):
+        runs = [measure_walking(description.name) for _ in range(WALK_RUNS)]
+        medians = [float(np.median(ticks)) for ticks, _ in runs]
+        p99s = [float(np.percentile(ticks, 99)) for ticks, _ in runs]
+        floors = [float(np.median(floor)) for _, floor in runs]
+        ratios = [tick / floor for tick, floor in zip(medians, floors, strict=True)]
         frozen = measure_frozen(description)
         print(
-            f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
-            f"{np.percentile(ticks, 99):7.3f} ms p99 (p99/median {_spread(ticks):4.2f}); "
-            f"one standing tick repeated on a frozen state: p99/median {_spread(frozen):4.2f}"
+            f"  {description.name:6s} tick {_runs(medians)} ms median, {_runs(p99s)} ms p99; "
+            f"floor {_runs(floors)} ms; tick/floor {_runs(ratios, '.2f')}"
+        )
+        print(
+            f"  {'':6s} one standing tick repeated on a frozen state: p99/median "
+            f"{_spread(frozen):4.2f}"
         )
     print(f"\nRunning (scenario 'run', {RUN_TIME:g} s after a two-step walk): BID, swing, QP:")
     for description in (TALOS, G1):
