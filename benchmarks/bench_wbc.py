@@ -11,7 +11,8 @@ in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
 (computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts, through its
 bindings) plus one warm-started DAQP solve timed in C++ (``footfall._core``). Beside it the
 spread of one standing tick repeated on a frozen state (the machine's own jitter, against
-which to read the walking tick's 99th percentile), the running tick
+which to read the walking tick's 99th percentile); the first walk's first QPs solved again by
+DAQP, ProxQP and quadprog side by side; the running tick
 (model update, BID control, swing, QP) over the first second of the ``run`` scenario's
 run after a two-step walk, and TSID's and
 PlaCo's standing ticks on the same robots, run in their own virtual environments
@@ -32,6 +33,7 @@ import json
 import subprocess
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -51,6 +53,7 @@ from footfall.wbc import (
     Task,
     TaskContext,
     TaskRows,
+    get_solver,
     hold_standing,
     standard_controller,
 )
@@ -104,8 +107,16 @@ class RecordingDaqp(DaqpSolver):
         return super().solve(problem)
 
 
-def measure_walking(robot_name: str) -> tuple[FloatArray, FloatArray]:
-    """Return the walking tick times [ms] over 3 s of ``walk``, and their floor's [ms].
+class WalkRun(NamedTuple):
+    """One run of ``walk``: tick and floor times [ms], tick by tick, and the QPs solved."""
+
+    ticks: FloatArray
+    floor: FloatArray
+    problems: list[QpProblem]
+
+
+def measure_walking(robot_name: str) -> WalkRun:
+    """Return the walking tick times [ms] over 3 s of ``walk``, their floor's and the QPs.
 
     The tick: model update, DCM control, swing, QP. The floor, tick by tick on the same
     states and QPs afterwards: :func:`pinocchio_times` plus DAQP's warm update and solve
@@ -134,7 +145,39 @@ def measure_walking(robot_name: str) -> tuple[FloatArray, FloatArray]:
     workspace = _core.DaqpWorkspace()
     qp = [workspace.solve(*problem)[3] for problem in problems]
     floor = pinocchio_times(robot, states) + np.array(qp)
-    return 1e3 * np.array(ticks), 1e3 * floor
+    return WalkRun(1e3 * np.array(ticks), 1e3 * floor, problems)
+
+
+QP_BACKENDS = ("daqp", "proxqp", "qpsolvers:quadprog")
+QP_COMPARED = 500
+"""QPs of a walk solved by every backend: its first 0.5 s (ProxQP takes tens of ms each)."""
+
+
+def compare_solvers(problems: list[QpProblem]) -> dict[str, tuple[FloatArray, float]]:
+    """Return, per backend, its solve times [ms] over a walk's QPs and its largest deviation.
+
+    Each backend solves the sequence in order (DAQP and ProxQP warm-started, quadprog cold);
+    the deviation is max |u − u_DAQP| over the walk, relative to max |u_DAQP|.
+    """
+    solutions: dict[str, list[FloatArray]] = {}
+    times: dict[str, FloatArray] = {}
+    for name in QP_BACKENDS:
+        solver = get_solver(name)
+        results = [solver.solve(problem) for problem in problems]
+        times[name] = 1e3 * np.array([result.solve_time for result in results])
+        solutions[name] = [
+            np.full(problem.H.shape[0], np.nan) if result.u is None else result.u
+            for problem, result in zip(problems, results, strict=True)
+        ]
+    reference = solutions["daqp"]
+    deviation = {
+        name: max(
+            float(np.abs(u - u_ref).max() / np.abs(u_ref).max())
+            for u, u_ref in zip(solutions[name], reference, strict=True)
+        )
+        for name in QP_BACKENDS
+    }
+    return {name: (times[name], deviation[name]) for name in QP_BACKENDS}
 
 
 def pinocchio_times(robot: RobotModel, states: list[tuple[FloatArray, FloatArray]]) -> FloatArray:
@@ -288,11 +331,14 @@ def main() -> None:
         f"\nWalking (scenario 'walk', 3 s, {WALK_RUNS} runs): model update, DCM control, swing,"
         " QP, per tick, against its floor (Pinocchio's algorithms + one warm DAQP solve):"
     )
+    walks = {}
     for description in (TALOS, G1):
-        runs = [measure_walking(description.name) for _ in range(WALK_RUNS)]
-        medians = [float(np.median(ticks)) for ticks, _ in runs]
-        p99s = [float(np.percentile(ticks, 99)) for ticks, _ in runs]
-        floors = [float(np.median(floor)) for _, floor in runs]
+        runs = walks[description.name] = [
+            measure_walking(description.name) for _ in range(WALK_RUNS)
+        ]
+        medians = [float(np.median(run.ticks)) for run in runs]
+        p99s = [float(np.percentile(run.ticks, 99)) for run in runs]
+        floors = [float(np.median(run.floor)) for run in runs]
         ratios = [tick / floor for tick, floor in zip(medians, floors, strict=True)]
         frozen = measure_frozen(description)
         print(
@@ -303,6 +349,18 @@ def main() -> None:
             f"  {'':6s} one standing tick repeated on a frozen state: p99/median "
             f"{_spread(frozen):4.2f}"
         )
+    print(
+        f"\nThe first walk's first {QP_COMPARED} QPs solved again by each backend (the solve"
+        " call from Python):"
+    )
+    for name, runs in walks.items():
+        problems = runs[0].problems[:QP_COMPARED]
+        for backend, (times, deviation) in compare_solvers(problems).items():
+            print(
+                f"  {name:6s} {backend:18s} {np.median(times):7.3f} ms median, "
+                f"{np.percentile(times, 99):7.3f} ms p99; max |u − u_DAQP| / max |u_DAQP| "
+                f"{deviation:8.1e}"
+            )
     print(f"\nRunning (scenario 'run', {RUN_TIME:g} s after a two-step walk): BID, swing, QP:")
     for description in (TALOS, G1):
         ticks = measure_running(description.name)
