@@ -14,9 +14,14 @@ endif()
 
 find_package(Python 3.10 REQUIRED COMPONENTS Interpreter Development.Module)
 
+# cmeel's chatter on stderr (its optional argcomplete) is shown only if the command fails.
 execute_process(
   COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
-  OUTPUT_VARIABLE CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE COMMAND_ERROR_IS_FATAL ANY)
+  OUTPUT_VARIABLE CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE
+  ERROR_VARIABLE CMEEL_ERROR RESULT_VARIABLE CMEEL_RESULT)
+if(NOT CMEEL_RESULT EQUAL 0)
+  message(FATAL_ERROR "python -m cmeel cmake failed: ${CMEEL_ERROR}")
+endif()
 list(PREPEND CMAKE_PREFIX_PATH "${CMEEL_PREFIX}")
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 
@@ -52,5 +57,6 @@ set_target_properties(daqp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/core/daqp_qp.cpp)
 target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)
+target_compile_definitions(_core PRIVATE FOOTFALL_DAQP_VERSION="${DAQP_VERSION}")
 target_compile_options(_core PRIVATE -O3 "-march=${FOOTFALL_CORE_ARCH}")
 install(TARGETS _core LIBRARY DESTINATION footfall)

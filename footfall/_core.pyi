@@ -4,6 +4,8 @@ from collections.abc import Sequence
 
 from footfall._typing import FloatArray
 
+daqp_version: str
+
 def contact_maps(
     rotations: Sequence[FloatArray],
     origins: Sequence[FloatArray],

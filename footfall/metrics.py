@@ -221,7 +221,7 @@ METRICS: dict[str, Metric] = {
         "-",
         "metrics.json only: how the run was made: scenario and its tables after overrides, "
         "robot, seed, wall time, command, footfall version, git revision, Python, "
-        "platform and package versions",
+        "platform, package versions and the DAQP compiled into footfall._core",
         ("walking", "running", "transition", *WHOLE_BODY),
     ),
 }

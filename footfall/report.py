@@ -40,7 +40,7 @@ PACKAGES = (
     "scipy",
     "mujoco",
     "pin",
-    "daqp",
+    "daqp",  # the Python wrapper (dev extra); the solver footfall runs is daqp_compiled's
     "proxsuite",
     "qpsolvers",
     "example-robot-data",
@@ -111,7 +111,7 @@ def provenance(
     command
         The command line or the Python call that ran it.
     """
-    from footfall import __version__
+    from footfall import __version__, _core
 
     return {
         "scenario": scenario,
@@ -125,6 +125,7 @@ def provenance(
         "python": sys.version.split()[0],
         "platform": platform.platform(),
         "packages": package_versions(),
+        "daqp_compiled": _core.daqp_version,  # DAQP's C solver in footfall._core
     }
 
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import subprocess
 import sys
 from collections.abc import Iterator, Mapping
@@ -45,6 +46,7 @@ def test_simulate_applies_dotted_overrides_and_saves_with_provenance(tmp_path: P
     assert made["robot"] is None
     assert made["footfall_version"] == footfall.__version__
     assert made["packages"]["numpy"]
+    assert re.fullmatch(r"\d+\.\d+\.\d+", made["daqp_compiled"])  # the version compiled in
     assert made["wall_time_s"] > 0.0
     assert "plan.steps" in made["command"]
     assert "git_revision" in made  # None without git

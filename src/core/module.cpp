@@ -66,6 +66,7 @@ nb::tuple rows_tuple(TaskRows&& rows) {
 
 NB_MODULE(_core, m) {
   m.doc() = "The compiled per-tick formulas of footfall's whole-body controller.";
+  m.attr("daqp_version") = FOOTFALL_DAQP_VERSION;  // of the C solver compiled in
 
   m.def(
       "contact_maps",
