@@ -1,4 +1,5 @@
-# Every target creates and fills .venv on first use; nothing but Python 3.11 is needed.
+# Every target creates and fills .venv on first use; nothing but Python 3.11 and a C and C++17
+# compiler is needed.
 PYTHON ?= $(shell command -v python3.11 || command -v python3)
 VENV := .venv
 BIN := $(VENV)/bin
@@ -9,14 +10,17 @@ export OMP_NUM_THREADS := 1
 
 .PHONY: demo test lint bench clean
 
-# The build requirements go into the venv itself (read from pyproject.toml), so that the
-# editable install rebuilds footfall._core on import after its C++ changed.
-$(STAMP): pyproject.toml CMakeLists.txt
+# The build requirements go into the venv itself (pyproject.toml's, then CMake and Ninja if
+# the machine lacks them, as the build backend says), so that the editable install rebuilds
+# footfall._core on import after its C++ changed.
+PIP := $(BIN)/python -m pip install --quiet --disable-pip-version-check
+$(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check $$($(BIN)/python -c \
-	  "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']))")
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check --no-build-isolation \
-	  --config-settings=editable.rebuild=true -e '.[dev,video,sweep]'
+	$(PIP) $$($(BIN)/python -c "import tomllib; \
+	  print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['build-system']['requires']))")
+	$(PIP) pip $$($(BIN)/python -c "import scikit_build_core.build as backend; \
+	  print(' '.join(backend.get_requires_for_build_editable()))")
+	$(PIP) --no-build-isolation --config-settings=editable.rebuild=true -e '.[dev,video,sweep]'
 	touch $(STAMP)
 
 demo: $(STAMP)
