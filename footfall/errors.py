@@ -86,3 +86,7 @@ class InertiaError(RobotModelError):
 
 class SolverNotFoundError(InvalidInputError):
     """No QP backend of that name is registered or installed."""
+
+
+class StaleBuildError(FootfallError, ImportError):
+    """The compiled core is older than its C++ sources (an editable install not rebuilt)."""

@@ -6,10 +6,14 @@ results); here the QP assembly against the cost it stands for, the refusal of ba
 the DAQP workspace's warm start, and a task written in Python beside the compiled ones.
 """
 
+import os
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 from footfall import _core
+from footfall._build import require_current_core, stale_sources
 from footfall.robot import TALOS, RobotModel
 from footfall.wbc import (
     SolveStatus,
@@ -151,3 +155,22 @@ def test_a_task_written_in_python_plugs_in_beside_the_compiled_ones() -> None:
         com_acceleration = robot.com_jacobian @ result.accelerations  # v = 0: no drift
         results.append(np.linalg.norm(com_acceleration - desired))
     assert results[1] < 1e-2 * results[0]
+
+
+def test_a_core_older_than_a_source_is_named_as_stale(tmp_path: Path) -> None:
+    sources, module = tmp_path / "core", tmp_path / "_core.so"
+    sources.mkdir()
+    for name in ("wbc.cpp", "wbc.hpp"):
+        (sources / name).write_text("")
+    module.write_bytes(b"")
+    os.utime(sources / "wbc.cpp", (1000.0, 1000.0))
+    os.utime(sources / "wbc.hpp", (3000.0, 3000.0))
+    os.utime(module, (2000.0, 2000.0))
+    assert stale_sources(sources, module) == ["wbc.hpp"]
+    os.utime(module, (4000.0, 4000.0))  # rebuilt
+    assert stale_sources(sources, module) == []
+    assert stale_sources(tmp_path / "absent", module) == []  # an installed wheel
+
+
+def test_this_checkouts_core_is_current() -> None:
+    require_current_core()  # the editable install rebuilt it, or the import failed

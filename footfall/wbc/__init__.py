@@ -10,6 +10,7 @@ and solves) and :mod:`~footfall.wbc.standard` (a robot's standard tasks from its
 
 from __future__ import annotations
 
+from footfall._build import require_current_core
 from footfall.wbc.contacts import ContactMaps, SoleContact, contact_maps, pyramid_edges
 from footfall.wbc.controller import WbcGains, WbcProblem, WbcResult, WholeBodyController
 from footfall.wbc.dynamics import InputDynamics, input_dynamics
@@ -34,6 +35,8 @@ from footfall.wbc.tasks import (
     acceleration_rows,
     joint_acceleration_rows,
 )
+
+require_current_core()
 
 __all__ = [
     "ComWrenchTask",
