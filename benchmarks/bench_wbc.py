@@ -4,8 +4,8 @@ Prints, for each robot, the median and 99th percentile [ms] of one control tick:
 update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
 (contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
-Then the standing tick with the posture task written in Python (a user's task, beside the
-compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
+Then the standing tick with the torso task's rows written in Python (a user's task, beside
+the compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
 swing, QP) over 3 s of the ``walk`` scenario, in three runs, each against its floor measured
 in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
 (computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts, through its
@@ -40,7 +40,7 @@ import pinocchio as pin
 
 from footfall import _core
 from footfall._typing import FloatArray
-from footfall.math import pole_placement_gains
+from footfall.math import QuaternionGains, angular_acceleration_command, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
 from footfall.robot.model import HYBRID, sole_frame_name
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
@@ -219,21 +219,21 @@ def measure_running(robot_name: str) -> FloatArray:
 
 
 def measure_frozen(
-    description: RobotDescription, python_posture: bool = False, ticks: int = WALK_TICKS
+    description: RobotDescription, python_torso: bool = False, ticks: int = WALK_TICKS
 ) -> FloatArray:
     """Return the times [ms] of one standing tick repeated on a frozen state.
 
     The work is identical every time, so the spread is the machine's alone (scheduling,
     caches, frequency): the yardstick for the walking tick's 99th percentile. With
-    ``python_posture`` the posture task is :class:`PythonPosture`.
+    ``python_torso`` the torso task is :class:`PythonTorso`.
     """
     robot = RobotModel(description)
     q, v = MujocoRobot(description, robot).state()
     robot.update(q, v)
     wbc = standard_controller(robot)
-    if python_posture:
+    if python_torso:
         tasks = wbc.controller.tasks
-        tasks[tasks.index(wbc.posture)] = PythonPosture(wbc)
+        tasks[tasks.index(wbc.torso)] = PythonTorso(wbc)
     contacts = hold_standing(wbc)
     wbc.controller.solve(contacts)  # the first, cold QP solve is not timed
     times = []
@@ -245,31 +245,43 @@ def measure_frozen(
     return 1e3 * np.array(times)
 
 
-class PythonPosture(Task):
-    """The posture task (4.26)–(4.27) as a user would write it: NumPy, no compiled rows."""
+class PythonTorso(Task):
+    """The torso's orientation task (4.22)–(4.25) as a user would write it: rows in NumPy.
+
+    The same rows as the built-in :class:`~footfall.wbc.FrameTask`, whose D = J Q,
+    d and weights come from ``footfall._core``.
+    """
 
     def __init__(self, wbc: StandardWbc) -> None:
-        self.name = "posture"
-        self.reference = wbc.posture.reference
-        self.weights = wbc.posture.weights
-        self.k_p, self.k_d = pole_placement_gains(wbc.controller.gains.posture_poles)
+        self.name = "torso"
+        self.task = wbc.torso
+        self.gains = QuaternionGains.from_poles(*wbc.controller.gains.torso_poles)
 
-    def rows(self, context: TaskContext) -> TaskRows:
-        robot, dynamics = context.robot, context.dynamics
-        desired = self.k_p * (robot.q[7:] - self.reference) + self.k_d * robot.v[6:]
-        d = desired - dynamics.multibody_acceleration[6:]
-        return TaskRows(self.name, dynamics.Q[6:], d, self.weights)
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        reference = self.task.reference
+        if reference is None or reference.orientation is None:
+            return None
+        robot, dynamics, frame = context.robot, context.dynamics, self.task.frame
+        J = robot.frame_jacobian(frame)[3:]
+        zeta = from_rotation_matrix(robot.frame_placement(frame).rotation, check=False)
+        desired = angular_acceleration_command(zeta, J @ robot.v, reference.orientation, self.gains)
+        D = J @ dynamics.Q
+        d = desired - robot.frame_drift(frame)[3:] - J @ dynamics.multibody_acceleration
+        weights = np.asarray(self.task.weight, dtype=np.float64) / np.maximum(
+            np.einsum("ij,ij->i", D, D), 1e-12
+        )
+        return TaskRows(self.name, D, d, np.broadcast_to(weights, (3,)).copy())
 
 
 def python_task_cost(description: RobotDescription) -> tuple[float, float]:
-    """Return the standing tick's medians [ms], built-in posture then Python posture.
+    """Return the standing tick's medians [ms], built-in torso task then :class:`PythonTorso`.
 
     Alternated over five rounds of 600 ticks, so that the machine's drifts hit both alike.
     """
     built_in, python = [], []
     for _ in range(5):
         built_in.append(measure_frozen(description, ticks=600))
-        python.append(measure_frozen(description, python_posture=True, ticks=600))
+        python.append(measure_frozen(description, python_torso=True, ticks=600))
     return float(np.median(built_in)), float(np.median(python))
 
 
@@ -320,12 +332,12 @@ def main() -> None:
             print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
             if backend == "daqp":
                 ours[description.name] = float(np.median(parts["tick"]))
-    print("\nStanding tick with the posture task written in Python (NumPy) instead:")
+    print("\nStanding tick with the torso task's rows written in Python (NumPy) instead:")
     for description in (TALOS, G1):
         built_in, python = python_task_cost(description)
         print(
             f"  {description.name:6s} {built_in:7.3f} ms built-in, {python:7.3f} ms with the Python"
-            f" posture task (+{1e3 * (python - built_in):5.1f} µs, {python / built_in:4.2f} ×)"
+            f" torso task ({1e3 * (python - built_in):+5.1f} µs, {python / built_in:4.2f} ×)"
         )
     print(
         f"\nWalking (scenario 'walk', 3 s, {WALK_RUNS} runs): model update, DCM control, swing,"

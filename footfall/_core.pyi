@@ -30,13 +30,7 @@ def acceleration_rows(
     weights: FloatArray,
     per_input_change: bool,
 ) -> tuple[FloatArray, FloatArray, FloatArray]: ...
-def joint_acceleration_rows(
-    desired: FloatArray,
-    Q: FloatArray,
-    multibody_acceleration: FloatArray,
-    weights: FloatArray,
-    per_input_change: bool,
-) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+def input_change_weights(D: FloatArray, weights: FloatArray) -> FloatArray: ...
 def assemble(
     maps: Sequence[FloatArray],
     targets: Sequence[FloatArray],

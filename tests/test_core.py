@@ -79,8 +79,8 @@ def test_inconsistent_shapes_are_refused() -> None:
         _core.acceleration_rows(
             np.ones((6, 11)), np.zeros(6), np.zeros(6), Q, qdd, np.ones(6), per_input_change=True
         )
-    with pytest.raises(ValueError, match="inconsistent shapes"):
-        _core.joint_acceleration_rows(np.zeros(5), Q, qdd, np.ones(5), False)
+    with pytest.raises(ValueError, match="one weight per row"):
+        _core.input_change_weights(np.ones((3, 4)), np.ones(4))
     with pytest.raises(ValueError, match="inconsistent shapes"):
         _core.DaqpWorkspace().solve(
             np.eye(3), np.ones(2), -np.ones(3), np.ones(3), np.ones((1, 3)), -np.ones(1), np.ones(1)
@@ -97,6 +97,7 @@ def test_per_input_change_weights_divide_by_the_rows_squared_norms() -> None:
     np.testing.assert_allclose(D, J @ Q, rtol=1e-13)
     np.testing.assert_allclose(scaled, weights / (D**2).sum(axis=1), rtol=1e-13)
     np.testing.assert_array_equal(plain, weights)
+    np.testing.assert_allclose(_core.input_change_weights(D, weights), scaled, rtol=1e-15)
 
 
 def box_qp(shift: float) -> tuple[np.ndarray, ...]:

@@ -122,17 +122,12 @@ NB_MODULE(_core, m) {
       "per_input_change"_a);
 
   m.def(
-      "joint_acceleration_rows",
-      [](const Ref<Vector>& desired, const Ref<Matrix>& Q,
-         const Ref<Vector>& multibody_acceleration, const Ref<Vector>& weights,
-         bool per_input_change) {
-        require(desired.size() + 6 == Q.rows() && multibody_acceleration.size() == Q.rows() &&
-                    weights.size() == desired.size(),
-                "joint acceleration rows of inconsistent shapes");
-        return rows_tuple(
-            joint_acceleration_rows(desired, Q, multibody_acceleration, weights, per_input_change));
+      "input_change_weights",
+      [](const Ref<Matrix>& D, const Ref<Vector>& weights) {
+        require(weights.size() == D.rows(), "one weight per row");
+        return input_change_weights(D, weights);
       },
-      "desired"_a, "Q"_a, "multibody_acceleration"_a, "weights"_a, "per_input_change"_a);
+      "D"_a, "weights"_a);
 
   m.def(
       "assemble",

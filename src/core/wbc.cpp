@@ -62,15 +62,6 @@ TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift
   return rows;
 }
 
-TaskRows joint_acceleration_rows(const Ref<Vector>& desired, const Ref<Matrix>& Q,
-                                 const Ref<Vector>& multibody_acceleration,
-                                 const Ref<Vector>& weights, bool per_input_change) {
-  const Eigen::Index n_act = desired.size();  // the joints follow the base's six
-  TaskRows rows{Q.bottomRows(n_act), desired - multibody_acceleration.tail(n_act), weights};
-  if (per_input_change) rows.weights = input_change_weights(rows.D, weights);
-  return rows;
-}
-
 Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
                    const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization) {
   const Eigen::Index n = regularization.size();

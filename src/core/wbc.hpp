@@ -62,11 +62,6 @@ TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift
                            const Ref<Vector>& multibody_acceleration, const Ref<Vector>& weights,
                            bool per_input_change);
 
-// (4.27): q̈_act,des = S_post q̈ as D = Q's joint rows, d = q̈_des − q̈_MB,act.
-TaskRows joint_acceleration_rows(const Ref<Vector>& desired, const Ref<Matrix>& Q,
-                                 const Ref<Vector>& multibody_acceleration,
-                                 const Ref<Vector>& weights, bool per_input_change);
-
 struct Objective {
   Matrix H;
   Vector f;

@@ -158,11 +158,9 @@ def joint_acceleration_rows(
     """
     n_act = dynamics.n_act
     a_des = as_array(desired, f"{name} desired acceleration", (n_act,))
-    D, d, weights = _core.joint_acceleration_rows(
-        a_des,
-        dynamics.Q,
-        dynamics.multibody_acceleration,
-        task_weights(weight, n_act),
-        per_input_change,
-    )
-    return TaskRows(name, D, d, weights)
+    joints = slice(dynamics.Q.shape[0] - n_act, None)  # after the base's six
+    D = dynamics.Q[joints]  # a view: no product to compile
+    weights = task_weights(weight, n_act)
+    if per_input_change:
+        weights = _core.input_change_weights(D, weights)
+    return TaskRows(name, D, a_des - dynamics.multibody_acceleration[joints], weights)
