@@ -4,9 +4,15 @@ Prints, for each robot, the median and 99th percentile [ms] of one control tick:
 update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
 (contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
-Then the whole walking tick (model update, DCM control, swing, QP) over 3 s of the ``walk``
-scenario, beside the spread of one standing tick repeated on a frozen state (the machine's
-own jitter, against which to read the walking tick's 99th percentile), the running tick
+Then the standing tick with the torso task's rows written in Python (a user's task, beside
+the compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
+swing, QP) over 3 s of the ``walk`` scenario, in three runs, each against its floor measured
+in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
+(computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts, through its
+bindings) plus one warm-started DAQP solve timed in C++ (``footfall._core``). Beside it the
+spread of one standing tick repeated on a frozen state (the machine's own jitter, against
+which to read the walking tick's 99th percentile); the first walk's first QPs solved again by
+DAQP, ProxQP and quadprog side by side; the running tick
 (model update, BID control, swing, QP) over the first second of the ``run`` scenario's
 run after a two-step walk, and TSID's and
 PlaCo's standing ticks on the same robots, run in their own virtual environments
@@ -27,15 +33,31 @@ import json
 import subprocess
 import time
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
+from footfall import _core
 from footfall._typing import FloatArray
+from footfall.math import QuaternionGains, angular_acceleration_command, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
+from footfall.robot.model import HYBRID, sole_frame_name
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.sim.mujoco_sim import MujocoRobot
-from footfall.wbc import hold_standing, standard_controller
+from footfall.wbc import (
+    QpProblem,
+    QpSolution,
+    StandardWbc,
+    Task,
+    TaskContext,
+    TaskRows,
+    get_solver,
+    hold_standing,
+    standard_controller,
+)
+from footfall.wbc.solvers import DaqpSolver
 
 TICKS = 300
 
@@ -69,17 +91,46 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
 
 
 WALK_TICKS = 3000
+WALK_RUNS = 3
 
 
-def measure_walking(robot_name: str) -> FloatArray:
-    """Return the walking tick times [ms]: DCM control, swing, QP, over 3 s of ``walk``."""
+class RecordingDaqp(DaqpSolver):
+    """The DAQP backend, keeping the last problem it solved (for the floor's replay)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.problems: list[QpProblem] = []
+
+    def solve(self, problem: QpProblem) -> QpSolution:
+        self.problems.append(problem)
+        del self.problems[:-1]  # the last is all a tick's floor needs
+        return super().solve(problem)
+
+
+class WalkRun(NamedTuple):
+    """One run of ``walk``: tick and floor times [ms], tick by tick, and the QPs solved."""
+
+    ticks: FloatArray
+    floor: FloatArray
+    problems: list[QpProblem]
+
+
+def measure_walking(robot_name: str) -> WalkRun:
+    """Return the walking tick times [ms] over 3 s of ``walk``, their floor's and the QPs.
+
+    The tick: model update, DCM control, swing, QP. The floor, tick by tick on the same
+    states and QPs afterwards: :func:`pinocchio_times` plus DAQP's warm update and solve
+    timed in C++.
+    """
     scenario = WholeBodyWalkScenario.from_file("walk", robot_name)
     description = get_robot(robot_name)
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot, scenario.terrain)
     robot.update(*sim.state())
     walker = scenario.embedding(robot, scenario.settings.solver)
-    ticks = []
+    recorder = RecordingDaqp()
+    walker.wbc.controller.solver = recorder
+    ticks, states, problems = [], [], []
     force = None
     for _ in range(WALK_TICKS):
         q, v = sim.state()
@@ -87,9 +138,69 @@ def measure_walking(robot_name: str) -> FloatArray:
         robot.update(q, v)
         tick = walker.update(sim.time, force)
         ticks.append(time.perf_counter() - start)
+        states.append((q, v))
+        problems.append(recorder.problems[-1])  # the one solved (after any relaxed retry)
         sim.step(tick.result.torques)
         force = sim.ground_reaction_force()
-    return 1e3 * np.array(ticks)
+    workspace = _core.DaqpWorkspace()
+    qp = [workspace.solve(*problem)[3] for problem in problems]
+    floor = pinocchio_times(robot, states) + np.array(qp)
+    return WalkRun(1e3 * np.array(ticks), 1e3 * floor, problems)
+
+
+QP_BACKENDS = ("daqp", "proxqp", "qpsolvers:quadprog")
+QP_COMPARED = 500
+"""QPs of a walk solved by every backend: its first 0.5 s (ProxQP takes tens of ms each)."""
+
+
+def compare_solvers(problems: list[QpProblem]) -> dict[str, tuple[FloatArray, float]]:
+    """Return, per backend, its solve times [ms] over a walk's QPs and its largest deviation.
+
+    Each backend solves the sequence in order (DAQP and ProxQP warm-started, quadprog cold);
+    the deviation is max |u − u_DAQP| over the walk, relative to max |u_DAQP|.
+    """
+    solutions: dict[str, list[FloatArray]] = {}
+    times: dict[str, FloatArray] = {}
+    for name in QP_BACKENDS:
+        solver = get_solver(name)
+        results = [solver.solve(problem) for problem in problems]
+        times[name] = 1e3 * np.array([result.solve_time for result in results])
+        solutions[name] = [
+            np.full(problem.H.shape[0], np.nan) if result.u is None else result.u
+            for problem, result in zip(problems, results, strict=True)
+        ]
+    reference = solutions["daqp"]
+    deviation = {
+        name: max(
+            float(np.abs(u - u_ref).max() / np.abs(u_ref).max())
+            for u, u_ref in zip(solutions[name], reference, strict=True)
+        )
+        for name in QP_BACKENDS
+    }
+    return {name: (times[name], deviation[name]) for name in QP_BACKENDS}
+
+
+def pinocchio_times(robot: RobotModel, states: list[tuple[FloatArray, FloatArray]]) -> FloatArray:
+    """Return the times [s] of the Pinocchio algorithms a tick runs, state by state.
+
+    computeAllTerms, computeMinverse, and the hybrid Jacobian and classical acceleration of
+    both soles and the torso: called through Pinocchio's Python bindings, which add about a
+    microsecond per call to the compiled algorithms.
+    """
+    model, data = robot.model, robot.data
+    description = robot.description
+    names = [sole_frame_name(description, side) for side in ("left", "right")]
+    frames = [robot.frame_id(name) for name in (*names, description.torso_frame)]
+    times = []
+    for q, v in states:
+        start = time.perf_counter()
+        pin.computeAllTerms(model, data, q, v)
+        pin.computeMinverse(model, data, q)
+        for frame in frames:
+            pin.getFrameJacobian(model, data, frame, HYBRID)
+            pin.getFrameClassicalAcceleration(model, data, frame, HYBRID)
+        times.append(time.perf_counter() - start)
+    return np.array(times)
 
 
 RUN_TIME = 1.0
@@ -107,25 +218,71 @@ def measure_running(robot_name: str) -> FloatArray:
     return 1e3 * run.log["tick_s"][running]
 
 
-def measure_frozen(description: RobotDescription) -> FloatArray:
+def measure_frozen(
+    description: RobotDescription, python_torso: bool = False, ticks: int = WALK_TICKS
+) -> FloatArray:
     """Return the times [ms] of one standing tick repeated on a frozen state.
 
     The work is identical every time, so the spread is the machine's alone (scheduling,
-    caches, frequency): the yardstick for the walking tick's 99th percentile.
+    caches, frequency): the yardstick for the walking tick's 99th percentile. With
+    ``python_torso`` the torso task is :class:`PythonTorso`.
     """
     robot = RobotModel(description)
     q, v = MujocoRobot(description, robot).state()
     robot.update(q, v)
     wbc = standard_controller(robot)
+    if python_torso:
+        tasks = wbc.controller.tasks
+        tasks[tasks.index(wbc.torso)] = PythonTorso(wbc)
     contacts = hold_standing(wbc)
     wbc.controller.solve(contacts)  # the first, cold QP solve is not timed
-    ticks = []
-    for _ in range(WALK_TICKS):
+    times = []
+    for _ in range(ticks):
         start = time.perf_counter()
         robot.update(q, v)
         wbc.controller.solve(contacts)
-        ticks.append(time.perf_counter() - start)
-    return 1e3 * np.array(ticks)
+        times.append(time.perf_counter() - start)
+    return 1e3 * np.array(times)
+
+
+class PythonTorso(Task):
+    """The torso's orientation task (4.22)–(4.25) as a user would write it: rows in NumPy.
+
+    The same rows as the built-in :class:`~footfall.wbc.FrameTask`, whose D = J Q,
+    d and weights come from ``footfall._core``.
+    """
+
+    def __init__(self, wbc: StandardWbc) -> None:
+        self.name = "torso"
+        self.task = wbc.torso
+        self.gains = QuaternionGains.from_poles(*wbc.controller.gains.torso_poles)
+
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        reference = self.task.reference
+        if reference is None or reference.orientation is None:
+            return None
+        robot, dynamics, frame = context.robot, context.dynamics, self.task.frame
+        J = robot.frame_jacobian(frame)[3:]
+        zeta = from_rotation_matrix(robot.frame_placement(frame).rotation, check=False)
+        desired = angular_acceleration_command(zeta, J @ robot.v, reference.orientation, self.gains)
+        D = J @ dynamics.Q
+        d = desired - robot.frame_drift(frame)[3:] - J @ dynamics.multibody_acceleration
+        weights = np.asarray(self.task.weight, dtype=np.float64) / np.maximum(
+            np.einsum("ij,ij->i", D, D), 1e-12
+        )
+        return TaskRows(self.name, D, d, np.broadcast_to(weights, (3,)).copy())
+
+
+def python_task_cost(description: RobotDescription) -> tuple[float, float]:
+    """Return the standing tick's medians [ms], built-in torso task then :class:`PythonTorso`.
+
+    Alternated over five rounds of 600 ticks, so that the machine's drifts hit both alike.
+    """
+    built_in, python = [], []
+    for _ in range(5):
+        built_in.append(measure_frozen(description, ticks=600))
+        python.append(measure_frozen(description, python_torso=True, ticks=600))
+    return float(np.median(built_in)), float(np.median(python))
 
 
 PEERS = Path(__file__).parent / "peers"
@@ -144,6 +301,12 @@ def peer_tick(library: str, robot: str) -> dict[str, object] | None:
         return None
     result: dict[str, object] = json.loads(done.stdout.strip().splitlines()[-1])
     return result
+
+
+def _runs(values: list[float], spec: str = ".3f") -> str:
+    """Return the median over runs with the runs' range: 'median (min–max)'."""
+    low, mid, high = min(values), float(np.median(values)), max(values)
+    return f"{mid:{spec}} ({low:{spec}}–{high:{spec}})"
 
 
 def _spread(times: FloatArray) -> float:
@@ -169,15 +332,47 @@ def main() -> None:
             print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
             if backend == "daqp":
                 ours[description.name] = float(np.median(parts["tick"]))
-    print("\nWalking (scenario 'walk', 3 s): model update, DCM control, swing, QP, per tick:")
+    print("\nStanding tick with the torso task's rows written in Python (NumPy) instead:")
     for description in (TALOS, G1):
-        ticks = measure_walking(description.name)
+        built_in, python = python_task_cost(description)
+        print(
+            f"  {description.name:6s} {built_in:7.3f} ms built-in, {python:7.3f} ms with the Python"
+            f" torso task ({1e3 * (python - built_in):+5.1f} µs, {python / built_in:4.2f} ×)"
+        )
+    print(
+        f"\nWalking (scenario 'walk', 3 s, {WALK_RUNS} runs): model update, DCM control, swing,"
+        " QP, per tick, against its floor (Pinocchio's algorithms + one warm DAQP solve):"
+    )
+    walks = {}
+    for description in (TALOS, G1):
+        runs = walks[description.name] = [
+            measure_walking(description.name) for _ in range(WALK_RUNS)
+        ]
+        medians = [float(np.median(run.ticks)) for run in runs]
+        p99s = [float(np.percentile(run.ticks, 99)) for run in runs]
+        floors = [float(np.median(run.floor)) for run in runs]
+        ratios = [tick / floor for tick, floor in zip(medians, floors, strict=True)]
         frozen = measure_frozen(description)
         print(
-            f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
-            f"{np.percentile(ticks, 99):7.3f} ms p99 (p99/median {_spread(ticks):4.2f}); "
-            f"one standing tick repeated on a frozen state: p99/median {_spread(frozen):4.2f}"
+            f"  {description.name:6s} tick {_runs(medians)} ms median, {_runs(p99s)} ms p99; "
+            f"floor {_runs(floors)} ms; tick/floor {_runs(ratios, '.2f')}"
         )
+        print(
+            f"  {'':6s} one standing tick repeated on a frozen state: p99/median "
+            f"{_spread(frozen):4.2f}"
+        )
+    print(
+        f"\nThe first walk's first {QP_COMPARED} QPs solved again by each backend (the solve"
+        " call from Python):"
+    )
+    for name, runs in walks.items():
+        problems = runs[0].problems[:QP_COMPARED]
+        for backend, (times, deviation) in compare_solvers(problems).items():
+            print(
+                f"  {name:6s} {backend:18s} {np.median(times):7.3f} ms median, "
+                f"{np.percentile(times, 99):7.3f} ms p99; max |u − u_DAQP| / max |u_DAQP| "
+                f"{deviation:8.1e}"
+            )
     print(f"\nRunning (scenario 'run', {RUN_TIME:g} s after a two-step walk): BID, swing, QP:")
     for description in (TALOS, G1):
         ticks = measure_running(description.name)
