@@ -67,14 +67,31 @@ def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
 def robot_walking_parameters(table: Table, model: RobotModel) -> WalkingParameters:
     """Return the DCM walker's parameters of ``table`` for the robot of ``model``.
 
-    The mass and Δz_vrp are the robot's (standing in its reference posture), the largest
-    step adjustment its description's reach; ``table`` sets the rest
-    (:func:`~footfall.scenarios.common.walking_parameters_from`).
+    The mass is the robot's, Δz_vrp its CoM height standing in its reference posture less
+    ``com_lowering`` [m] (default 0), the plan starting at the standing height
+    (``initial_dz_vrp``), the largest step adjustment its description's reach; ``table``
+    sets the rest (:func:`~footfall.scenarios.common.walking_parameters_from`).
+
+    A lower CoM bends the knees: with Talos's CoM at its standing 0.88 m, 48 cm steps
+    stretch the legs to their knee limits in double support (README).
+
+    Raises
+    ------
+    ScenarioError
+        ``com_lowering`` negative, not finite, or not below the standing CoM height.
     """
+    standing = float(model.com[2])
+    lowering = table.get("com_lowering", float, 0.0)
+    if not 0.0 <= lowering < standing:
+        raise ScenarioError(
+            f"'control.com_lowering' must be >= 0 and below the standing CoM height "
+            f"{standing:.3f} m, got {lowering}"
+        )
     base = WalkingParameters(
         mass=model.total_mass,
-        dz_vrp=float(model.com[2]),
+        dz_vrp=standing - lowering,
         max_adjustment=model.description.max_step_adjustment,
+        initial_dz_vrp=standing,
     )
     return walking_parameters_from(table, base)
 

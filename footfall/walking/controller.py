@@ -78,6 +78,10 @@ class WalkingParameters:
         Integration step of the point-foot state prediction [s].
     adjustment_period
         How often the point-foot target is recomputed [s].
+    initial_dz_vrp
+        The VRP height above the eCMP at the start [m], blended to Δz_vrp over the first
+        phase (:class:`~footfall.walking.planner.DcmPlanner`): a robot that walks lower
+        than it stands; None: Δz_vrp.
     """
 
     mass: float
@@ -92,9 +96,12 @@ class WalkingParameters:
     max_adjustment: float = math.inf  # see above: a robot's reach comes from its description
     prediction_step: float = 0.01
     adjustment_period: float = 0.01
+    initial_dz_vrp: float | None = None
 
     def __post_init__(self) -> None:
         time_constant(self.dz_vrp)  # checks dz_vrp > 0
+        if self.initial_dz_vrp is not None:
+            time_constant(self.initial_dz_vrp)
         positive = {
             "mass": self.mass,
             "dcm_gain": self.dcm_gain,
@@ -154,7 +161,7 @@ class WalkingController:
         self.terrain = terrain
         self.planned = tuple(footsteps)
         gait.sequence(self.planned)  # refuse a bad plan now, not at the first tick
-        self.planner = DcmPlanner(parameters.dz_vrp, parameters.preview)
+        self.planner = DcmPlanner(parameters.dz_vrp, parameters.preview, parameters.initial_dz_vrp)
         b = self.planner.b
         gains = (
             DcmTrackingGains.from_poles(*parameters.dcm_poles, b)
@@ -392,7 +399,7 @@ class WalkingController:
             tau += h
         next_phase = sequence.phase_index(touchdown)
         phases = self.planner.previewed_phases(sequence, next_phase)
-        final_dcm = self.planner.boundary_dcms(phases)[1][0]
+        final_dcm = self.planner.boundary_dcms(phases, next_phase)[1][0]
         ground = self.terrain or FlatTerrain(float(self.planned[self._placed].position[2]))
         shift = lean_offset(force_estimate if p.leaning else None, b, m)
         try:

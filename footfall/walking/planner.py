@@ -7,6 +7,11 @@ of n_prev phases the DCM comes to rest at the last VRP waypoint (terminal constr
 the phase-initial DCMs are iterated backwards by (5.42)–(5.43); the current reference is
 (5.44) with rate (5.45).
 
+The plan may start at another VRP height than it walks at (``initial_dz_vrp``): a robot
+that lowers its CoM to walk with longer steps starts from the height it stands at, and the
+first phase's VRP waypoint lies that high above its eCMP; every other waypoint lies
+Δz_vrp above its own, and b is Δz_vrp's (5.22).
+
 The horizon recedes: when a phase ends, one more phase enters the preview and the terminal
 constraint moves on. Its effect on the current reference is damped by the product of
 e^(−T_j/b) over the previewed phases, which is why n_prev ≥ 3 is advised; with the whole
@@ -85,19 +90,31 @@ class DcmPlanner:
     preview
         n_prev, the number of phases in view (current included), ≥ 1; ``None`` for all
         remaining phases.
+    initial_dz_vrp
+        The VRP height above the eCMP at the start of the first phase [m] (the CoM height
+        the robot stands at); None: Δz_vrp.
     """
 
-    def __init__(self, dz_vrp: float, preview: int | None = 4) -> None:
+    def __init__(
+        self, dz_vrp: float, preview: int | None = 4, initial_dz_vrp: float | None = None
+    ) -> None:
         self.b = time_constant(dz_vrp)
         self.dz_vrp = float(dz_vrp)
         if preview is not None and preview < 1:
             raise InvalidInputError(f"preview must be at least one phase, got {preview}")
         self.preview = preview
         self._offset = np.array([0.0, 0.0, self.dz_vrp])
+        start = self.dz_vrp if initial_dz_vrp is None else float(initial_dz_vrp)
+        time_constant(start)  # checks it > 0
+        self._initial_offset = np.array([0.0, 0.0, start])
         self._cache: _PhaseConstants | None = None  # of the last reference's phase
 
     def _vrp(self, ecmp: FloatArray) -> FloatArray:
         return ecmp + self._offset  # (5.28), (5.38)
+
+    def _vrp_start(self, phase: TransitionPhase, index: int) -> FloatArray:
+        """Return r_vrp,ini of ``phase``, the ``index``-th of its sequence [m]."""
+        return phase.ecmp_start + (self._initial_offset if index == 0 else self._offset)
 
     def previewed_phases(
         self, sequence: ContactSequence, phase: int
@@ -106,11 +123,14 @@ class DcmPlanner:
         last = len(sequence.phases) if self.preview is None else phase + self.preview
         return sequence.phases[phase:last]
 
-    def boundary_dcms(self, phases: tuple[TransitionPhase, ...]) -> tuple[FloatArray, FloatArray]:
+    def boundary_dcms(
+        self, phases: tuple[TransitionPhase, ...], first: int = 1
+    ) -> tuple[FloatArray, FloatArray]:
         """Return ξ_ref,ini,i and ξ_ref,end,i [m] of ``phases``, each shape (n, 3).
 
         Backward iteration (5.42)–(5.43) from the terminal constraint ξ_end = r_vrp,end of
-        the last phase.
+        the last phase. ``first`` is the index of ``phases[0]`` in its sequence (0: it
+        starts at ``initial_dz_vrp``).
         """
         n = len(phases)
         initial, final = np.empty((n, 3)), np.empty((n, 3))
@@ -119,7 +139,7 @@ class DcmPlanner:
             phase = phases[i]
             final[i] = end
             eps0, s0 = phase_shape(0.0, phase.duration, self.b)
-            r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
+            r_ini, r_end = self._vrp_start(phase, first + i), self._vrp(phase.ecmp_end)
             end = r_ini + eps0 * (end - r_ini) + s0 * (r_end - r_ini)  # (5.42), (5.43)
             initial[i] = end
         return initial, final
@@ -137,6 +157,8 @@ class DcmPlanner:
         weight = quintic_blend_weights(t1, phase.duration)[0]
         ecmp = phase.ecmp_start + weight * cache.ecmp_change  # (5.34)
         vrp = self._vrp(ecmp)
+        if k == 0:  # from initial_dz_vrp to Δz_vrp, blended as the eCMP (5.34)
+            vrp = vrp + (1.0 - weight) * (self._initial_offset - self._offset)
         return DcmReference(
             dcm=dcm,
             dcm_velocity=(dcm - vrp) / self.b,  # (5.45)
@@ -150,9 +172,9 @@ class DcmPlanner:
 
     def _phase_constants(self, sequence: ContactSequence, k: int) -> _PhaseConstants:
         """Return what the reference needs of phase ``k`` of ``sequence`` at every instant."""
-        initial, final = self.boundary_dcms(self.previewed_phases(sequence, k))
+        initial, final = self.boundary_dcms(self.previewed_phases(sequence, k), k)
         phase = sequence.phases[k]
-        r_ini, r_end = self._vrp(phase.ecmp_start), self._vrp(phase.ecmp_end)
+        r_ini, r_end = self._vrp_start(phase, k), self._vrp(phase.ecmp_end)
         return _PhaseConstants(
             sequence,
             k,
