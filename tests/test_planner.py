@@ -45,6 +45,35 @@ def test_closed_form_dcm_solves_the_dcm_ode_over_the_whole_plan() -> None:
         assert np.linalg.norm(xi - planner.reference(SEQUENCE, phase.start_time).dcm) < 1e-6
 
 
+def test_a_plan_that_starts_higher_blends_its_first_vrp_down_and_solves_the_ode() -> None:
+    # A robot that walks 8 cm lower than it stands: the first phase's VRP starts at the
+    # standing height and ends at Δz_vrp; the closed form still solves the DCM ODE.
+    start = DZ_VRP + 0.08
+    planner = DcmPlanner(DZ_VRP, preview=None, initial_dz_vrp=start)
+    first = SEQUENCE.phases[0]
+    np.testing.assert_allclose(
+        planner.reference(SEQUENCE, first.start_time).vrp,
+        first.ecmp_start + np.array([0.0, 0.0, start]),
+    )
+    middle = planner.reference(SEQUENCE, first.start_time + 0.5 * first.duration).vrp[2]
+    assert DZ_VRP < middle - first.ecmp_start[2] < start
+    for phase in SEQUENCE.phases[1:]:
+        reference = planner.reference(SEQUENCE, phase.start_time + 0.3 * phase.duration)
+        np.testing.assert_allclose(reference.vrp, reference.ecmp + UP)
+    xi = SEQUENCE.phases[-1].ecmp_end + UP
+    for phase in reversed(SEQUENCE.phases):
+        xi = rk4_dcm(planner, phase.end_time, phase.start_time, xi)
+        assert np.linalg.norm(xi - planner.reference(SEQUENCE, phase.start_time).dcm) < 1e-6
+
+
+def test_a_start_at_the_walking_height_is_the_plain_plan_bit_for_bit() -> None:
+    plain, same = DcmPlanner(DZ_VRP), DcmPlanner(DZ_VRP, initial_dz_vrp=DZ_VRP)
+    for t in np.linspace(0.0, SEQUENCE.phases[-1].end_time, 37):
+        a, b = plain.reference(SEQUENCE, t), same.reference(SEQUENCE, t)
+        np.testing.assert_array_equal(a.dcm, b.dcm)
+        np.testing.assert_array_equal(a.vrp, b.vrp)
+
+
 def test_receding_horizon_reference_solves_the_ode_within_each_phase() -> None:
     planner = DcmPlanner(DZ_VRP, preview=4)
     for phase in SEQUENCE.phases[:-1]:

@@ -6,6 +6,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from footfall import api
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
 from footfall.scenarios.registry import load_scenario
@@ -100,6 +101,42 @@ def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path
     # (~1e-5 m); a log of the measured CoM would jump by the 2 mm noise.
     jerkiness = np.abs(np.diff(result.log["com"], n=2, axis=0)).max()
     assert jerkiness < 1e-4
+
+
+@pytest.mark.parametrize(("robot", "least_speed"), [("talos", 0.8), ("g1", 0.6)])
+def test_walk_fast_walks_issue_14s_speed_with_the_upper_body_off_its_torque_limits(
+    robot: str, least_speed: float
+) -> None:
+    scenario = api.load(
+        "walk-fast", robot, {"plan.steps": 4, "gait.final_duration": 0.5, "settle_time": 0.5}
+    ).experiment
+    assert isinstance(scenario, WholeBodyWalkScenario)
+    step = scenario.footsteps[3]
+    planned_speed = (step.position[0] - scenario.footsteps[2].position[0]) / (
+        step.touchdown_time - scenario.footsteps[2].touchdown_time
+    )
+    assert planned_speed >= least_speed - 1e-9
+    # Walked lower than it stands, from the standing height (the plan blends down).
+    standing = RobotModel(get_robot(robot)).com[2]
+    assert scenario.parameters.dz_vrp < standing
+    assert scenario.parameters.initial_dz_vrp == pytest.approx(standing)
+    metrics = scenario.run().metrics
+    assert metrics["fell"] is False
+    assert metrics["steps_taken"] == 4
+    # Four steps: the middle half of the walk still holds some of the speeding up.
+    assert metrics["speed_mps"] > 0.95 * planned_speed
+    assert metrics["upper_body_torque_limited_share"] == 0.0
+    assert metrics["stance_slip_max_m"] < 0.005
+    assert metrics["stance_twist_max_deg"] < 2.0
+    assert metrics["dcm_error_rms_m"] < 0.02
+
+
+def test_a_com_lowering_outside_the_legs_is_refused_by_name(tmp_path: Path) -> None:
+    path = tmp_path / "low.toml"
+    for lowering in (-0.05, 2.0):
+        path.write_text(SHORT_WALK + f"\n[control]\ncom_lowering = {lowering}\n")
+        with pytest.raises(ScenarioError, match="control.com_lowering"):
+            WholeBodyWalkScenario.from_file(path)
 
 
 def test_the_builtin_walk_loads_for_both_robots() -> None:
