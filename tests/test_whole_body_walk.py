@@ -135,7 +135,7 @@ def test_a_com_lowering_outside_the_legs_is_refused_by_name(tmp_path: Path) -> N
     path = tmp_path / "low.toml"
     for lowering in (-0.05, 2.0):
         path.write_text(SHORT_WALK + f"\n[control]\ncom_lowering = {lowering}\n")
-        with pytest.raises(ScenarioError, match="control.com_lowering"):
+        with pytest.raises(ScenarioError, match=r"control\.com_lowering"):
             WholeBodyWalkScenario.from_file(path)
 
 
