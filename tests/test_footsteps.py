@@ -10,6 +10,7 @@ from footfall.footsteps import (
     Side,
     StairsTerrain,
     finite_foot_sequence,
+    keep_soles_apart,
     point_foot_sequence,
     straight_walk,
     turning_walk,
@@ -34,6 +35,58 @@ def test_turning_on_the_spot_rotates_the_feet_about_the_centre() -> None:
     assert steps[-1].yaw == pytest.approx(np.pi / 2)
     for s in steps:
         assert np.hypot(s.position[0], s.position[1]) == pytest.approx(0.1)
+
+
+# Talos's sole rectangle (sole frame: front 0.10, back 0.11, half width 0.069 m).
+SOLE = np.array([[0.10, 0.069], [0.10, -0.069], [-0.11, -0.069], [-0.11, 0.069]])
+
+
+def sole_distance(a: Footstep, b: Footstep) -> float:
+    """Return the least distance [m] between two soles' outlines, sampled densely (< 0: overlap).
+
+    Independent of the separating-axis test: 400 points along each outline, and a point
+    of one inside the other counts as an overlap.
+    """
+
+    def outline(f: Footstep) -> np.ndarray:
+        c, s = np.cos(f.yaw), np.sin(f.yaw)
+        corners = f.position[:2] + SOLE @ np.array([[c, -s], [s, c]]).T
+        ends = np.roll(corners, -1, axis=0)
+        w = np.linspace(0.0, 1.0, 100, endpoint=False)[:, None, None]
+        return (corners + w * (ends - corners)).reshape(-1, 2)
+
+    def inside(points: np.ndarray, f: Footstep) -> bool:
+        c, s = np.cos(f.yaw), np.sin(f.yaw)
+        local = (points - f.position[:2]) @ np.array([[c, -s], [s, c]])
+        return bool(
+            np.any((local[:, 0] < 0.10) & (local[:, 0] > -0.11) & (abs(local[:, 1]) < 0.069))
+        )
+
+    pa, pb = outline(a), outline(b)
+    if inside(pa, b) or inside(pb, a):
+        return -1.0
+    return float(np.min(np.linalg.norm(pa[:, None] - pb[None], axis=2)))
+
+
+def test_footsteps_whose_soles_would_touch_move_outwards_until_they_keep_the_gap() -> None:
+    # Talos's walk-turn: feet 17 cm apart turning on the spot by 22.5° a step.
+    plan = turning_walk(4, 0.0, 0.17, 0.6, turn_per_step=np.radians(22.5))
+    assert min(sole_distance(plan[i], plan[i - 1]) for i in range(2, len(plan))) < 0.0
+    kept = keep_soles_apart(plan, SOLE, 0.01)
+    assert kept[0] is plan[0]  # where the feet stand
+    assert kept[1] is plan[1]
+    for i in range(2, len(kept)):
+        assert sole_distance(kept[i], kept[i - 1]) >= 0.01 - 1e-3  # sampling resolution
+        moved = kept[i].position - plan[i].position
+        lateral = kept[i].side.lateral_sign * np.array([-np.sin(plan[i].yaw), np.cos(plan[i].yaw)])
+        assert moved[:2] @ lateral >= 0.0  # outwards only, along the foot's lateral axis
+        np.testing.assert_allclose(moved[:2], (moved[:2] @ lateral) * lateral, atol=1e-12)
+        assert moved[2] == 0.0
+    # Parallel feet 17 cm apart are 3.2 cm apart: nothing moves, not even a copy.
+    straight = straight_walk(4, 0.3, 0.17, 0.6)
+    assert all(
+        a is b for a, b in zip(keep_soles_apart(straight, SOLE, 0.01), straight, strict=True)
+    )
 
 
 def test_point_foot_sequence_keeps_the_ecmp_on_each_foot() -> None:

@@ -10,7 +10,8 @@ from footfall import api
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
 from footfall.scenarios.registry import load_scenario
-from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario, stance_slip
+from footfall.scenarios.whole_body_walk import SOLE_GAP, WholeBodyWalkScenario, stance_slip
+from tests.test_footsteps import sole_distance
 
 SHORT_WALK = """
 kind = "whole-body-walk"
@@ -137,6 +138,14 @@ def test_a_com_lowering_outside_the_legs_is_refused_by_name(tmp_path: Path) -> N
         path.write_text(SHORT_WALK + f"\n[control]\ncom_lowering = {lowering}\n")
         with pytest.raises(ScenarioError, match=r"control\.com_lowering"):
             WholeBodyWalkScenario.from_file(path)
+
+
+def test_walk_turns_footsteps_keep_talos_soles_a_centimetre_apart() -> None:
+    # Turning on the spot by 22.5° a step at the 17 cm stance width, consecutive soles
+    # overlapped by up to 1.1 cm; in MuJoCo the lifting foot dragged the standing one.
+    footsteps = load_scenario("walk-turn", "talos").footsteps
+    gaps = [sole_distance(footsteps[i], footsteps[i - 1]) for i in range(2, len(footsteps))]
+    assert min(gaps) >= SOLE_GAP - 1e-3  # the sampling's resolution
 
 
 def test_the_builtin_walk_loads_for_both_robots() -> None:

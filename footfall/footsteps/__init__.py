@@ -15,6 +15,7 @@ from footfall.footsteps.footstep import (
 )
 from footfall.footsteps.generators import (
     PathSegment,
+    keep_soles_apart,
     segmented_walk,
     straight_walk,
     turning_walk,
@@ -44,6 +45,7 @@ __all__ = [
     "Terrain",
     "TransitionPhase",
     "finite_foot_sequence",
+    "keep_soles_apart",
     "point_foot_sequence",
     "segmented_walk",
     "straight_walk",

@@ -1,4 +1,4 @@
-"""Footstep plan generators: straight, turning, and over a terrain."""
+"""Footstep plan generators: straight, turning, and over a terrain; soles kept apart."""
 
 from __future__ import annotations
 
@@ -6,8 +6,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
-from footfall._checks import as_positive_duration
+from footfall._checks import as_array, as_positive_duration
+from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.footsteps.footstep import Footstep, Side
 from footfall.footsteps.terrain import FlatTerrain, Terrain
@@ -98,3 +100,78 @@ def straight_walk(
 ) -> tuple[Footstep, ...]:
     """Return footsteps straight along the start heading; see :func:`turning_walk`."""
     return turning_walk(steps, step_length, step_width, step_duration, 0.0, terrain, start)
+
+
+SOLE_SHIFT_STEP = 0.002
+"""How far a footstep moves outwards per try while its sole is too close [m]."""
+
+MAX_SOLE_SHIFT = 0.1
+"""Farthest a footstep moves outwards to keep its sole apart [m]."""
+
+
+def keep_soles_apart(
+    footsteps: Sequence[Footstep],
+    sole_corners: npt.ArrayLike,
+    gap: float,
+    terrain: Terrain | None = None,
+) -> tuple[Footstep, ...]:
+    """Return the footsteps with each sole at least ``gap`` [m] from the one before it.
+
+    A plan places each foot beside the last at the step width, whatever the soles' size:
+    turning on the spot, a toe-out footstep's heel reaches into the standing foot's (two
+    Talos soles 17 cm apart at 22.5° overlap by up to 1.1 cm), and with hard friction the
+    lifting foot drags the standing one. A footstep whose sole (the convex polygon
+    ``sole_corners``, shape (k, 2) or (k, 3), in order around it, sole frame [m]) comes
+    closer than ``gap`` to the previous footstep's of the other foot moves outwards along
+    its own lateral axis, by :data:`SOLE_SHIFT_STEP` at a time up to
+    :data:`MAX_SOLE_SHIFT`, onto the ``terrain`` (None: flat at its height). The first
+    two, where the feet stand, stay; footsteps that keep their distance are returned as
+    they are.
+    """
+    corners = as_array(sole_corners, "sole_corners", (None, None))[:, :2]
+    placed = list(footsteps[:2])
+    for footstep in footsteps[2:]:
+        previous = placed[-1]
+        if footstep.side is not previous.side:
+            standing = _sole_outline(previous.position, previous.yaw, corners)
+            outwards = footstep.side.lateral_sign * np.array(
+                [-np.sin(footstep.yaw), np.cos(footstep.yaw)]
+            )
+            shift = 0.0
+            while shift < MAX_SOLE_SHIFT and (
+                _sole_gap(
+                    _sole_outline(footstep.position[:2] + shift * outwards, footstep.yaw, corners),
+                    standing,
+                )
+                < gap
+            ):
+                shift += SOLE_SHIFT_STEP
+            if shift > 0.0:
+                x, y = footstep.position[:2] + shift * outwards
+                z = footstep.position[2] if terrain is None else terrain.height_at(x, y)
+                footstep = footstep.moved_to((x, y, z))
+        placed.append(footstep)
+    return tuple(placed)
+
+
+def _sole_outline(position: npt.ArrayLike, yaw: float, corners: FloatArray) -> FloatArray:
+    """Return the sole polygon's corners in the world's x, y [m] for a sole at ``position``."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    rotation = np.array([[c, -s], [s, c]])
+    return np.asarray(position)[:2] + corners @ rotation.T
+
+
+def _sole_gap(a: FloatArray, b: FloatArray) -> float:
+    """Return the widest gap [m] between convex polygons ``a`` and ``b`` along their edge normals.
+
+    Never more than their distance; negative where they overlap (separating axes).
+    """
+    widest = -np.inf
+    for polygon in (a, b):
+        edges = np.roll(polygon, -1, axis=0) - polygon
+        normals = np.stack((edges[:, 1], -edges[:, 0]), axis=1)
+        normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+        pa, pb = a @ normals.T, b @ normals.T
+        gaps = np.maximum(pb.min(axis=0) - pa.max(axis=0), pa.min(axis=0) - pb.max(axis=0))
+        widest = max(widest, float(gaps.max()))
+    return widest

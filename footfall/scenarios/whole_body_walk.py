@@ -2,11 +2,12 @@
 
 Beside the tables every whole-body scenario has (:mod:`footfall.scenarios.robot_experiment`),
 a file names the terrain (flat or stairs, level at the robot's feet), the plan (``[plan]``
-as in point-mass walking; ``step_width`` defaults to the robot's stance width and the plan
-starts where the robot stands), the gait and the DCM and swing gains (``[control]``, read by
-:func:`~footfall.scenarios.common.walking_parameters_from`; the mass and Δz_vrp are the
-robot's, the largest step adjustment its description's reach). ``[robots.NAME]`` may
-replace the keys of any of these.
+as in point-mass walking; ``step_width`` defaults to the robot's stance width, the plan
+starts where the robot stands, and a footstep whose sole would come within
+:data:`SOLE_GAP` of the other foot's moves outwards), the gait and the DCM and swing
+gains (``[control]``, read by :func:`~footfall.scenarios.common.walking_parameters_from`;
+the mass and Δz_vrp are the robot's, the largest step adjustment its description's
+reach). ``[robots.NAME]`` may replace the keys of any of these.
 
 The controller reads MuJoCo's state through the bridge; the disturbance observer reads
 the ground reaction force MuJoCo's contacts exerted (what force sensors in the feet
@@ -25,7 +26,15 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import ScenarioError
-from footfall.footsteps import FlatTerrain, Footstep, Gait, Side, StairsTerrain, Terrain
+from footfall.footsteps import (
+    FlatTerrain,
+    Footstep,
+    Gait,
+    Side,
+    StairsTerrain,
+    Terrain,
+    keep_soles_apart,
+)
 from footfall.report import plot_walking
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
@@ -53,6 +62,9 @@ SETTLE_TIME = 1.0
 
 TORQUE_LIMITED = 0.99
 """A joint whose |τ| / τ_max reaches this is at its torque limit [-]."""
+
+SOLE_GAP = 0.01
+"""Least gap between the soles of consecutive footsteps [m] (:func:`keep_soles_apart`)."""
 
 
 def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
@@ -141,6 +153,8 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             start=(float(middle[0]), float(middle[1]), 0.0),
         )
         check_plan_start(footsteps, left, right)
+        sole = tables.description.sole.corners()
+        footsteps = keep_soles_apart(footsteps, sole, SOLE_GAP, terrain)
         control = tables.table("control")
         parameters = robot_walking_parameters(control, model)
         clearance = control.get("clearance", float, 0.05)
