@@ -143,7 +143,9 @@ def test_a_com_lowering_outside_the_legs_is_refused_by_name(tmp_path: Path) -> N
 def test_walk_turns_footsteps_keep_talos_soles_a_centimetre_apart() -> None:
     # Turning on the spot by 22.5° a step at the 17 cm stance width, consecutive soles
     # overlapped by up to 1.1 cm; in MuJoCo the lifting foot dragged the standing one.
-    footsteps = load_scenario("walk-turn", "talos").footsteps
+    scenario = load_scenario("walk-turn", "talos")
+    assert isinstance(scenario, WholeBodyWalkScenario)
+    footsteps = scenario.footsteps
     gaps = [sole_distance(footsteps[i], footsteps[i - 1]) for i in range(2, len(footsteps))]
     assert min(gaps) >= SOLE_GAP - 1e-3  # the sampling's resolution
 

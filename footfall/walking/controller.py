@@ -100,8 +100,6 @@ class WalkingParameters:
 
     def __post_init__(self) -> None:
         time_constant(self.dz_vrp)  # checks dz_vrp > 0
-        if self.initial_dz_vrp is not None:
-            time_constant(self.initial_dz_vrp)
         positive = {
             "mass": self.mass,
             "dcm_gain": self.dcm_gain,
@@ -111,6 +109,8 @@ class WalkingParameters:
             "prediction_step": self.prediction_step,
             "adjustment_period": self.adjustment_period,
         }
+        if self.initial_dz_vrp is not None:
+            positive["initial_dz_vrp"] = self.initial_dz_vrp
         for name, value in positive.items():
             if not value > 0.0:
                 raise InvalidGainError(f"{name} must be positive, got {value}")

@@ -105,7 +105,8 @@ class DcmPlanner:
         self.preview = preview
         self._offset = np.array([0.0, 0.0, self.dz_vrp])
         start = self.dz_vrp if initial_dz_vrp is None else float(initial_dz_vrp)
-        time_constant(start)  # checks it > 0
+        if not (math.isfinite(start) and start > 0.0):
+            raise InvalidInputError(f"initial_dz_vrp must be positive, got {start} m")
         self._initial_offset = np.array([0.0, 0.0, start])
         self._cache: _PhaseConstants | None = None  # of the last reference's phase
 
@@ -124,13 +125,13 @@ class DcmPlanner:
         return sequence.phases[phase:last]
 
     def boundary_dcms(
-        self, phases: tuple[TransitionPhase, ...], first: int = 1
+        self, phases: tuple[TransitionPhase, ...], first: int = 0
     ) -> tuple[FloatArray, FloatArray]:
         """Return ξ_ref,ini,i and ξ_ref,end,i [m] of ``phases``, each shape (n, 3).
 
         Backward iteration (5.42)–(5.43) from the terminal constraint ξ_end = r_vrp,end of
-        the last phase. ``first`` is the index of ``phases[0]`` in its sequence (0: it
-        starts at ``initial_dz_vrp``).
+        the last phase. ``first`` is the index of ``phases[0]`` in its sequence (0, the
+        plan's first phase, starts at ``initial_dz_vrp``).
         """
         n = len(phases)
         initial, final = np.empty((n, 3)), np.empty((n, 3))
