@@ -2,11 +2,12 @@
 
 Beside the tables every whole-body scenario has (:mod:`footfall.scenarios.robot_experiment`),
 a file names the terrain (flat or stairs, level at the robot's feet), the plan (``[plan]``
-as in point-mass walking; ``step_width`` defaults to the robot's stance width and the plan
-starts where the robot stands), the gait and the DCM and swing gains (``[control]``, read by
-:func:`~footfall.scenarios.common.walking_parameters_from`; the mass and Δz_vrp are the
-robot's, the largest step adjustment its description's reach). ``[robots.NAME]`` may
-replace the keys of any of these.
+as in point-mass walking; ``step_width`` defaults to the robot's stance width, the plan
+starts where the robot stands, and a footstep whose sole would come within
+:data:`SOLE_GAP` of the other foot's moves outwards), the gait and the DCM and swing
+gains (``[control]``, read by :func:`~footfall.scenarios.common.walking_parameters_from`;
+the mass and Δz_vrp are the robot's, the largest step adjustment its description's
+reach). ``[robots.NAME]`` may replace the keys of any of these.
 
 The controller reads MuJoCo's state through the bridge; the disturbance observer reads
 the ground reaction force MuJoCo's contacts exerted (what force sensors in the feet
@@ -25,7 +26,15 @@ import numpy as np
 
 from footfall._typing import FloatArray
 from footfall.errors import ScenarioError
-from footfall.footsteps import FlatTerrain, Footstep, Gait, Side, StairsTerrain, Terrain
+from footfall.footsteps import (
+    FlatTerrain,
+    Footstep,
+    Gait,
+    Side,
+    StairsTerrain,
+    Terrain,
+    keep_soles_apart,
+)
 from footfall.report import plot_walking
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
@@ -54,6 +63,9 @@ SETTLE_TIME = 1.0
 TORQUE_LIMITED = 0.99
 """A joint whose |τ| / τ_max reaches this is at its torque limit [-]."""
 
+SOLE_GAP = 0.01
+"""Least gap between the soles of consecutive footsteps [m] (:func:`keep_soles_apart`)."""
+
 
 def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
     """Return the left and right sole centres [m] of the robot in its reference posture."""
@@ -67,14 +79,31 @@ def standing_feet(robot: RobotModel) -> tuple[FloatArray, FloatArray]:
 def robot_walking_parameters(table: Table, model: RobotModel) -> WalkingParameters:
     """Return the DCM walker's parameters of ``table`` for the robot of ``model``.
 
-    The mass and Δz_vrp are the robot's (standing in its reference posture), the largest
-    step adjustment its description's reach; ``table`` sets the rest
-    (:func:`~footfall.scenarios.common.walking_parameters_from`).
+    The mass is the robot's, Δz_vrp its CoM height standing in its reference posture less
+    ``com_lowering`` [m] (default 0), the plan starting at the standing height
+    (``initial_dz_vrp``), the largest step adjustment its description's reach; ``table``
+    sets the rest (:func:`~footfall.scenarios.common.walking_parameters_from`).
+
+    A lower CoM bends the knees: with Talos's CoM at its standing 0.88 m, 48 cm steps
+    stretch the legs to their knee limits in double support (README).
+
+    Raises
+    ------
+    ScenarioError
+        ``com_lowering`` negative, not finite, or not below the standing CoM height.
     """
+    standing = float(model.com[2])
+    lowering = table.get("com_lowering", float, 0.0)
+    if not 0.0 <= lowering < standing:
+        raise ScenarioError(
+            f"'control.com_lowering' must be >= 0 and below the standing CoM height "
+            f"{standing:.3f} m, got {lowering}"
+        )
     base = WalkingParameters(
         mass=model.total_mass,
-        dz_vrp=float(model.com[2]),
+        dz_vrp=standing - lowering,
         max_adjustment=model.description.max_step_adjustment,
+        initial_dz_vrp=standing,
     )
     return walking_parameters_from(table, base)
 
@@ -124,6 +153,8 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             start=(float(middle[0]), float(middle[1]), 0.0),
         )
         check_plan_start(footsteps, left, right)
+        sole = tables.description.sole.corners()
+        footsteps = keep_soles_apart(footsteps, sole, SOLE_GAP, terrain)
         control = tables.table("control")
         parameters = robot_walking_parameters(control, model)
         clearance = control.get("clearance", float, 0.05)
