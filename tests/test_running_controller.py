@@ -253,3 +253,37 @@ def test_active_leg_length_control_6_53_shortens_touchdown_legs() -> None:
     assert free > 1.0  # at 3 m/s the nominal touch-down leg exceeds 1 m
     assert limited < free
     assert limited <= 1.0 + 0.02  # [m]; the preview's leg, realised within 2 cm
+
+
+def test_one_plan_asks_the_reference_once_per_foothold() -> None:
+    # Leg length control (6.53) solves the preview up to four times per tick; the solves
+    # share the reference's answers instead of asking it again.
+    asked: list[tuple[int, float]] = []
+
+    class Counting(Joystick):
+        def foothold(self, index: int, touchdown_time: float):  # type: ignore[no-untyped-def]
+            asked.append((index, touchdown_time))
+            return super().foothold(index, touchdown_time)
+
+    joystick = Counting([0.0, 1.0], [1.0, 3.0], lateral_offset=0.1)
+    parameters = RunningParameters(MASS, 0.25, 0.95, 1.03, preview=4, max_touchdown_leg=1.0)
+    controller = RunningController(joystick, parameters)
+    plans, repeated = 0, 0
+    solve_plan = controller._plan
+
+    def plan(*args, **kwargs):  # type: ignore[no-untyped-def]
+        nonlocal plans, repeated
+        asked.clear()
+        result = solve_plan(*args, **kwargs)
+        plans += 1
+        repeated += len(asked) - len(set(asked))
+        return result
+
+    controller._plan = plan  # type: ignore[method-assign]
+    start = ComState(np.array([0.0, 0.0, parameters.apex_height]), np.zeros(3))
+    log = simulate_point_mass(
+        lambda t, s, _: controller.update(t, s), start, MASS, FlatTerrain(), 1.5
+    )
+    assert not log.fell
+    assert plans > 100
+    assert repeated == 0

@@ -228,3 +228,17 @@ def test_bad_running_input_raises_named_errors() -> None:
 
     with pytest.raises(InvalidInputError, match="above the touch-down"):
         vertical_preview(0.95, -0.5, [0, 0], [0.25, 0.25], 1.0, 0.9)
+
+
+@pytest.mark.parametrize("index", range(3))
+def test_boundary_rows_6_18_and_next_touchdown_6_39_evaluate_the_quintic(index: int) -> None:
+    plan, floor, flight = random_stances()[index]
+    T = plan.stance_time
+    p = RNG.normal(size=6)
+    chi = np.polynomial.Polynomial(p)
+    velocity, acceleration = chi.deriv(1), chi.deriv(2)
+    landing = chi(T) + flight * velocity(T)  # (6.19)
+    expected = [chi(0.0), velocity(0.0), acceleration(0.0), acceleration(T), landing]
+    np.testing.assert_allclose(boundary_matrix(T, flight) @ p, expected, rtol=1e-12, atol=1e-12)
+    S = stance_maps(plan, floor, flight).next_touchdown
+    np.testing.assert_allclose(S @ p, [landing, velocity(T)], rtol=1e-12, atol=1e-12)

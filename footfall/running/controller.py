@@ -254,17 +254,29 @@ class RunningController:
     # -- planning ---------------------------------------------------------------------------
 
     def _desired(
-        self, first: int, touchdown_time: float, gait: GaitParameters, flights: list[float]
+        self,
+        first: int,
+        touchdown_time: float,
+        gait: GaitParameters,
+        flights: list[float],
+        asked: dict[tuple[int, float], DesiredFoothold],
     ) -> tuple[FloatArray, list[DesiredFoothold]]:
         """Return the desired footholds of the preview, kept from crossing, shape (N, 3).
 
-        Also returns them as the reference gave them (with side and heading).
+        Also returns them as the reference gave them (with side and heading). ``asked``
+        holds the reference's answers by (stance, touch-down time) within one :meth:`_plan`,
+        whose solves ask for the same footholds again; new answers are added to it.
         """
         n = self.parameters.preview
         times = [touchdown_time]
         for j in range(n - 1):
             times.append(times[-1] + gait.stance_time + flights[j])
-        desired = [self.reference.foothold(first + j, times[j]) for j in range(n)]
+        desired = []
+        for j in range(n):
+            key = (first + j, times[j])
+            if key not in asked:
+                asked[key] = self.reference.foothold(*key)
+            desired.append(asked[key])
         feet = np.array([d.position for d in desired])
         if self.parameters.cross_over_margin is not None:
             feet = avoid_cross_over(
@@ -315,13 +327,17 @@ class RunningController:
         first: int,
         fixed_first: FloatArray | None,
         offsets: FloatArray,
+        asked: dict[tuple[int, float], DesiredFoothold],
     ) -> _Plan:
-        """Solve the preview from a touch-down state; the first foothold is free unless fixed."""
+        """Solve the preview from a touch-down state; the first foothold is free unless fixed.
+
+        ``asked`` is :meth:`_desired`'s store of the reference's footholds.
+        """
         gait = self.gait(touchdown_time)
         n = self.parameters.preview
 
         def footholds(flights: list[float]) -> tuple[FloatArray, list[DesiredFoothold]]:
-            feet, desired = self._desired(first, touchdown_time, gait, flights)
+            feet, desired = self._desired(first, touchdown_time, gait, flights, asked)
             if fixed_first is not None:
                 feet[0] = fixed_first
             return feet, desired
@@ -378,13 +394,14 @@ class RunningController:
                 position[2], velocity[2], floor, desired, p.min_apex_clearance
             )  # (6.8)
             offsets[0] = guard
+        asked: dict[tuple[int, float], DesiredFoothold] = {}
         for iteration in range(p.leg_length_iterations + 1):
             if touchdown is None:
                 td, dt = touchdown_state(position, velocity, floor + offsets[0])  # (6.7)
                 start = (t + dt, td.position, td.velocity)
             else:
                 start = (t, position, velocity)
-            plan = self._solve(*start, first, touchdown, offsets)
+            plan = self._solve(*start, first, touchdown, offsets, asked)
             if p.max_touchdown_leg is None or iteration == p.leg_length_iterations:
                 break
             legs = self._touchdown_legs(plan, start[1])

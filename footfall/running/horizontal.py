@@ -26,22 +26,35 @@ ORDER = 5
 """Horizontal polynomial order: six parameters."""
 
 
+_TOUCHDOWN_ROWS = np.array([time_vector(0.0, ORDER, d) for d in range(3)])
+"""t_χ(0), t_χ̇(0), t_χ̈(0): the touch-down rows of B_χ (6.18), the same for every stance."""
+
+
+def _takeoff_rows(stance_time: float, flight_time: float) -> tuple[FloatArray, FloatArray]:
+    """Return B_χ of (6.18), shape (5, 6), and S of (6.39), shape (2, 6).
+
+    They share the take-off rows t_χ̇(T_s) and t_χ(T_s) + T_f t_χ̇(T_s) (6.19).
+    """
+    T = stance_time
+    velocity = time_vector(T, ORDER, 1)
+    landing = time_vector(T, ORDER, 0) + flight_time * velocity  # (6.19)
+    B = np.empty((5, ORDER + 1))
+    B[:3] = _TOUCHDOWN_ROWS
+    B[3] = time_vector(T, ORDER, 2)
+    B[4] = landing
+    S = np.empty((2, ORDER + 1))
+    S[0] = landing
+    S[1] = velocity
+    return B, S
+
+
 def boundary_matrix(stance_time: float, flight_time: float) -> FloatArray:
     """Return B_χ of (6.18), shape (5, 6).
 
     The fourth row is the *acceleration* at take-off, t_χ̈(T_s): the text and (6.23) ask
     for zero horizontal force at both ends; the printed (6.18) shows t_χ̇ there, a typo.
     """
-    T = stance_time
-    return np.array(
-        [
-            time_vector(0.0, ORDER, 0),
-            time_vector(0.0, ORDER, 1),
-            time_vector(0.0, ORDER, 2),
-            time_vector(T, ORDER, 2),
-            time_vector(T, ORDER, 0) + flight_time * time_vector(T, ORDER, 1),  # (6.19)
-        ]
-    )
+    return _takeoff_rows(stance_time, flight_time)[0]
 
 
 def intersection_map(vertical: VerticalPlan, floor: float, t: float) -> FloatArray:
@@ -69,6 +82,31 @@ def mean_intersection_map(vertical: VerticalPlan, floor: float) -> FloatArray:
     )
 
 
+_MOMENT_POWERS = np.add.outer(np.arange(5), np.arange(5)) + 2
+"""Powers of T_s in the entries of T_χ (6.34)."""
+_MOMENT_NUMERATORS = np.array(
+    [
+        [1, 1, 3, 1, 5],
+        [1, 4, 1, 8, 5],
+        [3, 1, 9, 3, 5],
+        [1, 8, 3, 16, 1],
+        [5, 5, 5, 1, 25],
+    ],
+    dtype=np.float64,
+)
+_MOMENT_DENOMINATORS = np.array(
+    [
+        [12, 12, 40, 15, 84],
+        [12, 45, 12, 105, 72],
+        [40, 12, 112, 40, 72],
+        [15, 105, 40, 225, 15],
+        [84, 72, 72, 15, 396],
+    ],
+    dtype=np.float64,
+)
+"""T_χ (6.34) = numerators · T_s^powers / denominators, entry by entry."""
+
+
 def spread_matrix(vertical: VerticalPlan, floor: float) -> FloatArray:
     """Return M_χ = Φ T Φᵀ (6.32)–(6.34), shape (6, 6): the mean-square spread pᵀ M p."""
     T, p = vertical.stance_time, vertical.null_parameter
@@ -87,15 +125,7 @@ def spread_matrix(vertical: VerticalPlan, floor: float) -> FloatArray:
             [c * v1, c * v2, c * v3, 5.0 * T / 3.0, -2.0 / 3.0],
         ]
     )  # (6.33)
-    Tf = np.array(
-        [
-            [T**2 / 12, T**3 / 12, 3 * T**4 / 40, T**5 / 15, 5 * T**6 / 84],
-            [T**3 / 12, 4 * T**4 / 45, T**5 / 12, 8 * T**6 / 105, 5 * T**7 / 72],
-            [3 * T**4 / 40, T**5 / 12, 9 * T**6 / 112, 3 * T**7 / 40, 5 * T**8 / 72],
-            [T**5 / 15, 8 * T**6 / 105, 3 * T**7 / 40, 16 * T**8 / 225, T**9 / 15],
-            [5 * T**6 / 84, 5 * T**7 / 72, 5 * T**8 / 72, T**9 / 15, 25 * T**10 / 396],
-        ]
-    )  # (6.34)
+    Tf = _MOMENT_NUMERATORS * T**_MOMENT_POWERS / _MOMENT_DENOMINATORS  # (6.34)
     return Phi @ Tf @ Phi.T
 
 
@@ -142,22 +172,18 @@ def stance_maps(vertical: VerticalPlan, floor: float, flight_time: float) -> Sta
     determinant is −12 T_s⁴ (T_s + 2 T_f)), is one 5 × 5 inverse that also gives r (6.11),
     where B⁺ would take a singular value decomposition per stance and tick.
     """
-    T = vertical.stance_time
-    B = boundary_matrix(T, flight_time)
+    B, S = _takeoff_rows(vertical.stance_time, flight_time)
     B5_inverse = np.linalg.inv(B[:, :ORDER])
-    r = np.append(-B5_inverse @ B[:, ORDER], 1.0)  # (6.11)
+    r = np.empty(ORDER + 1)
+    r[:ORDER] = -(B5_inverse @ B[:, ORDER])  # (6.11)
+    r[ORDER] = 1.0
     M = spread_matrix(vertical, floor)
-    G = np.vstack((B5_inverse, np.zeros(ORDER)))
+    G = np.zeros((ORDER + 1, ORDER))
+    G[:ORDER] = B5_inverse
     Mr = M @ r  # M is symmetric: rᵀ M = (M r)ᵀ
-    Omega_G = G - np.outer(r, Mr @ G) / float(r @ Mr)  # (6.35)–(6.36)
+    Omega_G = G - r[:, None] * (Mr @ G) / float(r @ Mr)  # (6.35)–(6.36)
     e = mean_intersection_map(vertical, floor)
     Omega_Pi, Omega_pi = Omega_G[:, :2], Omega_G[:, 4]
     e_plus = Omega_pi / float(e @ Omega_pi)  # (6.37)
-    A_td = Omega_Pi - np.outer(e_plus, e @ Omega_Pi)
-    S = np.array(
-        [
-            time_vector(T, ORDER, 0) + flight_time * time_vector(T, ORDER, 1),
-            time_vector(T, ORDER, 1),
-        ]
-    )  # (6.39)
-    return StanceMaps(A_td, e_plus, S, e, Omega_G, M)
+    A_td = Omega_Pi - e_plus[:, None] * (e @ Omega_Pi)
+    return StanceMaps(A_td, e_plus, S, e, Omega_G, M)  # S: (6.39)
