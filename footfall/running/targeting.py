@@ -86,18 +86,19 @@ def vertical_preview(
         )
     stances = []
     z_td, zd_td = float(touchdown_height), float(touchdown_velocity)
-    for i in range(z_floor.size):
-        last = i == z_floor.size - 1
-        apex = None if last else float(z_floor[i + 1]) + apex_offset  # (6.15)
-        vertical = VerticalPlan.through(z_td, zd_td, float(T_s[i]), apex)
+    floor, durations, rises = z_floor.tolist(), T_s.tolist(), offsets.tolist()  # Python floats
+    for i in range(len(floor)):
+        last = i == len(floor) - 1
+        apex = None if last else floor[i + 1] + apex_offset  # (6.15)
+        vertical = VerticalPlan.through(z_td, zd_td, durations[i], apex)
         flight = 0.0
         if not last:
             z_to, zd_to = vertical.takeoff()
-            z_td = float(z_floor[i + 1] + offsets[i])
+            z_td = floor[i + 1] + rises[i]
             flight = time_to_touchdown(z_to, zd_to, z_td)  # (6.6)
             zd_td = zd_to - GRAVITY * flight
-        maps = stance_maps(vertical, float(z_floor[i]), flight)
-        stances.append(PreviewedStance(vertical, float(z_floor[i]), flight, maps))
+        maps = stance_maps(vertical, floor[i], flight)
+        stances.append(PreviewedStance(vertical, floor[i], flight, maps))
     return tuple(stances)
 
 
@@ -168,7 +169,7 @@ def horizontal_parameters(
     tau = as_array(touchdown, "touchdown", (2,))
     footholds = as_array(feet, "feet", (len(stances),))
     parameters = np.empty((len(stances), ORDER + 1))
-    for i, stance in enumerate(stances):
-        parameters[i] = stance.maps.parameters(tau, float(footholds[i]))
+    for i, (stance, foot) in enumerate(zip(stances, footholds.tolist(), strict=True)):
+        parameters[i] = stance.maps.parameters(tau, foot)
         tau = stance.maps.next_touchdown @ parameters[i]
     return parameters

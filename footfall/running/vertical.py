@@ -95,7 +95,7 @@ class VerticalPlan:
             [touchdown_height, touchdown_velocity, -0.5 * GRAVITY, -2.0 * stance_time * p, p]
         )  # (6.22)
         plan = cls(coefficients, stance_time, p)
-        if apex is not None and plan.takeoff()[1] < 0.0:
+        if apex is not None and plan.evaluate(stance_time, 1) < 0.0:  # ż_TO
             raise InfeasibleGaitError(
                 f"the stance would take off downwards towards the apex {apex:.3f} m "
                 f"(z_TD = {touchdown_height:.3f} m, ż_TD = {touchdown_velocity:.3f} m/s)"
