@@ -566,7 +566,8 @@ class RunningController:
     def _stance_force(self, t: float) -> FloatArray:
         """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the frozen plan."""
         t_s = t - self._stance_start
-        acceleration = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))  # @, cheaper
+        # ndarray.dot: the product of @ at half its call cost on a tick's small arrays.
+        acceleration = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))
         return self.parameters.mass * acceleration + self._weight_support
 
     def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:
