@@ -144,3 +144,47 @@ def test_a_higher_target_late_in_the_swing_keeps_the_profile_tame(when: float) -
 @pytest.mark.parametrize("yaw", [0.0, 0.7, -2.9, np.pi - 1e-6])
 def test_heading_is_the_yaw_of_a_yaw_rotation(yaw: float) -> None:
     assert heading(to_rotation_matrix(yaw_quaternion(yaw))) == pytest.approx(yaw, abs=1e-12)
+
+
+def horizontal_peak(s: SwingTrajectory, since: float) -> float:
+    """The largest horizontal acceleration [m/s²] of ``s`` after ``since``, sampled at 0.1 ms."""
+    times = np.arange(since, s.end_time, 1e-4)
+    return max(float(np.linalg.norm(s.reference(t).acceleration[:2])) for t in times)
+
+
+@pytest.mark.parametrize("when", [1.2, 1.35, 1.42])
+def test_a_bounded_retarget_moves_the_target_only_as_far_as_the_bound_allows(when: float) -> None:
+    s = swing()
+    moved = TARGET + np.array([0.0, 0.15, 0.0])  # 15 cm sideways
+    kept_peak, free_peak = horizontal_peak(s, when), horizontal_peak(s.retarget(when, moved), when)
+    bound = kept_peak + 0.3 * (free_peak - kept_peak)  # [m/s²]: the move needs more
+    bounded = s.retarget(when, moved, max_acceleration=bound)
+    # The foot lands part-way along the move, and the re-plan keeps to the bound (the
+    # retarget checks 21 instants; between them the peak may lie 1 % higher).
+    share = (bounded.target[1] - TARGET[1]) / (moved[1] - TARGET[1])
+    assert 0.0 < share < 1.0
+    np.testing.assert_allclose(bounded.target, TARGET + share * (moved - TARGET), atol=1e-12)
+    np.testing.assert_allclose(bounded.reference(s.end_time).position, bounded.target, atol=1e-12)
+    assert horizontal_peak(bounded, when) <= 1.01 * bound
+    # It is the largest such share: 5 % more of the move exceeds the bound.
+    further = TARGET + 1.05 * share * (moved - TARGET)
+    assert horizontal_peak(s.retarget(when, further), when) > bound
+    assert_continuous(bounded, when)
+
+
+def test_a_bounded_retarget_takes_a_move_within_the_bound_in_full() -> None:
+    s = swing()
+    moved = TARGET + np.array([0.01, 0.0, 0.0])
+    bounded = s.retarget(1.2, moved, max_acceleration=1e3)
+    np.testing.assert_allclose(bounded.target, moved, atol=1e-15)
+
+
+def test_a_bound_below_the_swing_s_own_peak_still_lets_a_target_move_back() -> None:
+    # The swing needs its own peak anyway: a move that does not raise it is taken, and a
+    # bound of zero keeps the target where it is otherwise.
+    s = swing()
+    moved = TARGET + np.array([0.1, 0.0, 0.0])
+    away = s.retarget(1.2, moved, max_acceleration=0.0)
+    np.testing.assert_allclose(away.target, TARGET, atol=1e-12)
+    toward = s.retarget(1.2, TARGET - np.array([0.02, 0.0, 0.0]), max_acceleration=0.0)
+    assert toward.target[0] < TARGET[0]

@@ -1,5 +1,6 @@
 """The whole-body embedding with scripted reduced controllers (no gait, no simulator)."""
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -32,6 +33,7 @@ class Scripted:
         self.applied: list[FloatArray | None] = []
         self.frozen: list[tuple[Side, FloatArray]] = []
         self.frame_targets: dict[str, FrameReference] = {}
+        self.max_acceleration = math.inf  # the swing goal's bound on a moving target's re-plan
 
     def update(
         self,
@@ -44,7 +46,14 @@ class Scripted:
         centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
         if t < 0.01:
             return BodyCommand(self.weight, (Side.LEFT, Side.RIGHT), centroidal)
-        goal = SwingGoal(self.target, 0.0, TOUCHDOWN, step=1, report_frozen=True)
+        goal = SwingGoal(
+            self.target,
+            0.0,
+            TOUCHDOWN,
+            step=1,
+            report_frozen=True,
+            max_acceleration=self.max_acceleration,
+        )
         return BodyCommand(
             self.weight,
             (Side.LEFT,),
@@ -100,6 +109,28 @@ def test_stance_feet_are_contacts_and_a_swing_goal_becomes_a_swing(robot: RobotM
     swing = tick.references[RIGHT]
     assert swing.position is not None
     assert swing.position[0] == pytest.approx(reduced.target[0], abs=0.01)  # nearly there
+
+
+@pytest.mark.parametrize("bound", [math.inf, 15.0])
+def test_a_late_move_of_the_target_beyond_the_goal_s_bound_lands_part_way(
+    robot: RobotModel, bound: float
+) -> None:
+    reduced = Scripted(robot)
+    reduced.max_acceleration = bound  # [m/s²]
+    embedding = WholeBodyEmbedding(robot, reduced)
+    embedding.update(0.0)
+    embedding.update(0.02)
+    planned = reduced.target.copy()
+    reduced.target = planned + np.array([0.0, 0.2, 0.0])  # 20 cm sideways, 0.1 s before
+    embedding.update(0.4)  # (10/√3) 0.2 m / (0.1 s)² = 115 m/s² to follow in full
+    embedding.update(TOUCHDOWN - FROZEN_BEFORE_TOUCHDOWN + 0.005)
+    landing = reduced.frozen[-1][1]
+    share = (landing[1] - planned[1]) / 0.2
+    np.testing.assert_allclose(landing[[0, 2]], planned[[0, 2]], atol=1e-12)
+    if math.isinf(bound):
+        assert share == pytest.approx(1.0, abs=1e-12)
+    else:
+        assert 0.0 < share < 0.3
 
 
 def test_frame_targets_reach_the_frame_tasks_and_unknown_frames_are_refused(

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from footfall import api
+from footfall.centroidal import ComState
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
 from footfall.scenarios.registry import load_scenario
@@ -137,6 +138,25 @@ def test_a_com_lowering_outside_the_legs_is_refused_by_name(tmp_path: Path) -> N
     for lowering in (-0.05, 2.0):
         path.write_text(SHORT_WALK + f"\n[control]\ncom_lowering = {lowering}\n")
         with pytest.raises(ScenarioError, match=r"control\.com_lowering"):
+            WholeBodyWalkScenario.from_file(path)
+
+
+def test_the_swing_acceleration_bound_reaches_the_swing_goals_and_bad_ones_are_refused(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "bound.toml"
+    path.write_text(SHORT_WALK + "\n[control]\nswing_acceleration = 7.5\n")
+    scenario = WholeBodyWalkScenario.from_file(path)
+    robot = RobotModel(get_robot(scenario.robot))
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    adapter = scenario.embedding(robot, "daqp").reduced
+    mid_swing = scenario.footsteps[2].touchdown_time - 0.1  # [s]
+    command = adapter.update(mid_swing, ComState(robot.com, np.zeros(3)), None)
+    assert command.swing  # a foot swings
+    assert all(goal.max_acceleration == 7.5 for goal in command.swing.values())  # [m/s²]
+    for value in (-1.0, "inf", "nan"):
+        path.write_text(SHORT_WALK + f"\n[control]\nswing_acceleration = {value}\n")
+        with pytest.raises(ScenarioError, match=r"control\.swing_acceleration"):
             WholeBodyWalkScenario.from_file(path)
 
 

@@ -17,6 +17,7 @@ the plan, and how far standing soles slid.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -56,6 +57,7 @@ from footfall.sim.loop import run_whole_body
 from footfall.sim.perturbations import last_perturbation_time
 from footfall.walking import StepAdjustment, WalkingParameters, dcm
 from footfall.whole_body import WalkingAdapter, WholeBodyEmbedding, walking_embedding
+from footfall.whole_body.walking import SWING_ACCELERATION
 
 SETTLE_TIME = 1.0
 """Simulated time after the last touchdown [s], by default."""
@@ -121,6 +123,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
     gait: Gait
     parameters: WalkingParameters
     clearance: float
+    swing_acceleration: float
     perturbations: tuple[Perturbation, ...]
 
     @classmethod
@@ -158,6 +161,12 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
         control = tables.table("control")
         parameters = robot_walking_parameters(control, model)
         clearance = control.get("clearance", float, 0.05)
+        swing_acceleration = control.get("swing_acceleration", float, SWING_ACCELERATION)
+        if not (math.isfinite(swing_acceleration) and swing_acceleration >= 0.0):
+            raise ScenarioError(
+                f"'control.swing_acceleration' must be finite and >= 0 m/s², "
+                f"got {swing_acceleration}"
+            )
         control.finish()
         return cls(
             *file.header(),
@@ -167,6 +176,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             gait=gait_from(tables.table("gait")),
             parameters=parameters,
             clearance=clearance,
+            swing_acceleration=swing_acceleration,
             perturbations=tables.perturbations(),
             duration=file.root.get(
                 "duration", float, footsteps[-1].touchdown_time + _settle_time(file)
@@ -207,6 +217,7 @@ class WholeBodyWalkScenario(WholeBodyExperiment):
             self.clearance,
             self.settings.wbc_gains,
             solver,
+            self.swing_acceleration,
         )
 
     def run(self, options: RunOptions = PLAIN) -> ExperimentResult:

@@ -16,6 +16,7 @@ adapter of its own controller to this protocol, in a file of its own:
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -49,6 +50,10 @@ class SwingGoal:
     touchdown_speed
         Downward speed [m/s] of the sole at the touchdown time, and on after it until the
         foot meets the ground (0: it lands at rest on the target).
+    max_acceleration
+        Bound [m/s²] on the horizontal acceleration that a move of the target may ask of
+        the swing (:meth:`~footfall.whole_body.SwingTrajectory.retarget`): beyond it the
+        foot lands part-way; infinite: the swing follows any move.
     """
 
     target: FloatArray
@@ -57,6 +62,7 @@ class SwingGoal:
     step: int
     report_frozen: bool = False
     touchdown_speed: float = 0.0
+    max_acceleration: float = math.inf
 
 
 @dataclass(frozen=True)

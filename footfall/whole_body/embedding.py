@@ -275,7 +275,9 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 float(np.linalg.norm(trajectory.target - goal.target)) > 1e-4
                 or abs(trajectory.end_time - goal.touchdown_time) > 1e-3
             ):
-                trajectory = trajectory.retarget(t, goal.target, goal.touchdown_time)
+                trajectory = trajectory.retarget(
+                    t, goal.target, goal.touchdown_time, goal.max_acceleration
+                )
         if goal.report_frozen and trajectory.is_frozen(t):
             self.reduced.swing_target_frozen(side, trajectory.target)  # where it will land
         self._swings[side] = (goal.step, trajectory)

@@ -15,10 +15,19 @@ Step adjustment moves the target during swing; :meth:`SwingTrajectory.retarget` 
 re-plans from the reference's current position, velocity and acceleration, so the
 reference stays C2, to the new target at the same touchdown time, keeping the vertical
 profile's shape (lifted by what the target rose). A re-plan does not re-check the terrain.
+
+A re-plan may also be bounded in its horizontal acceleration. Late in a swing a small move
+of the target asks a lot of the leg: the quintic's part that carries the move Δ over the
+remaining time T peaks at (10/√3) |Δ|/T², 24 m/s² for 6 cm in the last 0.12 s. The leg's
+reaction then reaches the CoM, whose error step adjustment answers by moving the target
+further (README, "Pushes at every phase"). With a bound, the target moves only as far
+towards the new one as the bound allows: the foot lands where the leg can take it, and
+the next step absorbs the rest.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -53,6 +62,9 @@ GROUND_TOLERANCE = 1e-3
 FROZEN_BEFORE_TOUCHDOWN = 0.04
 """Targets are not moved in the last 40 ms of the horizontal motion [s]: the re-planned
 polynomial would need accelerations far beyond what the leg can give."""
+
+ACCELERATION_SAMPLES = 21
+"""Instants of the rest of a swing at which a bounded re-plan's acceleration is checked."""
 
 MID_SWING_MARGIN = 0.02
 """A re-plan keeps a mid-way height condition only if it lies this far ahead [s]."""
@@ -218,7 +230,11 @@ class SwingTrajectory:
         return t >= self.horizontal_end - FROZEN_BEFORE_TOUCHDOWN
 
     def retarget(
-        self, t: float, target: npt.ArrayLike, end_time: float | None = None
+        self,
+        t: float,
+        target: npt.ArrayLike,
+        end_time: float | None = None,
+        max_acceleration: float = math.inf,
     ) -> SwingTrajectory:
         """Return the swing re-planned at time ``t`` [s] to a new ``target`` [m].
 
@@ -227,6 +243,11 @@ class SwingTrajectory:
         previewed touch-down moves with its state), its horizontal motion ending as much
         earlier as it did; in the last ``FROZEN_BEFORE_TOUCHDOWN`` seconds of the
         horizontal motion, and outside the swing, the trajectory is kept.
+
+        ``max_acceleration`` [m/s²] bounds the horizontal acceleration of the re-plan, or
+        the peak of the re-plan to the old target where that is higher (the swing needs it
+        anyway): a target beyond the bound is approached part-way along the line from the
+        old one, and the returned swing's ``target`` is where the foot will land.
         """
         time = as_scalar(t, "t")
         end = as_array(target, "target", (3,))
@@ -238,9 +259,12 @@ class SwingTrajectory:
             t1, h1 = self.end_time, self.horizontal_end
         h0 = max(time, self.horizontal_start)
         now = self.reference(h0)
-        horizontal = _horizontal(
-            h0, (now.position[:2], now.velocity[:2], now.acceleration[:2]), h1, end[:2]
-        )
+        start = (now.position[:2], now.velocity[:2], now.acceleration[:2])
+        horizontal = _horizontal(h0, start, h1, end[:2])
+        share = _reachable_share(horizontal, h0, h1, end - self.target, max_acceleration)
+        if share < 1.0:
+            end = self.target + share * (end - self.target)
+            horizontal = _horizontal(h0, start, h1, end[:2])
         now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
         # The vertical profile keeps its shape, lifted by what the target rose: its point
         # halfway through the remaining swing (always well inside, so the sextic stays
@@ -300,6 +324,37 @@ def _horizontal(t0: float, start: Sequence[FloatArray], t1: float, end: FloatArr
             BoundaryCondition(t1, 2, rest),
         ]
     )
+
+
+def _reachable_share(
+    horizontal: Polynomial, t0: float, t1: float, move: FloatArray, max_acceleration: float
+) -> float:
+    """Return the largest share s ∈ [0, 1] of a target's ``move`` [m] within the bound.
+
+    ``horizontal`` is the re-plan on [t0, t1] to the moved target. The re-plans to the old
+    target and to the moved one share their start conditions, so their difference is the
+    rest-to-rest quintic of the move: acceleration a(τ) = a_kept(τ) + s g(τ) Δ with
+    g(τ) = (60τ − 180τ² + 120τ³)/T², τ = (t − t0)/T, T = t1 − t0. At each sample,
+    |a_kept + s g Δ| ≤ a_max is a quadratic in s; the bound a_max is ``max_acceleration``
+    or the kept re-plan's own peak, whichever is higher.
+    """
+    if not math.isfinite(max_acceleration):
+        return 1.0
+    tau = np.linspace(0.0, 1.0, ACCELERATION_SAMPLES)
+    duration = t1 - t0
+    acceleration = horizontal.evaluate(t0 + duration * tau, 2)
+    if float(np.max(np.einsum("ij,ij->i", acceleration, acceleration))) <= max_acceleration**2:
+        return 1.0
+    shape = (60.0 * tau - 180.0 * tau**2 + 120.0 * tau**3) / duration**2
+    change = shape[:, None] * move[:2]  # g(τ) Δ
+    kept = acceleration - change
+    bound = max(max_acceleration, float(np.max(np.linalg.norm(kept, axis=1))))
+    q = np.einsum("ij,ij->i", change, change)
+    p = np.einsum("ij,ij->i", kept, change)
+    c = np.einsum("ij,ij->i", kept, kept) - bound**2  # ≤ 0: the kept re-plan is within
+    moving = q > 1e-12
+    roots = (-p[moving] + np.sqrt(p[moving] ** 2 - q[moving] * c[moving])) / q[moving]
+    return float(min(1.0, np.min(roots, initial=1.0)))
 
 
 def _ground_under_sole(

@@ -8,6 +8,12 @@ to the mean yaw of the standing foot and that footstep over the swing. When the 
 the next footstep to be placed can no longer follow its target, the walking controller
 fixes that foothold where the foot will land (step adjustment leaves it alone then). The
 plan's internals (placed footsteps, their sides) stay here and in :mod:`footfall.walking`.
+
+A swing follows a moving target only within a bound on the horizontal acceleration that
+the move asks of it (:data:`SWING_ACCELERATION` by default): late in a swing the leg's
+reaction to a large re-plan reaches the CoM, and step adjustment answers the DCM error
+that this makes by moving the target further. Beyond the bound the foot lands part-way,
+and the next step absorbs the rest.
 """
 
 from __future__ import annotations
@@ -19,12 +25,18 @@ import numpy.typing as npt
 
 from footfall._typing import FloatArray
 from footfall.centroidal import ComState
+from footfall.errors import InvalidInputError
 from footfall.footsteps import Footstep, Gait, Side, Terrain
 from footfall.robot import RobotModel
 from footfall.walking import WalkingController, WalkingParameters
 from footfall.wbc import QpSolver, WbcGains
 from footfall.whole_body.command import BodyCommand, FootMeasurement, SwingGoal
 from footfall.whole_body.embedding import WholeBodyEmbedding
+
+SWING_ACCELERATION = 15.0
+"""Default bound on a swing's re-planned horizontal acceleration [m/s²]: about the peak of
+a 20 cm step's own swing (5.77 × 0.4 m / (0.4 s)², a quintic over twice the step length
+in a 0.4 s single support), which its leg gives anyway."""
 
 
 def mean_yaw(a: float, b: float) -> float:
@@ -39,10 +51,25 @@ class WalkingAdapter:
     ----------
     walking
         The DCM walking controller (reachable as ``walking``: footholds, planner).
+    swing_acceleration
+        Bound [m/s²] on the horizontal acceleration a moving target may ask of a swing
+        (:attr:`SwingGoal.max_acceleration`); infinite: swings follow every move.
+
+    Raises
+    ------
+    InvalidInputError
+        A negative or NaN ``swing_acceleration``.
     """
 
-    def __init__(self, walking: WalkingController) -> None:
+    def __init__(
+        self, walking: WalkingController, swing_acceleration: float = SWING_ACCELERATION
+    ) -> None:
+        if not swing_acceleration >= 0.0:
+            raise InvalidInputError(
+                f"swing_acceleration must be >= 0 m/s², got {swing_acceleration}"
+            )
         self.walking = walking
+        self.swing_acceleration = float(swing_acceleration)
         self.footsteps: tuple[Footstep, ...] = walking.planned
         first, second = self.footsteps[:2]
         self.initial_heading: float | None = mean_yaw(first.yaw, second.yaw)
@@ -77,6 +104,7 @@ class WalkingAdapter:
                 footstep.touchdown_time,
                 index,
                 report_frozen=index == placed,
+                max_acceleration=self.swing_acceleration,
             )
             heading = self._swing_heading(index)
         stance = tuple(side for side in Side if side in in_support)
@@ -113,6 +141,7 @@ def walking_embedding(
     clearance: float = 0.05,
     wbc_gains: WbcGains | None = None,
     solver: str | QpSolver = "daqp",
+    swing_acceleration: float = SWING_ACCELERATION,
 ) -> WholeBodyEmbedding[WalkingAdapter]:
     """Return a robot walking a footstep plan with DCM control in the whole-body QP.
 
@@ -120,11 +149,17 @@ def walking_embedding(
     yaws and touchdown times, the first two the feet where they stand; ``gait`` gives the
     eCMP's transition phases, ``parameters`` the DCM controller's model and gains (mass:
     the robot's); ``terrain`` is the ground for adjusted footholds and the swings'
-    clearance; ``clearance`` the swing height above the higher of lift-off and touchdown [m].
+    clearance; ``clearance`` the swing height above the higher of lift-off and touchdown [m];
+    ``swing_acceleration`` the bound on a moving target's re-plan [m/s²] (:class:`WalkingAdapter`).
     """
     walking = WalkingController(
         footsteps, gait, parameters, terrain, initial_velocity=robot.com_velocity
     )
     return WholeBodyEmbedding(
-        robot, WalkingAdapter(walking), wbc_gains, solver, terrain=terrain, clearance=clearance
+        robot,
+        WalkingAdapter(walking, swing_acceleration),
+        wbc_gains,
+        solver,
+        terrain=terrain,
+        clearance=clearance,
     )
