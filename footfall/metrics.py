@@ -154,6 +154,36 @@ METRICS: dict[str, Metric] = {
         "velocity limits; the QP's constraint attractors hold them where torques allow)",
         ("whole-body-run",),
     ),
+    "landing_tilt_deg_median": Metric(
+        "deg",
+        "median tilt from level of the landing sole at the sensed running touch-downs (the "
+        "QP holds a stance sole as a flat contact; a tilted one lands on an edge)",
+        ("whole-body-run",),
+    ),
+    "landing_tilt_deg_max": Metric(
+        "deg", "largest tilt of a landing sole at a running touch-down", ("whole-body-run",)
+    ),
+    "stance_tilted_share": Metric(
+        "-",
+        "share of running stance ticks whose stance sole is tilted more than 3° from level "
+        "(standing on an edge, where the ground's force departs from the QP's)",
+        ("whole-body-run",),
+    ),
+    "qp_impulse_gap_median_ns": Metric(
+        "N s",
+        "per running stance, the horizontal impulse of the QP's contact forces against "
+        "F_ext,des (6.45)-(6.46); the median over the stances",
+        ("whole-body-run",),
+    ),
+    "ground_impulse_gap_median_ns": Metric(
+        "N s",
+        "per running stance, the horizontal impulse of the measured ground reaction force "
+        "against the QP's contact forces; the median over the stances",
+        ("whole-body-run",),
+    ),
+    "base_angular_speed_rms_radps": Metric(
+        "rad/s", "RMS of the base's (pelvis's) angular speed over the run", ("whole-body-run",)
+    ),
     "com_error_max_m": Metric(
         "m", "largest distance of the CoM from its reference", ("balance", "stand-reach")
     ),

@@ -10,7 +10,7 @@ from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError, ScenarioError
 from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
-from footfall.scenarios.whole_body_run import WholeBodyRunScenario
+from footfall.scenarios.whole_body_run import TILTED_SOLE, WholeBodyRunScenario, contact_metrics
 from footfall.walking import WalkingController, WalkingParameters
 from footfall.whole_body import (
     FootMeasurement,
@@ -129,12 +129,54 @@ def test_g1_walks_then_runs_with_sensed_touchdowns() -> None:
     assert metrics["touchdowns"] >= 2
     assert metrics["flight_time_min_s"] >= 0.04
     assert metrics["qp_failures"] == 0
+    assert 0.0 <= metrics["stance_tilted_share"] <= 1.0
+    assert metrics["landing_tilt_deg_max"] >= metrics["landing_tilt_deg_median"] >= 0.0
+    assert log["qp_contact_force"].shape == log["applied_force"].shape
     t = log["time"]
     for touchdown in log["touchdown_times"]:  # each sensed on its landing foot
         k = int(np.searchsorted(t, touchdown))
         side = "left" if log["stance_side"][k, 0] > 0 else "right"
         assert log[f"{side}_contact_force"][k - 1, 2] > CONTACT_WEIGHT_SHARE * 33.0 * 9.81
         assert log["in_stance"][k - 2, 0] == 0.0
+
+
+def test_contact_metrics_measure_tilted_stances_and_impulse_gaps() -> None:
+    # Flight, a left stance of 10 ticks tilted for its first 4, flight, a right stance.
+    ticks = 30
+    time = 1e-3 * np.arange(ticks)
+    in_stance = np.zeros(ticks)
+    in_stance[5:15] = in_stance[20:28] = 1.0
+    side = np.where(in_stance > 0, 1.0, 0.0)
+    side[20:28] = -1.0
+    left_tilt, right_tilt = np.zeros(ticks), np.full(ticks, 2.0 * TILTED_SOLE)
+    left_tilt[5:9] = 2.0 * TILTED_SOLE
+    right_tilt[20:28] = 0.0
+    command = np.zeros((ticks, 3))
+    qp = np.zeros((ticks, 3))
+    qp[5:15, 1] = 10.0  # 10 N sideways over the first stance: 0.1 N s off the command
+    ground = qp.copy()
+    ground[20:28, 0] = -50.0  # 0.4 N s the QP did not ask for
+    angular = np.zeros((ticks, 6))
+    angular[:, 5] = 2.0
+    log = {
+        "time": time,
+        "in_stance": in_stance[:, None],
+        "stance_side": side[:, None],
+        "left_sole_tilt": left_tilt,
+        "right_sole_tilt": right_tilt,
+        "touchdown_times": np.array([time[5], time[20]]),
+        "force_command": command,
+        "qp_contact_force": qp,
+        "applied_force": ground,
+        "base_velocity": angular,
+    }
+    metrics = contact_metrics(log, np.ones(ticks, dtype=bool))
+    assert metrics["landing_tilt_deg_max"] == pytest.approx(np.degrees(2.0 * TILTED_SOLE))
+    assert metrics["landing_tilt_deg_median"] == pytest.approx(np.degrees(TILTED_SOLE))
+    assert metrics["stance_tilted_share"] == pytest.approx(4 / 18)
+    assert metrics["qp_impulse_gap_median_ns"] == pytest.approx(0.05)  # 0.1 and 0
+    assert metrics["ground_impulse_gap_median_ns"] == pytest.approx(0.2)  # 0 and 0.4
+    assert metrics["base_angular_speed_rms_radps"] == pytest.approx(2.0)
 
 
 def test_a_scenario_that_ends_before_the_handover_reports_no_run(tmp_path: Path) -> None:

@@ -35,6 +35,7 @@ from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
+import numpy.typing as npt
 
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY, ComState
@@ -61,6 +62,9 @@ from footfall.whole_body import (
 
 FOOT_GAP = 0.02
 """Least gap [m] between the soles of feet placed side by side (cross-over avoidance)."""
+
+TILTED_SOLE = float(np.radians(3.0))
+"""A stance sole tilted more than this [rad] from level stands on an edge, not flat."""
 
 TORO_HEIGHT = 0.928
 """The straight-leg CoM height [m] the thesis's Toro values are scaled by (Talos's)."""
@@ -361,7 +365,65 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
             "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
             "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
+            **contact_metrics(log, ticks),
         }
+
+
+def contact_metrics(
+    log: Mapping[str, FloatArray], ticks: npt.NDArray[np.bool_]
+) -> dict[str, float]:
+    """Return how the running stances met the QP's flat-contact model, over ``ticks``.
+
+    The QP holds a stance sole as a flat contact (4.1)–(4.4), (4.21): forces at its four
+    corners, the sole at rest. A sole that touches down tilted stands on an edge until it
+    has rolled flat, and the ground's force departs from the QP's. The metrics:
+
+    - ``landing_tilt_deg_median``, ``landing_tilt_deg_max``: the landing sole's tilt from
+      level (``{side}_sole_tilt``) at each sensed touch-down [deg];
+    - ``stance_tilted_share``: the share of stance ticks whose stance sole is tilted more
+      than :data:`TILTED_SOLE`;
+    - ``qp_impulse_gap_median_ns``: per stance, the horizontal impulse of the QP's contact
+      forces (``qp_contact_force``) against that of F_ext,des (``force_command``), the
+      median over the stances [N s] (the median: the stance of a fall asks for anything);
+    - ``ground_impulse_gap_median_ns``: the same for the measured ground reaction force
+      (``applied_force``) against the QP's [N s];
+    - ``base_angular_speed_rms_radps``: the RMS of the base's angular speed [rad/s].
+    """
+    time = log["time"][ticks]
+    side = log["stance_side"][ticks, 0]
+    tilt = np.where(side > 0, log["left_sole_tilt"][ticks], log["right_sole_tilt"][ticks])
+    stance = side != 0.0
+    landing = np.searchsorted(time, log["touchdown_times"])
+    landing = landing[landing < time.size]
+    starts, ends = stance_edges(log["in_stance"][ticks, 0])
+    dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
+    gaps: dict[str, list[float]] = {"qp": [], "ground": []}
+    pairs = (
+        ("qp", "qp_contact_force", "force_command"),
+        ("ground", "applied_force", "qp_contact_force"),
+    )
+    for begin in starts:
+        end = ends[ends > begin][:1]
+        if not end.size:
+            continue
+        window = slice(int(begin), int(end[0]))
+        for name, actual, wanted in pairs:
+            gap = log[actual][ticks][window, :2] - log[wanted][ticks][window, :2]
+            gaps[name].append(float(np.linalg.norm(gap.sum(axis=0) * dt)))
+    angular = log["base_velocity"][ticks, 3:]
+
+    def median(values: list[float]) -> float:
+        return float(np.median(values)) if values else 0.0
+
+    landed = np.degrees(tilt[landing]) if landing.size else np.zeros(1)
+    return {
+        "landing_tilt_deg_median": float(np.median(landed)),
+        "landing_tilt_deg_max": float(np.max(landed)),
+        "stance_tilted_share": float(np.mean(tilt[stance] > TILTED_SOLE)) if stance.any() else 0.0,
+        "qp_impulse_gap_median_ns": median(gaps["qp"]),
+        "ground_impulse_gap_median_ns": median(gaps["ground"]),
+        "base_angular_speed_rms_radps": float(np.sqrt(np.mean(np.sum(angular**2, axis=1)))),
+    }
 
 
 def plot_whole_body_run(log: Mapping[str, FloatArray], name: str, out_dir: Path) -> Path:

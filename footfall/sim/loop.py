@@ -27,14 +27,18 @@ The log holds, per tick: ``time`` [s], the true ``com`` [m] and ``com_velocity``
 ``joint_torques`` [N m] (the model's joint order), the true ``base_configuration`` (the
 free flyer's q: position [m], quaternion x, y, z, w) and ``base_velocity`` (linear [m/s] and
 angular [rad/s], in the base frame), per foot ``{side}_sole`` [m], ``{side}_sole_yaw``
-[rad], ``{side}_stance`` (1 in contact) and ``{side}_contact_force`` (the ground's force on
-the foot in the last step [N], world), and the reduced controller's diagnostics under
-their own names. Once, under :data:`~footfall.sim.replay.WORLD_KEY`: the robot description
+[rad], ``{side}_sole_tilt`` (the angle between the sole's normal and world z [rad]: a sole
+the QP holds as a flat contact touches on an edge when tilted), ``{side}_stance`` (1 in
+contact) and ``{side}_contact_force`` (the ground's force on the foot in the last step [N],
+world), ``qp_contact_force`` (the sum of the contact forces the QP asked for [N], world;
+zero without contacts or after a failed solve), and the reduced controller's diagnostics
+under their own names. Once, under :data:`~footfall.sim.replay.WORLD_KEY`: the robot description
 and terrain (JSON) that a replay rebuilds the MuJoCo world from.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -287,12 +291,14 @@ def _row(
             "joint_torques": result.torques.copy(),
             "base_configuration": truth.q[:7].copy(),
             "base_velocity": truth.v[:6].copy(),
+            "qp_contact_force": sum((w[:3] for w in result.wrenches.values()), np.zeros(3)),
         }
     )
     for side, frame in soles.items():
         placement = truth.frame_placement(frame)
         row[f"{side}_sole"] = placement.translation
         row[f"{side}_sole_yaw"] = np.array(heading(placement.rotation))
+        row[f"{side}_sole_tilt"] = np.array(math.acos(min(1.0, float(placement.rotation[2, 2]))))
         row[f"{side}_stance"] = np.array(float(side in stance))
     for frame in frames:
         reference = tick.references.get(frame)
