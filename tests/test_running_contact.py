@@ -1,13 +1,14 @@
 """The BID runner driven by sensed contact: touch-downs when the robot's foot lands."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from footfall.centroidal import ComState
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.running import (
     Joystick,
     RunningController,
@@ -72,3 +73,33 @@ def test_a_touchdown_above_the_apex_takes_off_to_just_above_itself() -> None:
     z, vz = stance.y[2, -1], stance.y[5, -1]
     expected = 1.10 + PARAMETERS.min_apex_clearance  # above the touch-down, by the guard's
     assert apex_height(z, vz) == pytest.approx(expected, abs=1e-6)
+
+
+def stance_apex(impact_replan: float | None, impact: float) -> float:
+    """Return the apex [m] after a stance whose first 20 ms carry ``impact`` [N] upwards.
+
+    The runner is sampled as on a robot, its force held over each 0.1 ms tick (a
+    variable-step integrator would re-plan from a trial state).
+    """
+    parameters = replace(PARAMETERS, impact_replan=impact_replan)
+    controller = RunningController(Joystick([0.0], [2.0]), parameters, touchdown_from_height=False)
+    controller.update(0.0, APEX)
+    x, v = np.array([0.3, 0.0, 0.95]), np.array([2.0, 0.0, -0.9])
+    controller.touch_down(0.1, ComState(x, v))
+    t, dt = 0.1, 1e-4
+    for _ in range(round(parameters.stance_time / dt)):
+        force = controller.update(t, ComState(x, v)).external_force.copy()
+        if t < 0.12:
+            force[2] += impact
+        a = force / parameters.mass + np.array([0.0, 0.0, -9.81])
+        x, v, t = x + v * dt + 0.5 * a * dt**2, v + a * dt, t + dt
+    return apex_height(x[2], v[2])
+
+
+def test_an_impact_replan_reaches_the_planned_apex_despite_a_landing_impact() -> None:
+    planned = stance_apex(None, 0.0)
+    assert stance_apex(0.03, 0.0) == pytest.approx(planned, abs=1e-5)  # on plan: the same apex
+    assert abs(stance_apex(None, 400.0) - planned) > 0.03  # the frozen plan rides high
+    assert stance_apex(0.03, 400.0) == pytest.approx(planned, abs=1e-4)
+    with pytest.raises(InvalidGainError, match="inside the stance"):
+        replace(PARAMETERS, impact_replan=PARAMETERS.stance_time)

@@ -25,10 +25,15 @@ import numpy.typing as npt
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState
-from footfall.errors import InvalidGainError, InvalidInputError
+from footfall.errors import InfeasibleGaitError, InvalidGainError, InvalidInputError
 from footfall.math import time_vector
 from footfall.running.crossover import avoid_cross_over, keep_side
-from footfall.running.flight import ballistic_state, relative_touchdown_height, touchdown_state
+from footfall.running.flight import (
+    apex_height,
+    ballistic_state,
+    relative_touchdown_height,
+    touchdown_state,
+)
 from footfall.running.gait import GaitDesign, GaitParameters, adjusted_touchdown_height, design_gait
 from footfall.running.horizontal import ORDER
 from footfall.running.reference import DesiredFoothold, FootholdReference, Joystick
@@ -38,6 +43,7 @@ from footfall.running.targeting import (
     terminal_velocity_map,
     vertical_preview,
 )
+from footfall.running.vertical import VerticalPlan
 from footfall.walking.dcm import gravity_force
 
 
@@ -75,6 +81,13 @@ class RunningParameters:
         Iterations of (6.53).
     gait_design
         Derive T_s, Δz_TD,des, Δz_apex,des from the joystick speed (6.47)–(6.52).
+    impact_replan
+        Time [s] after a touch-down at which the vertical stance plan (6.22), (6.17) is
+        planned once more, from the measured state, over the rest of the stance to the
+        same apex: the landing impact of a whole-body robot gives the CoM momentum that
+        the frozen plan, zero force at touch-down (6.9), does not know of. The new plan
+        starts from zero force too, so the commanded vertical force drops to zero there
+        and rises again. None: frozen at touch-down, as the thesis's point mass.
     """
 
     mass: float
@@ -87,6 +100,7 @@ class RunningParameters:
     max_touchdown_leg: float | None = None
     leg_length_iterations: int = 3
     gait_design: GaitDesign | None = None
+    impact_replan: float | None = None
 
     def __post_init__(self) -> None:
         for name in ("mass", "stance_time", "touchdown_height", "min_apex_clearance"):
@@ -99,6 +113,10 @@ class RunningParameters:
             )
         if self.preview < 2:
             raise InvalidInputError(f"the BID preview needs N >= 2 stances, got {self.preview}")
+        if self.impact_replan is not None and not 0.0 < self.impact_replan < self.stance_time:
+            raise InvalidGainError(
+                f"impact_replan must lie inside the stance, got {self.impact_replan} s"
+            )
 
 
 @dataclass(frozen=True)
@@ -203,7 +221,11 @@ class RunningController:
         self._next_plan: _Plan | None = None
         self._flight: _FlightPlan | None = None
         self._placed_feet = np.zeros((0, 3))  # self.placed as one array
-        self._stance_polynomial = np.zeros((3, ORDER + 1))  # CoM [m] of the stance, per axis
+        self._stance_polynomial = np.zeros((2, ORDER + 1))  # CoM [m] of the stance, x and y
+        self._vertical: VerticalPlan | None = None  # the stance's, from _vertical_start [s] on
+        self._vertical_start = 0.0  # [s] into the stance
+        self._apex = 0.0  # [m] the stance's flight aims at
+        self._impact_pending = False  # the vertical plan is still the touch-down's
         self._weight_support = -gravity_force(parameters.mass)  # [N]
         self._placed_heading = 0.0  # [rad] of travel at the last placed foothold
         self._footholds = _read_only(self.target.reshape(1, 3).copy())  # placed, then previewed [m]
@@ -490,6 +512,7 @@ class RunningController:
                     self.parameters.min_apex_clearance,
                 )
         else:
+            self._replan_after_impact(time, float(x[2]), float(v[2]))
             force = self._stance_force(time)
             if eager:
                 self._predict_next(time, x, v)
@@ -557,17 +580,44 @@ class RunningController:
         self._placed_heading = self.reference.foothold(self.stance_index, t).heading
         plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
         self._stance_plan = plan
-        vertical = np.append(plan.stances[0].vertical.coefficients, 0.0)  # quartic, as a quintic
-        self._stance_polynomial = np.vstack((plan.parameters[:, 0], vertical))  # [x; y; z] (3, 6)
+        self._stance_polynomial = plan.parameters[:, 0]  # [x; y] (2, 6)
+        self._vertical = plan.stances[0].vertical
+        self._vertical_start = 0.0
+        self._apex = apex_height(*self._vertical.takeoff())
+        self._impact_pending = self.parameters.impact_replan is not None
         self._set_upcoming(plan.feet[1:])
         self._stance_start = t
         self.phase = RunningPhase.STANCE
 
-    def _stance_force(self, t: float) -> FloatArray:
-        """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the frozen plan."""
+    def _replan_after_impact(self, t: float, z: float, vz: float) -> None:
+        """Plan the vertical (6.22), (6.17) again from (z [m], ż [m/s]) at ``t`` [s], once.
+
+        At ``impact_replan`` into the stance, over the rest of it, to the apex the stance
+        was planned for; a state that cannot reach it rising keeps the touch-down's plan.
+        """
+        delay = self.parameters.impact_replan
         t_s = t - self._stance_start
+        if not self._impact_pending or delay is None or t_s < delay:
+            return
+        self._impact_pending = False
+        try:
+            self._vertical = VerticalPlan.through(z, vz, self._stance_time() - t_s, self._apex)
+        except InfeasibleGaitError:
+            return
+        self._vertical_start = t_s
+
+    def _stance_force(self, t: float) -> FloatArray:
+        """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the stance plan.
+
+        Frozen at touch-down; its vertical planned once more after an impact
+        (``impact_replan``).
+        """
+        t_s = t - self._stance_start
+        assert self._vertical is not None
         # ndarray.dot: the product of @ at half its call cost on a tick's small arrays.
-        acceleration = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))
+        horizontal = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))
+        vertical = self._vertical.evaluate(t_s - self._vertical_start, 2)
+        acceleration = np.array([horizontal[0], horizontal[1], vertical])
         return self.parameters.mass * acceleration + self._weight_support
 
     def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:
@@ -575,7 +625,9 @@ class RunningController:
         plan = self._stance_plan
         assert plan is not None
         t_s, T = t - self._stance_start, self._stance_time()
-        vertical = plan.stances[0].vertical
+        vertical = self._vertical
+        assert vertical is not None
+        t_z, T_z = t_s - self._vertical_start, T - self._vertical_start  # on its own clock
         rows = (
             time_vector(T, ORDER, 0) - time_vector(t_s, ORDER, 0),
             time_vector(T, ORDER, 1) - time_vector(t_s, ORDER, 1),
@@ -584,14 +636,14 @@ class RunningController:
             [
                 x[0] + rows[0] @ plan.parameters[0, 0],
                 x[1] + rows[0] @ plan.parameters[1, 0],
-                x[2] + vertical.evaluate(T) - vertical.evaluate(t_s),
+                x[2] + vertical.evaluate(T_z) - vertical.evaluate(t_z),
             ]
         )  # (6.43), feedback + preview
         takeoff_v = np.array(
             [
                 v[0] + rows[1] @ plan.parameters[0, 0],
                 v[1] + rows[1] @ plan.parameters[1, 0],
-                v[2] + vertical.evaluate(T, 1) - vertical.evaluate(t_s, 1),
+                v[2] + vertical.evaluate(T_z, 1) - vertical.evaluate(t_z, 1),
             ]
         )
         self._next_plan = self._plan(
