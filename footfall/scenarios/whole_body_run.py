@@ -16,10 +16,11 @@ robot: ``flight_fraction`` f_flight, and as shares of the robot's straight-leg C
 (:func:`~footfall.whole_body.straight_leg_com_height`) the largest stride
 (``stride``, Δx_stride,max / h), the touch-down leg (``touchdown_leg``, l_leg,TD,max / h) and
 the nominal touch-down height (``touchdown_height``, Δz_TD,nominal / h), and the nominal
-apex rise ``apex_rise`` [m]. The defaults are the thesis's Toro values (f_flight 0.7,
-1.4 m, 0.86 m, 0.86 m, 0.06 m) over Talos's h = 0.928 m, standing in for Toro's, which the
-text does not give. ``preview`` is the BID preview's N. ``[robots.NAME]`` may replace the
-keys of both tables.
+apex rise ``apex_rise`` [m], and ``impact_replan`` [s] (the runner's
+:class:`~footfall.running.RunningParameters`; 0, the default: none). The defaults are the
+thesis's Toro values (f_flight 0.7, 1.4 m, 0.86 m, 0.86 m, 0.06 m) over Talos's
+h = 0.928 m, standing in for Toro's, which the text does not give. ``preview`` is the
+BID preview's N. ``[robots.NAME]`` may replace the keys of both tables.
 
 The metrics compare the CoM with the joystick's path, where the soles landed with the BID
 targets, and list the phases' durations, the ground reaction forces and the joints'
@@ -35,6 +36,7 @@ from typing import Any
 
 import matplotlib.pyplot as plt
 import numpy as np
+import numpy.typing as npt
 
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY, ComState
@@ -61,6 +63,9 @@ from footfall.whole_body import (
 
 FOOT_GAP = 0.02
 """Least gap [m] between the soles of feet placed side by side (cross-over avoidance)."""
+
+TILTED_SOLE = float(np.radians(3.0))
+"""A stance sole tilted more than this [rad] from level stands on an edge, not flat."""
 
 TORO_HEIGHT = 0.928
 """The straight-leg CoM height [m] the thesis's Toro values are scaled by (Talos's)."""
@@ -194,6 +199,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             nominal_apex_rise=gait.get("apex_rise", float, 0.06 * scale),
         )
         preview = gait.get("preview", int, 3)
+        impact_replan = gait.get("impact_replan", float, 0.0)
         gait.finish()
         parameters = RunningParameters(
             model.total_mass,
@@ -203,6 +209,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             cross_over_margin=margin,
             max_touchdown_leg=design.max_touchdown_leg,
             gait_design=design,
+            impact_replan=impact_replan or None,
         )
         return cls(
             *file.header(),
@@ -361,7 +368,65 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             "qp_failures": int(np.sum(log["qp_ok"] == 0.0)),
             "tick_ms_median": 1e3 * float(np.median(log["tick_s"])),
             "tick_ms_p99": 1e3 * float(np.percentile(log["tick_s"], 99)),
+            **contact_metrics(log, ticks),
         }
+
+
+def contact_metrics(
+    log: Mapping[str, FloatArray], ticks: npt.NDArray[np.bool_]
+) -> dict[str, float]:
+    """Return how the running stances met the QP's flat-contact model, over ``ticks``.
+
+    The QP holds a stance sole as a flat contact (4.1)–(4.4), (4.21): forces at its four
+    corners, the sole at rest. A sole that touches down tilted stands on an edge until it
+    has rolled flat, and the ground's force departs from the QP's. The metrics:
+
+    - ``landing_tilt_deg_median``, ``landing_tilt_deg_max``: the landing sole's tilt from
+      level (``{side}_sole_tilt``) at each sensed touch-down [deg];
+    - ``stance_tilted_share``: the share of stance ticks whose stance sole is tilted more
+      than :data:`TILTED_SOLE`;
+    - ``qp_impulse_gap_median_ns``: per stance, the horizontal impulse of the QP's contact
+      forces (``qp_contact_force``) against that of F_ext,des (``force_command``), the
+      median over the stances [N s] (the median: the stance of a fall asks for anything);
+    - ``ground_impulse_gap_median_ns``: the same for the measured ground reaction force
+      (``applied_force``) against the QP's [N s];
+    - ``base_angular_speed_rms_radps``: the RMS of the base's angular speed [rad/s].
+    """
+    time = log["time"][ticks]
+    side = log["stance_side"][ticks, 0]
+    tilt = np.where(side > 0, log["left_sole_tilt"][ticks], log["right_sole_tilt"][ticks])
+    stance = side != 0.0
+    landing = np.searchsorted(time, log["touchdown_times"])
+    landing = landing[landing < time.size]
+    starts, ends = stance_edges(log["in_stance"][ticks, 0])
+    dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
+    gaps: dict[str, list[float]] = {"qp": [], "ground": []}
+    pairs = (
+        ("qp", "qp_contact_force", "force_command"),
+        ("ground", "applied_force", "qp_contact_force"),
+    )
+    for begin in starts:
+        end = ends[ends > begin][:1]
+        if not end.size:
+            continue
+        window = slice(int(begin), int(end[0]))
+        for name, actual, wanted in pairs:
+            gap = log[actual][ticks][window, :2] - log[wanted][ticks][window, :2]
+            gaps[name].append(float(np.linalg.norm(gap.sum(axis=0) * dt)))
+    angular = log["base_velocity"][ticks, 3:]
+
+    def median(values: list[float]) -> float:
+        return float(np.median(values)) if values else 0.0
+
+    landed = np.degrees(tilt[landing]) if landing.size else np.zeros(1)
+    return {
+        "landing_tilt_deg_median": float(np.median(landed)),
+        "landing_tilt_deg_max": float(np.max(landed)),
+        "stance_tilted_share": float(np.mean(tilt[stance] > TILTED_SOLE)) if stance.any() else 0.0,
+        "qp_impulse_gap_median_ns": median(gaps["qp"]),
+        "ground_impulse_gap_median_ns": median(gaps["ground"]),
+        "base_angular_speed_rms_radps": float(np.sqrt(np.mean(np.sum(angular**2, axis=1)))),
+    }
 
 
 def plot_whole_body_run(log: Mapping[str, FloatArray], name: str, out_dir: Path) -> Path:
