@@ -400,19 +400,22 @@ def contact_metrics(
     landing = landing[landing < time.size]
     starts, ends = stance_edges(log["in_stance"][ticks, 0])
     dt = float(np.median(np.diff(time))) if time.size > 1 else 0.0
+    horizontal = {
+        key: log[key][ticks, :2] for key in ("force_command", "qp_contact_force", "applied_force")
+    }
+    # Per tick, horizontal [N]: the QP's force against F_ext,des, the ground's against the QP's.
+    differences = {
+        "qp": horizontal["qp_contact_force"] - horizontal["force_command"],
+        "ground": horizontal["applied_force"] - horizontal["qp_contact_force"],
+    }
     gaps: dict[str, list[float]] = {"qp": [], "ground": []}
-    pairs = (
-        ("qp", "qp_contact_force", "force_command"),
-        ("ground", "applied_force", "qp_contact_force"),
-    )
     for begin in starts:
         end = ends[ends > begin][:1]
         if not end.size:
             continue
         window = slice(int(begin), int(end[0]))
-        for name, actual, wanted in pairs:
-            gap = log[actual][ticks][window, :2] - log[wanted][ticks][window, :2]
-            gaps[name].append(float(np.linalg.norm(gap.sum(axis=0) * dt)))
+        for name, difference in differences.items():
+            gaps[name].append(float(np.linalg.norm(difference[window].sum(axis=0) * dt)))
     angular = log["base_velocity"][ticks, 3:]
 
     def median(values: list[float]) -> float:

@@ -291,7 +291,7 @@ def _row(
             "joint_torques": result.torques.copy(),
             "base_configuration": truth.q[:7].copy(),
             "base_velocity": truth.v[:6].copy(),
-            "qp_contact_force": sum((w[:3] for w in result.wrenches.values()), np.zeros(3)),
+            "qp_contact_force": result.contact_force,
         }
     )
     for side, frame in soles.items():

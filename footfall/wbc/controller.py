@@ -146,6 +146,11 @@ class WbcResult:
     message: str = ""
     joint_limits_relaxed: bool = False
 
+    @property
+    def contact_force(self) -> FloatArray:
+        """Return the sum of the contact forces [N] (world), shape (3,); zero after a failure."""
+        return sum((w[:3] for w in self.wrenches.values()), np.zeros(3))
+
 
 class WbcProblem(NamedTuple):
     """One tick's task rows, QP and the maps they were built from."""

@@ -238,7 +238,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
             missing_weight(command.force_estimate),
         )
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
-            self._commanded_force = sum((w[:3] for w in result.wrenches.values()), np.zeros(3))
+            self._commanded_force = result.contact_force
         return BodyTick(command, command.stance, references, result)
 
     def _swing(
