@@ -7,15 +7,14 @@ whole-body controller can drive either.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError
 
 GRAVITY = 9.81
 """g [m/s²]; the world z axis points up."""
@@ -94,19 +93,16 @@ def point_foot_leg_force(
 
     The leg pushes only along itself: F_f = u uᵀ F_des with u the unit vector from the CoM
     to the foot (6.46), the force form of the walking eCMP projection (5.87). A force that
-    would pull the CoM towards the foot (uᵀ F_des > 0) becomes zero.
+    would pull the CoM towards the foot (uᵀ F_des > 0) becomes zero. Computed by the compiled
+    core, whose point-mass loop applies it every tick.
 
     Raises
     ------
     InvalidInputError
         The CoM is at the foot (the leg has no direction) or a value is NaN.
     """
-    x = np.asarray(com, dtype=np.float64)
-    leg = np.asarray(foot, dtype=np.float64) - x
-    # ndarray.dot: the BLAS product of @, at half its call cost on 3-vectors (a tick's).
-    length = math.sqrt(float(leg.dot(leg)))
-    if not length > 0.0:
-        raise InvalidInputError("the leg direction is undefined: CoM at the foot, or NaN")
-    u = leg / length
-    along = float(u.dot(np.asarray(desired_force, dtype=np.float64)))
-    return along * u if along < 0.0 else np.zeros(3)
+    return _core.point_foot_leg_force(
+        np.asarray(desired_force, dtype=np.float64),
+        np.asarray(com, dtype=np.float64),
+        np.asarray(foot, dtype=np.float64),
+    )

@@ -22,6 +22,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_positive_duration
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, SingularBoundaryConditionsError
@@ -206,15 +207,12 @@ class Polynomial:
 def quintic_blend_weights(t: float, duration: float) -> tuple[float, float, float]:
     """Return the blend weight w(t) = τ³(10 − 15τ + 6τ²), τ = t/T, and its two derivatives.
 
-    The shape function of (5.34)–(5.36): x(t) = x₀ + w(t)(x₁ − x₀). Held at 0 before and at 1
-    after [0, T]. For scalars, without input checks: the fast path of :func:`quintic_blend`.
+    The shape function of (5.34)–(5.36): x(t) = x₀ + w(t)(x₁ − x₀), ẇ = 30τ²(1 − τ)²/T,
+    ẅ = 60τ(1 − 3τ + 2τ²)/T². Held at 0 before and at 1 after [0, T]. For scalars, without
+    input checks: the fast path of :func:`quintic_blend`, computed by the compiled core (the
+    DCM reference evaluates it every tick there).
     """
-    tau = min(max(t / duration, 0.0), 1.0)
-    return (
-        tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2),  # (5.34)
-        30.0 * tau**2 * (1.0 - tau) ** 2 / duration,  # (5.35)
-        60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau**2) / duration**2,  # (5.36)
-    )
+    return _core.quintic_blend_weights(float(t), float(duration))
 
 
 def quintic_blend(

@@ -19,6 +19,7 @@ from enum import Enum
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
 from footfall.centroidal import CentroidalCommand, ComState, point_foot_leg_force
@@ -26,13 +27,26 @@ from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.footsteps import ContactSequence, FlatTerrain, Footstep, Gait, Terrain
 from footfall.walking.dcm import gravity_force, time_constant
 from footfall.walking.observer import DisturbanceObserver
-from footfall.walking.planner import DcmPlanner, DcmReference
+from footfall.walking.planner import DcmPlanner, PhaseConstants
 from footfall.walking.step_adjustment import (
     adjustment_gains,
     point_foot_target,
     step_adjustment,
 )
 from footfall.walking.tracking import DcmTracker, DcmTrackingGains, lean_offset
+
+DIAGNOSTICS = (
+    "dcm",  # ξ = x + b ẋ (5.20)
+    "dcm_ref",  # ξ_ref,1 (5.44)
+    "dcm_target",  # the reference shifted by leaning (5.79)
+    "dcm_ref_velocity",  # ξ̇_ref,1 (5.45)
+    "vrp_ref",  # r_vrp,ref,1 (5.38)
+    "ecmp_ref",  # r_ecmp,ref,1 (5.34)
+    "vrp_des",  # r_vrp,des (5.47)
+    "ecmp_des",  # r_ecmp,des
+    "force_estimate",  # F̂ (5.75)
+)
+"""The names of a walking command's diagnostics, each a 3-vector [m, m/s or N], in order."""
 
 
 class StepAdjustment(str, Enum):
@@ -169,7 +183,7 @@ class WalkingController:
             else DcmTrackingGains.from_dcm_gain(parameters.dcm_gain, b)
         )
         self.tracker = DcmTracker(parameters.mass, parameters.dz_vrp, gains)
-        self.observer = DisturbanceObserver(
+        observer = DisturbanceObserver(
             parameters.mass,
             parameters.observer_gain,
             initial_velocity,
@@ -180,13 +194,32 @@ class WalkingController:
         self._placed = 0
         self._next_fixed = False  # the next foothold is where its swing foot will land
         self._sequence_cache: tuple[int, ContactSequence, FloatArray, FloatArray] | None = None
-        self._last_time: float | None = None
-        self._gravity = gravity_force(parameters.mass)  # F_g [N]
-        self._last_force = -self._gravity
-        self._next_adjustment_time = -math.inf
         self.targets_every_tick = targets_every_tick
-        # The inputs of the last point-foot adjustment not yet computed: t, CoM, F̂, sequence.
-        self._pending: tuple[float, ComState, FloatArray, ContactSequence] | None = None
+        # The tick between events: observer, reference, tracking, the adjustment clock.
+        self._tick = _core.WalkerTick(
+            self.tracker.law,
+            parameters.dz_vrp,
+            parameters.leaning,
+            observer.core,
+            parameters.adjustment_period,
+            keep_snapshots=not targets_every_tick,
+        )
+        self._tick_phase: PhaseConstants | None = None  # the phase the tick was given
+        self._update_tick_events()
+
+    @property
+    def compiled_ticks(self) -> _core.WalkerTick | None:
+        """The compiled tick that stands for :meth:`update` until its next event.
+
+        For a point-mass simulator that runs the ticks between events itself
+        (:func:`~footfall.sim.point_mass.simulate_point_mass`); None while step adjustment
+        needs Python at every tick (``OFFSET``, or point-foot targets every tick).
+        """
+        p = self.parameters
+        per_tick = p.step_adjustment is StepAdjustment.OFFSET or (
+            p.step_adjustment is StepAdjustment.POINT_FOOT and self.targets_every_tick
+        )
+        return None if per_tick else self._tick
 
     @property
     def placed_count(self) -> int:
@@ -213,6 +246,7 @@ class WalkingController:
             raise InvalidInputError("every footstep has been placed; none left to fix")
         self._set_foothold(as_array(position, "position", (3,)))
         self._next_fixed = True
+        self._update_tick_events()
 
     def sequence(self) -> ContactSequence:
         """Return the contact sequence through the placed and the planned footsteps."""
@@ -253,17 +287,32 @@ class WalkingController:
         return self._sequence_cache[1:]
 
     def _place_footsteps(self, t: float) -> None:
+        placed = self._placed
         while (
             self._placed < len(self.planned)
             and self.planned[self._placed].touchdown_time <= t + 1e-9
         ):
-            if self._pending is not None:  # the target the foot would have landed on
-                if not self._next_fixed:
-                    self._adjust_point_foot(*self._pending)
-                self._pending = None
+            pending = self._tick.snapshot  # the target the foot would have landed on
+            if pending is not None and not self._next_fixed:
+                time, x, xd, force_estimate = pending
+                self._adjust_point_foot(time, ComState(x, xd), force_estimate, self.sequence())
+            self._tick.restart_adjustments()
             self._placed += 1
             self._next_fixed = False
-            self._next_adjustment_time = -math.inf
+        if self._placed != placed:
+            self._update_tick_events()
+
+    def _update_tick_events(self) -> None:
+        """Tell the compiled tick when the next footstep is placed and whether it may move."""
+        more = self._placed < len(self.planned)
+        self._tick.set_next_placement(
+            self.planned[self._placed].touchdown_time if more else math.inf
+        )
+        self._tick.set_adjusting(
+            more
+            and not self._next_fixed
+            and self.parameters.step_adjustment is StepAdjustment.POINT_FOOT
+        )
 
     def update(
         self,
@@ -282,57 +331,42 @@ class WalkingController:
         time = as_scalar(t, "t")
         p = self.parameters
         x, xd = com.position, com.velocity
-        if self._last_time is not None:
-            dt = time - self._last_time
-            if dt <= 0.0:
-                raise InvalidInputError(
-                    f"update times must increase, got {time} after {self._last_time}"
-                )
-            applied = (
-                self._last_force
-                if applied_external_force is None
-                else as_array(applied_external_force, "applied_external_force", (3,))
-            )
-            self.observer.advance(applied + self._gravity, dt)
-        force_estimate = self.observer.estimate_from(xd)
+        last = self._tick.last_time
+        if last is not None and not time > last:
+            raise InvalidInputError(f"update times must increase, got {time} after {last}")
+        applied = (
+            self._tick.last_force
+            if applied_external_force is None
+            else as_array(applied_external_force, "applied_external_force", (3,))
+        )
         self._place_footsteps(time)
         sequence, v_start, v_end = self._sequence()
-        reference = self.planner.reference(sequence, time)
-        dcm = x + self.planner.b * xd  # (5.20)
-        leaned = force_estimate if p.leaning else None  # the estimate leaning acts on
-        command = self.tracker.track(x, dcm, reference, leaned)
+        k = sequence.phase_index(time)
+        constants = self.planner.phase_constants(sequence, k)
+        if constants is not self._tick_phase:
+            starts = sequence.phases
+            self._tick.set_phase(
+                constants.core,
+                -math.inf if k == 0 else starts[k].start_time,
+                math.inf if k + 1 == len(starts) else starts[k + 1].start_time,
+            )
+            self._tick_phase = constants
+        force, rows = self._tick.tick(time, x, xd, applied)
+        diagnostics = dict(zip(DIAGNOSTICS, rows, strict=True))
+        force_estimate = diagnostics["force_estimate"]
         if self._placed < len(self.planned) and not self._next_fixed:
             if p.step_adjustment is StepAdjustment.OFFSET:
-                self._adjust_by_offset(dcm, reference, sequence, v_start, v_end)
-            elif (
-                p.step_adjustment is StepAdjustment.POINT_FOOT
-                and time >= self._next_adjustment_time
-            ):
-                if self.targets_every_tick:
-                    self._adjust_point_foot(time, com, force_estimate, sequence)
-                else:
-                    state = ComState(x.copy(), xd.copy())
-                    self._pending = (time, state, force_estimate.copy(), sequence)
-                self._next_adjustment_time = time + p.adjustment_period
-        self._last_time = time
-        self._last_force = command.external_force
+                dcm_error = diagnostics["dcm"] - diagnostics["dcm_ref"]
+                self._adjust_by_offset(dcm_error, k, sequence, v_start, v_end)
+            elif self._tick.adjustment_due and self.targets_every_tick:
+                self._adjust_point_foot(time, com, force_estimate, sequence)
         return CentroidalCommand(
-            external_force=command.external_force,
-            support=sequence.phases[reference.phase].support,
+            external_force=force,
+            support=sequence.phases[k].support,
             footholds=self._footholds,
-            phase=reference.phase,
-            force_estimate=leaned,
-            diagnostics={
-                "dcm": dcm,
-                "dcm_ref": reference.dcm,
-                "dcm_target": reference.dcm + command.lean,  # the reference shifted by (5.79)
-                "dcm_ref_velocity": reference.dcm_velocity,
-                "vrp_ref": reference.vrp,
-                "ecmp_ref": reference.ecmp,
-                "vrp_des": command.vrp,
-                "ecmp_des": command.ecmp,
-                "force_estimate": force_estimate,
-            },
+            phase=k,
+            force_estimate=force_estimate if p.leaning else None,
+            diagnostics=diagnostics,
         )
 
     def _set_next_target(self, target: FloatArray) -> None:
@@ -358,21 +392,22 @@ class WalkingController:
 
     def _adjust_by_offset(
         self,
-        dcm: FloatArray,
-        reference: DcmReference,
+        dcm_error: FloatArray,
+        k: int,
         sequence: ContactSequence,
         v_start: FloatArray,
         v_end: FloatArray,
     ) -> None:
-        """Step adjustment (5.64)–(5.67) of all unplaced footsteps by one offset."""
-        k = reference.phase
+        """Step adjustment (5.64)–(5.67) of all unplaced footsteps by one offset.
+
+        ``dcm_error`` is Δξ = ξ − ξ_ref,1 [m] in phase ``k``.
+        """
         phases = self.planner.previewed_phases(sequence, k)
         n = len(phases)
         affected = np.nonzero((v_start[k : k + n] > 0.0) | (v_end[k : k + n] > 0.0))[0]
         if affected.size == 0:
             return
         alpha = adjustment_gains(phases, v_start[k : k + n], v_end[k : k + n], self.planner.b)
-        dcm_error = dcm - reference.dcm
         offset = step_adjustment(dcm_error, float(alpha[affected[0]]))  # (5.67)
         self._set_next_target(self.planned[self._placed].position + offset)
 

@@ -16,9 +16,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_positive_duration
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
@@ -53,37 +53,20 @@ class DisturbanceObserver:
         self.mass = float(mass)
         self.gain = float(gain)
         self.force_limit = float(force_limit)
-        self._momentum = self.mass * as_array(initial_velocity, "initial_velocity", (3,))
-        self._estimate = np.zeros(3)
+        velocity = as_array(initial_velocity, "initial_velocity", (3,))
+        self.core = _core.DisturbanceObserver(self.mass, self.gain, velocity, self.force_limit)
+        """The compiled observer, which a compiled tick takes a copy of."""
 
     @property
     def estimate(self) -> FloatArray:
         """The latest F̂ [N]."""
-        return self._estimate.copy()
+        return self.core.estimate
 
     def update(self, velocity: npt.ArrayLike) -> FloatArray:
         """Return F̂_k (5.75) for the measured CoM velocity ẋ_k [m/s], limited in norm."""
-        return self.estimate_from(as_array(velocity, "velocity", (3,))).copy()
+        return self.core.estimate_from(as_array(velocity, "velocity", (3,)))
 
     def integrate(self, known_force: npt.ArrayLike, dt: float) -> None:
         """Advance p̂ by (5.76) with F_known = F_ext + F_g [N] applied over ``dt`` [s]."""
-        self.advance(as_array(known_force, "known_force", (3,)), as_positive_duration(dt, "dt"))
-
-    def estimate_from(self, velocity: FloatArray) -> FloatArray:
-        """:meth:`update` for a checked velocity [m/s]; returns the estimate it keeps [N].
-
-        For a controller that checked its inputs once; the caller must not change the array.
-        """
-        momentum = self.mass * velocity
-        raw = self.gain * (momentum - self._momentum)  # (5.75)
-        if self.force_limit < math.inf:
-            norm = math.sqrt(float(raw.dot(raw)))  # |F̂|; .dot: the product of @, cheaper
-            if norm > self.force_limit:
-                raw *= self.force_limit / norm
-                self._momentum = momentum - raw / self.gain  # anti-windup
-        self._estimate = raw
-        return raw
-
-    def advance(self, known_force: FloatArray, dt: float) -> None:
-        """:meth:`integrate` for a checked force [N] and a positive ``dt`` [s]."""
-        self._momentum = self._momentum + (known_force + self._estimate) * dt
+        known = as_array(known_force, "known_force", (3,))
+        self.core.advance(known, as_positive_duration(dt, "dt"))

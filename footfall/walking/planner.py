@@ -25,25 +25,24 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.footsteps import ContactSequence, TransitionPhase
-from footfall.math.polynomial import quintic_blend_weights
 from footfall.walking.dcm import time_constant
 
 
 def phase_shape(t: float, T: float, b: float) -> tuple[float, float]:
-    """Return ε_i(t) = e^((t − T)/b) and s_i(t) of (5.41) for time in phase t ∈ [0, T] [s]."""
-    eps = math.exp((t - T) / b)
-    gamma = 1.0 - 6.0 * b / T + 12.0 * b**2 / T**2
-    s = (
-        60.0 * b**2 * gamma * (t + b - eps * (T + b))
-        + 30.0 * b * gamma * (t**2 - eps * T**2)
-        + 10.0 * gamma * (t**3 - eps * T**3)
-        + (-15.0 / T + 30.0 * b / T**2) * (t**4 - eps * T**4)
-        + 6.0 / T**2 * (t**5 - eps * T**5)
-    ) / T**3
-    return eps, s
+    """Return ε_i(t) = e^((t − T)/b) and s_i(t) of (5.41) for time in phase t ∈ [0, T] [s].
+
+    With γ = 1 − 6b/T + 12b²/T²,
+
+        s_i(t) = [60b²γ (t + b − ε(T + b)) + 30bγ (t² − εT²) + 10γ (t³ − εT³)
+                  + (−15/T + 30b/T²)(t⁴ − εT⁴) + 6/T² (t⁵ − εT⁵)] / T³,
+
+    computed by the compiled core, which evaluates the reference with it every tick.
+    """
+    return _core.phase_shape(float(t), float(T), float(b))
 
 
 @dataclass(frozen=True)
@@ -108,7 +107,7 @@ class DcmPlanner:
         if not (math.isfinite(start) and start > 0.0):
             raise InvalidInputError(f"initial_dz_vrp must be positive, got {start} m")
         self._initial_offset = np.array([0.0, 0.0, start])
-        self._cache: _PhaseConstants | None = None  # of the last reference's phase
+        self._cache: PhaseConstants | None = None  # of the last reference's phase
 
     def _vrp(self, ecmp: FloatArray) -> FloatArray:
         return ecmp + self._offset  # (5.28), (5.38)
@@ -148,21 +147,11 @@ class DcmPlanner:
     def reference(self, sequence: ContactSequence, t: float) -> DcmReference:
         """Return the DCM reference at time ``t`` [s] (held at rest after the last phase)."""
         k = sequence.phase_index(t)
-        cache = self._cache
-        if cache is None or cache.sequence is not sequence or cache.phase != k:
-            cache = self._cache = self._phase_constants(sequence, k)
-        phase = sequence.phases[k]
-        t1 = min(max(t - phase.start_time, 0.0), phase.duration)
-        eps, s = phase_shape(t1, phase.duration, self.b)
-        dcm = cache.vrp_start + eps * cache.to_final_dcm + s * cache.vrp_change  # (5.44)
-        weight = quintic_blend_weights(t1, phase.duration)[0]
-        ecmp = phase.ecmp_start + weight * cache.ecmp_change  # (5.34)
-        vrp = self._vrp(ecmp)
-        if k == 0:  # from initial_dz_vrp to Δz_vrp, blended as the eCMP (5.34)
-            vrp = vrp + (1.0 - weight) * (self._initial_offset - self._offset)
+        cache = self.phase_constants(sequence, k)
+        dcm, dcm_velocity, vrp, ecmp, t1 = _core.dcm_reference(cache.core, t, self.b, self.dz_vrp)
         return DcmReference(
             dcm=dcm,
-            dcm_velocity=(dcm - vrp) / self.b,  # (5.45)
+            dcm_velocity=dcm_velocity,
             vrp=vrp,
             ecmp=ecmp,
             phase=k,
@@ -171,32 +160,54 @@ class DcmPlanner:
             phase_final_dcms=cache.final,
         )
 
-    def _phase_constants(self, sequence: ContactSequence, k: int) -> _PhaseConstants:
-        """Return what the reference needs of phase ``k`` of ``sequence`` at every instant."""
+    def phase_constants(self, sequence: ContactSequence, k: int) -> PhaseConstants:
+        """Return what the reference needs of phase ``k`` of ``sequence`` at every instant.
+
+        Kept for the last phase asked for, so that a tick recomputes it only when its phase
+        or the plan changed.
+        """
+        cache = self._cache
+        if cache is None or cache.sequence is not sequence or cache.phase != k:
+            cache = self._cache = self._phase_constants(sequence, k)
+        return cache
+
+    def _phase_constants(self, sequence: ContactSequence, k: int) -> PhaseConstants:
         initial, final = self.boundary_dcms(self.previewed_phases(sequence, k), k)
         phase = sequence.phases[k]
         r_ini, r_end = self._vrp_start(phase, k), self._vrp(phase.ecmp_end)
-        return _PhaseConstants(
-            sequence,
-            k,
-            initial,
-            final,
-            r_ini,
-            final[0] - r_ini,
-            r_end - r_ini,
-            phase.ecmp_end - phase.ecmp_start,
+        core = _core.DcmPhase(
+            start_time=phase.start_time,
+            duration=phase.duration,
+            vrp_start=r_ini,
+            to_final_dcm=final[0] - r_ini,
+            vrp_change=r_end - r_ini,
+            ecmp_start=phase.ecmp_start,
+            ecmp_change=phase.ecmp_end - phase.ecmp_start,
+            # From initial_dz_vrp to Δz_vrp over the first phase, blended as the eCMP (5.34).
+            start_height_change=self._initial_offset - self._offset if k == 0 else _NO_CHANGE,
         )
+        return PhaseConstants(sequence, k, initial, final, core)
 
 
 @dataclass(frozen=True)
-class _PhaseConstants:
-    """The terms of (5.34) and (5.44) that change only with the phase or the plan."""
+class PhaseConstants:
+    """The terms of (5.34) and (5.44) that change only with the phase or the plan.
+
+    Attributes
+    ----------
+    sequence, phase
+        The plan and the index of the phase in it.
+    initial, final
+        ξ_ref,ini,i and ξ_ref,end,i of the previewed phases [m], shape (n, 3).
+    core
+        The phase's terms for the compiled reference (``footfall._core.DcmPhase``).
+    """
 
     sequence: ContactSequence
     phase: int
-    initial: FloatArray  # ξ_ref,ini,i of the previewed phases [m], (n, 3)
-    final: FloatArray  # ξ_ref,end,i [m], (n, 3)
-    vrp_start: FloatArray  # r_vrp,ini,1 [m]
-    to_final_dcm: FloatArray  # ξ_ref,end,1 − r_vrp,ini,1 [m]
-    vrp_change: FloatArray  # r_vrp,end,1 − r_vrp,ini,1 [m]
-    ecmp_change: FloatArray  # r_ecmp,end,1 − r_ecmp,ini,1 [m]
+    initial: FloatArray
+    final: FloatArray
+    core: _core.DcmPhase
+
+
+_NO_CHANGE = np.zeros(3)

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
@@ -49,10 +50,8 @@ def lean_offset(force_estimate: npt.ArrayLike | None, b: float, mass: float) -> 
 
 
 def _lean_shift(force_estimate: FloatArray, b: float, mass: float) -> FloatArray:
-    """:func:`lean_offset` of a checked F̂ [N]."""
-    shift = -(b**2 / mass) * force_estimate
-    shift[2] = 0.0
-    return shift
+    """:func:`lean_offset` of a checked F̂ [N], by the compiled core."""
+    return _core.lean_shift(force_estimate, b, mass)
 
 
 @dataclass(frozen=True)
@@ -109,7 +108,12 @@ class DcmTracker:
         self.dz_vrp = float(dz_vrp)
         self.b = time_constant(dz_vrp)
         self.gains = gains
-        self._weight = gravity_force(self.mass)  # F_g [N]
+        self._law = _core.DcmLaw(self.mass, self.b, gains.r1, gains.r2, gravity_force(self.mass))
+
+    @property
+    def law(self) -> _core.DcmLaw:
+        """The law's model and gains, for the compiled tick."""
+        return self._law
 
     def command(
         self,
@@ -141,16 +145,11 @@ class DcmTracker:
 
         For a controller that checked its inputs once and has ξ at hand.
         """
-        x, xi, b, m = position, dcm, self.b, self.mass
         F_hat = _NO_FORCE if force_estimate is None else force_estimate
-        shift = _lean_shift(F_hat, b, m)  # (5.78)–(5.79)
-        # (5.47) on the shifted references; r₁ = 0 for (5.61), the thesis's choice
-        vrp = reference.vrp + shift
-        if self.gains.r1 != 0.0:
-            vrp = vrp + self.gains.r1 * (x - xi)
-        vrp = vrp + self.gains.r2 * (xi - (reference.dcm + shift))
-        external_force = m / b**2 * (x - vrp) - self._weight - F_hat  # (5.32), (5.86)
-        return DcmCommand(vrp, external_force, x - b**2 / m * external_force, shift)
+        vrp, external_force, ecmp, shift = _core.dcm_track(
+            self._law, position, dcm, reference.vrp, reference.dcm, F_hat
+        )
+        return DcmCommand(vrp, external_force, ecmp, shift)
 
 
 _NO_FORCE = np.zeros(3)

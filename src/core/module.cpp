@@ -1,4 +1,5 @@
-// footfall._core: the compiled per-tick formulas of the whole-body controller.
+// footfall._core: the compiled per-tick formulas of the whole-body controller and of the
+// reduced models' point-mass simulation.
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/ndarray.h>
@@ -14,6 +15,10 @@
 namespace nb = nanobind;
 using namespace nb::literals;
 using namespace footfall;
+
+namespace footfall {
+void bind_reduced(nb::module_& m);  // bind_reduced.cpp
+}
 
 namespace {
 
@@ -65,8 +70,19 @@ nb::tuple rows_tuple(TaskRows&& rows) {
 }  // namespace
 
 NB_MODULE(_core, m) {
-  m.doc() = "The compiled per-tick formulas of footfall's whole-body controller.";
+  m.doc() = "The compiled per-tick formulas of footfall's controllers.";
   m.attr("daqp_version") = FOOTFALL_DAQP_VERSION;  // of the C solver compiled in
+  // A formula's bad input is footfall's own error (imported when raised: footfall imports
+  // this module).
+  nb::register_exception_translator([](const std::exception_ptr& error, void*) {
+    try {
+      std::rethrow_exception(error);
+    } catch (const InvalidInput& invalid) {
+      nb::object type = nb::module_::import_("footfall.errors").attr("InvalidInputError");
+      PyErr_SetString(type.ptr(), invalid.what());
+    }
+  });
+  bind_reduced(m);
 
   m.def(
       "contact_maps",

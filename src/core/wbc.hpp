@@ -4,21 +4,12 @@
 // here depends on Pinocchio. Python (footfall.wbc) calls these through footfall._core.
 #pragma once
 
-#include <Eigen/Dense>
-
 #include <optional>
 #include <vector>
 
+#include "types.hpp"
+
 namespace footfall {
-
-using Matrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-using Vector = Eigen::VectorXd;
-using Matrix3 = Eigen::Matrix<double, 3, 3, Eigen::RowMajor>;
-using Vector3 = Eigen::Vector3d;
-
-// Contiguous rows (or vectors), so that Eigen vectorises the products.
-template <typename T>
-using Ref = Eigen::Ref<const T>;
 
 // One sole in contact: its world placement, hybrid Jacobian and wrench basis in the sole frame.
 struct SoleState {

@@ -1,0 +1,144 @@
+// footfall._core's reduced-model part: DCM walking per tick and the point-mass loop.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/tuple.h>
+
+#include "point_mass.hpp"
+#include "walking.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace footfall {
+
+using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+void bind_reduced(nb::module_& m) {
+  m.def(
+      "quintic_blend_weights",
+      [](double t, double duration) {
+        const BlendWeights w = quintic_blend_weights(t, duration);
+        return nb::make_tuple(w.w, w.w_dot, w.w_ddot);
+      },
+      "t"_a, "duration"_a);
+  m.def(
+      "phase_shape",
+      [](double t, double T, double b) {
+        const PhaseShape shape = phase_shape(t, T, b);
+        return nb::make_tuple(shape.eps, shape.s);
+      },
+      "t"_a, "T"_a, "b"_a);
+  m.def("point_foot_leg_force", &point_foot_leg_force, "desired"_a, "com"_a, "foot"_a);
+  m.def("lean_shift", &lean_shift, "force_estimate"_a, "b"_a, "mass"_a);
+
+  nb::class_<DcmPhase>(m, "DcmPhase")
+      .def(
+          "__init__",
+          [](DcmPhase* self, double start_time, double duration, const Vector3& vrp_start,
+             const Vector3& to_final_dcm, const Vector3& vrp_change, const Vector3& ecmp_start,
+             const Vector3& ecmp_change, const Vector3& start_height_change) {
+            new (self) DcmPhase{start_time, duration, vrp_start, to_final_dcm,
+                                vrp_change, ecmp_start, ecmp_change, start_height_change};
+          },
+          "start_time"_a, "duration"_a, "vrp_start"_a, "to_final_dcm"_a, "vrp_change"_a,
+          "ecmp_start"_a, "ecmp_change"_a, "start_height_change"_a);
+  m.def(
+      "dcm_reference",
+      [](const DcmPhase& phase, double t, double b, double dz_vrp) {
+        DcmPoint p = dcm_reference(phase, t, b, dz_vrp);
+        return nb::make_tuple(p.dcm, p.dcm_velocity, p.vrp, p.ecmp, p.time_in_phase);
+      },
+      "phase"_a, "t"_a, "b"_a, "dz_vrp"_a);
+
+  nb::class_<DcmLaw>(m, "DcmLaw")
+      .def(
+          "__init__",
+          [](DcmLaw* self, double mass, double b, double r1, double r2, const Vector3& weight) {
+            new (self) DcmLaw{mass, b, r1, r2, weight};
+          },
+          "mass"_a, "b"_a, "r1"_a, "r2"_a, "weight"_a);
+  m.def(
+      "dcm_track",
+      [](const DcmLaw& law, const Vector3& x, const Vector3& dcm, const Vector3& vrp_ref,
+         const Vector3& dcm_ref, const Vector3& force_estimate) {
+        DcmTracking c = dcm_track(law, x, dcm, vrp_ref, dcm_ref, force_estimate);
+        return nb::make_tuple(c.vrp, c.external_force, c.ecmp, c.lean);
+      },
+      "law"_a, "x"_a, "dcm"_a, "vrp_ref"_a, "dcm_ref"_a, "force_estimate"_a);
+
+  nb::class_<DisturbanceObserver>(m, "DisturbanceObserver")
+      .def(nb::init<double, double, const Vector3&, double>(), "mass"_a, "gain"_a,
+           "initial_velocity"_a, "force_limit"_a)
+      .def(
+          "estimate_from",
+          [](DisturbanceObserver& self, const Vector3& velocity) -> Vector3 {
+            return self.estimate_from(velocity);
+          },
+          "velocity"_a)
+      .def("advance", &DisturbanceObserver::advance, "known_force"_a, "dt"_a)
+      .def_prop_ro("estimate",
+                   [](const DisturbanceObserver& self) -> Vector3 { return self.estimate(); });
+
+  nb::class_<CompiledTicks>(m, "CompiledTicks")
+      .def("event_due", &CompiledTicks::event_due, "t"_a)
+      .def_prop_ro("diagnostic_size", &CompiledTicks::diagnostic_size);
+
+  nb::class_<WalkerTick, CompiledTicks>(m, "WalkerTick")
+      .def(nb::init<const DcmLaw&, double, bool, const DisturbanceObserver&, double, bool>(),
+           "law"_a, "dz_vrp"_a, "leaning"_a, "observer"_a, "adjustment_period"_a,
+           "keep_snapshots"_a)
+      .def("set_phase", &WalkerTick::set_phase, "phase"_a, "valid_from"_a, "valid_until"_a)
+      .def("set_next_placement", &WalkerTick::set_next_placement, "time"_a)
+      .def("set_adjusting", &WalkerTick::set_adjusting, "adjusting"_a)
+      .def("restart_adjustments", &WalkerTick::restart_adjustments)
+      .def(
+          "tick",
+          [](WalkerTick& self, double t, const Vector3& x, const Vector3& velocity,
+             const Vector3& applied) {
+            Eigen::Matrix<double, walker_diagnostic_rows, 3, Eigen::RowMajor> diagnostics;
+            const Vector3 force = self.tick(t, x, velocity, applied, diagnostics.data());
+            return nb::make_tuple(force, Rows(diagnostics));
+          },
+          "t"_a, "x"_a, "velocity"_a, "applied"_a)
+      .def_prop_ro("last_time", &WalkerTick::last_time)
+      .def_prop_ro("last_force", [](const WalkerTick& self) -> Vector3 { return self.last_force(); })
+      .def_prop_ro("adjustment_due", &WalkerTick::adjustment_due)
+      .def_prop_ro("snapshot", [](const WalkerTick& self) -> nb::object {
+        const auto& s = self.snapshot();
+        if (!s) return nb::none();
+        return nb::make_tuple(s->time, s->position, s->velocity, s->force_estimate);
+      });
+
+  nb::class_<PointMassLoop>(m, "PointMassLoop")
+      .def(nb::init<double, double, Eigen::Index, bool, const Vector3&, const Vector3&,
+                    const Vector3&, Rows3, Rows3, int>(),
+           "mass"_a, "dt"_a, "steps"_a, "project"_a, "position"_a, "velocity"_a, "gravity"_a,
+           "forces"_a, "kicks"_a, "diagnostic_size"_a)
+      .def_prop_ro("tick", &PointMassLoop::tick)
+      .def_prop_ro("time", &PointMassLoop::time)
+      .def_prop_ro("position", [](const PointMassLoop& s) -> Vector3 { return s.position(); })
+      .def_prop_ro("velocity", [](const PointMassLoop& s) -> Vector3 { return s.velocity(); })
+      .def_prop_ro("applied", [](const PointMassLoop& s) -> Vector3 { return s.applied(); })
+      .def(
+          "record",
+          [](PointMassLoop& self, const Vector3& desired, const std::optional<Vector3>& foot,
+             const std::optional<Eigen::VectorXd>& diagnostics) {
+            self.record(desired, foot, diagnostics ? diagnostics->data() : nullptr);
+          },
+          "desired"_a, "foot"_a.none(), "diagnostics"_a.none())
+      .def("advance", &PointMassLoop::advance)
+      .def("run", &PointMassLoop::run, "controller"_a, "until"_a)
+      .def_prop_ro("times", &PointMassLoop::times, nb::rv_policy::reference_internal)
+      .def_prop_ro("com", &PointMassLoop::com, nb::rv_policy::reference_internal)
+      .def_prop_ro("com_velocity", &PointMassLoop::com_velocity,
+                   nb::rv_policy::reference_internal)
+      .def_prop_ro("stance_foot", &PointMassLoop::stance_foot, nb::rv_policy::reference_internal)
+      .def_prop_ro("applied_force", &PointMassLoop::applied_force,
+                   nb::rv_policy::reference_internal)
+      .def_prop_ro("perturbation", &PointMassLoop::perturbation,
+                   nb::rv_policy::reference_internal)
+      .def_prop_ro("diagnostics", &PointMassLoop::diagnostics, nb::rv_policy::reference_internal);
+}
+
+}  // namespace footfall
