@@ -107,7 +107,7 @@ class WalkingScenario(PerturbedExperiment):
         start = controller.planner.reference(controller.sequence(), 0.0)
         initial = ComState(start.dcm, np.zeros(3))  # at rest on the DCM: no initial error
         log = simulate_point_mass(
-            controller.update,
+            controller,
             initial,
             p.mass,
             self.terrain,

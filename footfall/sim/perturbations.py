@@ -9,6 +9,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
@@ -57,14 +58,19 @@ class Push:
 Perturbation = ForceWindow | ForceRamp | Push
 
 
-def perturbation_force(perturbations: Sequence[Perturbation], t: float) -> FloatArray:
-    """Return the sum of the perturbation forces acting at time ``t`` [s] [N]."""
-    total = np.zeros(3)
+def perturbation_force(perturbations: Sequence[Perturbation], t: npt.ArrayLike) -> FloatArray:
+    """Return the sum of the perturbation forces acting at time ``t`` [s] [N].
+
+    ``t`` may be an array of times: the result then has a row per time, shape t.shape + (3,).
+    """
+    times = np.asarray(t, dtype=np.float64)
+    total = np.zeros((*times.shape, 3))
     for p in perturbations:
-        if isinstance(p, ForceWindow) and p.start <= t < p.end:
-            total += p.force
-        elif isinstance(p, ForceRamp) and t >= p.start:
-            total += min((t - p.start) / (p.end - p.start), 1.0) * p.force
+        if isinstance(p, ForceWindow):
+            total += ((p.start <= times) & (times < p.end))[..., np.newaxis] * p.force
+        elif isinstance(p, ForceRamp):
+            share = np.minimum((times - p.start) / (p.end - p.start), 1.0)
+            total += np.where(times >= p.start, share, 0.0)[..., np.newaxis] * p.force
     return total
 
 

@@ -9,24 +9,50 @@ terrain there. Perturbation forces and pushes are unknown to the controller.
 Integration: fixed step Δt (1 ms by default). The controller's force is held over each
 step (zero-order hold), so the CoM acceleration is constant within a step and the update
 x += ẋΔt + ½ẍΔt², ẋ += ẍΔt is exact for it.
+
+The loop itself (leg force, step, log) is compiled (``footfall._core.PointMassLoop``); a
+controller with compiled ticks (:class:`TickedController`, the DCM walker) runs there too
+between its events, and Python sees only the ticks at which its plan changes.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from footfall import _core
 from footfall._checks import as_positive_duration
 from footfall._typing import FloatArray
-from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState, point_foot_leg_force
+from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState
 from footfall.errors import InfeasibleGaitError, NonFiniteValueError
 from footfall.footsteps import Terrain
 from footfall.sim.perturbations import Perturbation, Push, perturbation_force, pushes_between
 
 Controller = Callable[[float, ComState, FloatArray], CentroidalCommand]
 """update(t [s], CoM state, external force applied over the last step [N]) → command."""
+
+
+@runtime_checkable
+class TickedController(Protocol):
+    """A controller whose ticks between its events may run compiled.
+
+    ``compiled_ticks`` is a ``footfall._core.CompiledTicks`` that gives, until it reports an
+    event due, the same force and diagnostics as ``update`` would, and advances the same
+    state (the walker's :attr:`~footfall.walking.WalkingController.compiled_ticks`); None
+    where every tick needs ``update``. The stance foot does not change between events.
+    """
+
+    @property
+    def compiled_ticks(self) -> _core.CompiledTicks | None:
+        """The compiled ticks, or None."""
+        ...
+
+    def update(self, t: float, com: ComState, applied: FloatArray) -> CentroidalCommand:
+        """Return the command at ``t`` [s], as a :data:`Controller` does."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -49,34 +75,34 @@ class FallCriteria:
 class SimulationLog:
     """Time series of a point-mass run, one row per control tick."""
 
-    time: list[float] = field(default_factory=list)
-    com: list[FloatArray] = field(default_factory=list)
-    com_velocity: list[FloatArray] = field(default_factory=list)
-    stance_foot: list[FloatArray] = field(default_factory=list)
-    applied_force: list[FloatArray] = field(default_factory=list)
-    perturbation: list[FloatArray] = field(default_factory=list)
-    diagnostics: dict[str, list[FloatArray]] = field(default_factory=dict)
-    footholds: FloatArray = field(default_factory=lambda: np.zeros((0, 3)))
+    time: FloatArray
+    com: FloatArray
+    com_velocity: FloatArray
+    stance_foot: FloatArray  # NaN in flight
+    applied_force: FloatArray
+    perturbation: FloatArray
+    diagnostics: dict[str, FloatArray]
+    footholds: FloatArray
     fell: bool = False
     fall_reason: str = ""
 
     def arrays(self) -> dict[str, FloatArray]:
         """Return every series as an array, diagnostics included."""
         series = {
-            "time": np.array(self.time),
-            "com": np.array(self.com),
-            "com_velocity": np.array(self.com_velocity),
-            "stance_foot": np.array(self.stance_foot),
-            "applied_force": np.array(self.applied_force),
-            "perturbation": np.array(self.perturbation),
+            "time": self.time,
+            "com": self.com,
+            "com_velocity": self.com_velocity,
+            "stance_foot": self.stance_foot,
+            "applied_force": self.applied_force,
+            "perturbation": self.perturbation,
             "footholds": self.footholds,
         }
-        series.update({name: np.array(values) for name, values in self.diagnostics.items()})
+        series.update(self.diagnostics)
         return series
 
 
 def simulate_point_mass(
-    controller: Controller,
+    controller: Controller | TickedController,
     initial: ComState,
     mass: float,
     terrain: Terrain,
@@ -93,7 +119,8 @@ def simulate_point_mass(
     ----------
     controller
         Called once per step with the time, the true CoM state and the external force the
-        leg applied over the previous step.
+        leg applied over the previous step; or a :class:`TickedController`, whose compiled
+        ticks run between its events without Python.
     initial
         CoM state at t = 0.
     mass
@@ -107,23 +134,45 @@ def simulate_point_mass(
     step = as_positive_duration(dt, "dt")
     steps = round(as_positive_duration(duration, "duration") / step)
     falls = falls or FallCriteria()
-    half_step_squared = 0.5 * step**2
-    # x and ẋ are new arrays each tick, never changed in place: the log keeps them as rows.
-    x, xd = initial.position.copy(), initial.velocity.copy()
-    log = SimulationLog()
-    feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
-    force = _ZERO
-    kicks = _push_ticks([p for p in perturbations if isinstance(p, Push)], step)
+    if isinstance(controller, TickedController):
+        update, compiled = controller.update, controller.compiled_ticks
+    else:
+        update, compiled = controller, None
+    times = np.arange(steps + 1) * step  # t = k Δt, as each tick computes it
     forces = [p for p in perturbations if not isinstance(p, Push)]
-    checked = 0  # ticks checked for a fall
-    for k in range(steps + 1):
-        t = k * step
+    pushes = [p for p in perturbations if isinstance(p, Push)]
+    loop = _core.PointMassLoop(
+        mass=mass,
+        dt=step,
+        steps=steps,
+        project=project,
+        position=initial.position,
+        velocity=initial.velocity,
+        gravity=GRAVITY_VECTOR,
+        forces=perturbation_force(forces, times) if forces else _NO_ROWS,
+        kicks=_push_kicks(pushes, step, steps) if pushes else _NO_ROWS,
+        diagnostic_size=0 if compiled is None else compiled.diagnostic_size,
+    )
+    run = _Run(loop, terrain, falls)
+    feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
+    reported = 0  # the thousands of ticks reported to ``progress``
+    while True:
+        if compiled is not None and loop.tick < steps:
+            until = min(run.checked + FALL_CHECK_TICKS, steps)
+            loop.run(compiled, until)
+            if loop.tick == until < steps:  # no event: the batch is done
+                if run.check(loop.tick):
+                    break
+                continue
+        k = loop.tick  # the controller's own update: an event, the last tick, or no compiled tick
         try:
-            command = controller(t, ComState.unchecked(x, xd), force)
+            command = update(
+                k * step, ComState.unchecked(loop.position, loop.velocity), loop.applied
+            )
         except InfeasibleGaitError as error:
-            log.fell, log.fall_reason = True, f"no feasible plan: {error}"
+            run.fell, run.fall_reason = True, f"no feasible plan: {error}"
             break
-        force, foot = _ZERO, _NO_FOOT
+        foot = None
         if command.support:
             index = command.support[0]
             if index not in feet:  # touch-down: the foot lands on the terrain
@@ -131,60 +180,124 @@ def simulate_point_mass(
                 height = terrain.height_at(target[0], target[1])
                 feet[index] = (k, np.array([target[0], target[1], height]))
             foot = feet[index][1]
-            desired = command.external_force
-            force = point_foot_leg_force(desired, x, foot) if project else desired.copy()
-        disturbance = perturbation_force(forces, t) if forces else _ZERO
-        log.time.append(t)
-        log.com.append(x)
-        log.com_velocity.append(xd)
-        log.stance_foot.append(foot)
-        log.applied_force.append(force)
-        log.perturbation.append(disturbance)
-        for name, value in command.diagnostics.items():
-            log.diagnostics.setdefault(name, []).append(value)
-        if k == steps or k - checked >= FALL_CHECK_TICKS:
-            checked = _check_falls(log, terrain, falls, checked)
-        if log.fell or k == steps:
+        loop.record(command.external_force, foot, run.diagnostics(command, compiled is not None))
+        if (k == steps or k + 1 - run.checked >= FALL_CHECK_TICKS) and run.check(k + 1):
             break
-        # Zero terms skipped (a tick without perturbation, a flight): the same accelerations.
-        total = force if disturbance is _ZERO else force + disturbance
-        acceleration = GRAVITY_VECTOR if total is _ZERO else total / mass + GRAVITY_VECTOR
-        x = x + step * xd + half_step_squared * acceleration
-        xd = xd + step * acceleration
-        kick = kicks.get(k)
-        if kick is not None:
-            xd = xd + kick
-        if progress is not None and k % 1000 == 0:
-            progress(k / steps)
-    if log.fell and log.fall_reason.startswith("no feasible plan"):
-        _check_falls(log, terrain, falls, checked)  # a fall may have come first
-    landed = len(log.time)
-    log.footholds = np.array([feet[i][1] for i in sorted(feet) if feet[i][0] < landed]).reshape(
-        -1, 3
-    )
-    return log
+        if k == steps:
+            break
+        loop.advance()
+        if progress is not None and loop.tick // 1000 > reported:
+            reported = loop.tick // 1000
+            progress(loop.tick / steps)
+    if run.fell and run.fall_reason.startswith("no feasible plan"):
+        run.check(loop.tick)  # a fall may have come first
+    return run.log(feet)
 
 
-def _push_ticks(pushes: Sequence[Push], step: float) -> dict[int, FloatArray]:
-    """Return the summed velocity change [m/s] of the pushes that end each tick, by tick.
+class _Run:
+    """The log of one run as its loop fills it: fall checks, the diagnostics' layout."""
+
+    def __init__(self, loop: _core.PointMassLoop, terrain: Terrain, falls: FallCriteria) -> None:
+        self.loop = loop
+        self.terrain = terrain
+        self.falls = falls
+        self.checked = 0  # rows checked for a fall
+        self.kept: int | None = None  # rows kept once a fall cut the log
+        self.fell = False
+        self.fall_reason = ""
+        self._layout: tuple[tuple[str, tuple[int, ...]], ...] | None = None  # compiled only
+        self._series: dict[str, list[FloatArray]] = {}  # of a controller without compiled ticks
+
+    def diagnostics(self, command: CentroidalCommand, compiled: bool) -> FloatArray | None:
+        """Return the row of the command's diagnostics for a compiled log, or keep them."""
+        if not compiled:
+            for name, value in command.diagnostics.items():
+                self._series.setdefault(name, []).append(value)
+            return None
+        if self._layout is None:
+            self._layout = tuple((n, np.shape(v)) for n, v in command.diagnostics.items())
+        return np.concatenate([np.ravel(command.diagnostics[n]) for n, _ in self._layout])
+
+    def check(self, rows: int) -> bool:
+        """Check the rows from the last check up to ``rows`` for a fall; cut the log at the first.
+
+        A tick whose CoM is too close to the ground counts as that, even if its leg is also
+        overstretched. Returns whether the robot fell.
+
+        Raises
+        ------
+        NonFiniteValueError
+            The CoM state became NaN or infinite before any fall (the controller commanded
+            such a force).
+        """
+        start, loop = self.checked, self.loop
+        if self.kept is not None or rows <= start:
+            return self.kept is not None
+        com, velocity = loop.com[start:rows], loop.com_velocity[start:rows]
+        finite = np.isfinite(com).all(axis=1) & np.isfinite(velocity).all(axis=1)
+        good = int(np.argmin(finite)) if not finite.all() else len(com)  # before any non-finite
+        com = com[:good]
+        leg = com - loop.stance_foot[start : start + good]  # NaN in flight: no fall
+        too_low = com[:, 2] - self.terrain.height(com[:, 0], com[:, 1]) < self.falls.min_height
+        overstretched = np.einsum("ij,ij->i", leg, leg) > self.falls.max_leg_length**2
+        fallen = np.nonzero(too_low | overstretched)[0]
+        self.checked = rows
+        if fallen.size == 0:
+            if good < finite.size:
+                at = loop.times[start + good]
+                raise NonFiniteValueError(f"the CoM state became NaN or infinite at t = {at} s")
+            return False
+        first = int(fallen[0])
+        self.kept = start + first + 1
+        self.fell = True
+        self.fall_reason = "CoM too close to the ground" if too_low[first] else "leg overstretched"
+        return True
+
+    def log(self, feet: dict[int, tuple[int, FloatArray]]) -> SimulationLog:
+        """Return the log of the rows recorded (cut at a fall), with the feet that landed."""
+        loop = self.loop
+        rows = self.kept if self.kept is not None else self.checked
+        diagnostics = {name: np.array(values[:rows]) for name, values in self._series.items()}
+        if self._layout is not None:
+            block, column = loop.diagnostics[:rows], 0
+            for name, shape in self._layout:
+                width = int(np.prod(shape))
+                diagnostics[name] = block[:, column : column + width].reshape(rows, *shape).copy()
+                column += width
+        footholds = [feet[i][1] for i in sorted(feet) if feet[i][0] < rows]
+        return SimulationLog(
+            time=loop.times[:rows].copy(),
+            com=loop.com[:rows].copy(),
+            com_velocity=loop.com_velocity[:rows].copy(),
+            stance_foot=loop.stance_foot[:rows].copy(),
+            applied_force=loop.applied_force[:rows].copy(),
+            perturbation=loop.perturbation[:rows].copy(),
+            diagnostics=diagnostics,
+            footholds=np.array(footholds).reshape(-1, 3),
+            fell=self.fell,
+            fall_reason=self.fall_reason,
+        )
+
+
+def _push_kicks(pushes: Sequence[Push], step: float, steps: int) -> FloatArray:
+    """Return the summed velocity change [m/s] of the pushes that end each tick, per tick.
 
     Tick k, from t = k Δt, ends with the pushes of t ≤ time < t + Δt, the test of
-    :func:`~footfall.sim.perturbations.pushes_between` made here once for the ticks near
-    each push instead of at every tick.
+    :func:`~footfall.sim.perturbations.pushes_between` made here for the ticks near each
+    push only. Shape (steps + 1, 3).
     """
-    ticks: dict[int, FloatArray] = {}
+    kicks = np.zeros((steps + 1, 3))
+    done: set[int] = set()
     for push in pushes:
         near = round(push.time / step)
-        for k in range(max(0, near - 2), near + 3):
-            if k not in ticks and k * step <= push.time < k * step + step:
-                ticks[k] = pushes_between(pushes, k * step, k * step + step)
-    return ticks
+        for k in range(max(0, near - 2), min(near + 3, steps + 1)):
+            if k not in done and k * step <= push.time < k * step + step:
+                kicks[k] = pushes_between(pushes, k * step, k * step + step)
+                done.add(k)
+    return kicks
 
 
-_ZERO = np.zeros(3)
-_ZERO.flags.writeable = False  # shared by the log's rows
-_NO_FOOT = np.full(3, np.nan)  # the stance foot of a tick in flight
-_NO_FOOT.flags.writeable = False
+_NO_ROWS = np.zeros((0, 3))  # no perturbation force, or no push
 
 FALL_CHECK_TICKS = 50
 """Ticks between fall checks, each over the ticks since the last.
@@ -194,42 +307,3 @@ terrain evaluates arrays about as fast as one point); a fall found inside a batc
 log back to its first tick, so the run ends where a check at every tick would have ended
 it.
 """
-
-
-def _check_falls(log: SimulationLog, terrain: Terrain, falls: FallCriteria, checked: int) -> int:
-    """Check the ticks from ``checked`` on for a fall; cut the log at the first.
-
-    A tick whose CoM is too close to the ground counts as that, even if its leg is also
-    overstretched. Returns the number of ticks checked.
-
-    Raises
-    ------
-    NonFiniteValueError
-        The CoM state became NaN or infinite before any fall (the controller commanded
-        such a force).
-    """
-    com = np.array(log.com[checked:])
-    if com.size == 0:
-        return checked
-    velocity = np.array(log.com_velocity[checked:])
-    finite = np.isfinite(com).all(axis=1) & np.isfinite(velocity).all(axis=1)
-    rows = int(np.argmin(finite)) if not finite.all() else len(com)  # before any non-finite
-    com = com[:rows]
-    leg = com - np.array(log.stance_foot[checked : checked + rows])  # NaN in flight: no fall
-    too_low = com[:, 2] - terrain.height(com[:, 0], com[:, 1]) < falls.min_height
-    overstretched = np.einsum("ij,ij->i", leg, leg) > falls.max_leg_length**2
-    fallen = np.nonzero(too_low | overstretched)[0]
-    if fallen.size == 0:
-        if rows < finite.size:
-            at = log.time[checked + rows]
-            raise NonFiniteValueError(f"the CoM state became NaN or infinite at t = {at} s")
-        return len(log.com)
-    first = int(fallen[0])
-    end = checked + first + 1
-    del log.time[end:]
-    arrays = [log.com, log.com_velocity, log.stance_foot, log.applied_force, log.perturbation]
-    for values in [*arrays, *log.diagnostics.values()]:
-        del values[end:]
-    log.fell = True
-    log.fall_reason = "CoM too close to the ground" if too_low[first] else "leg overstretched"
-    return end
