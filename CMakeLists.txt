@@ -56,10 +56,11 @@ target_compile_options(daqp PRIVATE -O3 -fassociative-math -fno-signed-zeros -fn
 set_target_properties(daqp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/core/daqp_qp.cpp
-                    src/core/bind_reduced.cpp src/core/walking.cpp src/core/point_mass.cpp)
+                    src/core/bind_reduced.cpp src/core/walking.cpp src/core/running.cpp
+                    src/core/point_mass.cpp)
 # The reduced models' ticks round as NumPy's element-wise operations do (no fused
 # multiply-adds), so that a run does not depend on which of them computed a tick.
-set_source_files_properties(src/core/walking.cpp src/core/point_mass.cpp
+set_source_files_properties(src/core/walking.cpp src/core/running.cpp src/core/point_mass.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)
 target_compile_definitions(_core PRIVATE FOOTFALL_DAQP_VERSION="${DAQP_VERSION}")

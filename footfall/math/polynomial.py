@@ -61,14 +61,6 @@ def _falling_factorials(order: int) -> FloatArray:
     return table
 
 
-@lru_cache(maxsize=64)
-def _row_constants(order: int, derivative: int) -> tuple[FloatArray, FloatArray]:
-    """Return k!/(k − d)! (0 for k < d) and max(k − d, 0) for k = 0 ... n."""
-    powers = np.arange(order + 1)
-    falling = _falling_factorials(order)[derivative] if derivative <= order else np.zeros(order + 1)
-    return falling, np.maximum(powers - derivative, 0).astype(np.float64)
-
-
 def _time_matrix(tau: FloatArray, derivatives: npt.NDArray[np.int_], order: int) -> FloatArray:
     """Rows t⁽ᵈⁱ⁾(τᵢ)ᵀ of (3.3) for 1-D τ and d of equal length; d > n gives a zero row."""
     powers = np.arange(order + 1)
@@ -99,9 +91,8 @@ def time_vector(t: npt.ArrayLike, order: int, derivative: int = 0) -> FloatArray
     """
     if order < 0 or derivative < 0:
         raise InvalidInputError(f"order and derivative must be >= 0, got {order}, {derivative}")
-    if isinstance(t, float | int):  # scalar fast path: planners call this in their inner loops
-        falling, exponents = _row_constants(order, derivative)
-        row: FloatArray = falling * float(t) ** exponents
+    if isinstance(t, float | int):  # planners call this in their inner loops: the compiled one
+        row: FloatArray = _core.time_vector(float(t), order, derivative)
         return row
     times = np.asarray(t, dtype=np.float64)
     flat = times.reshape(-1)

@@ -22,9 +22,10 @@ from enum import Enum
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
-from footfall.centroidal import CentroidalCommand, ComState
+from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState
 from footfall.errors import InfeasibleGaitError, InvalidGainError, InvalidInputError
 from footfall.math import time_vector
 from footfall.running.crossover import avoid_cross_over, keep_side
@@ -44,7 +45,6 @@ from footfall.running.targeting import (
     vertical_preview,
 )
 from footfall.running.vertical import VerticalPlan
-from footfall.walking.dcm import gravity_force
 
 
 class RunningPhase(str, Enum):
@@ -168,9 +168,13 @@ def _read_only(array: FloatArray) -> FloatArray:
     return array
 
 
-_IN_STANCE = _read_only(np.array([1.0]))
-_IN_FLIGHT = _read_only(np.array([0.0]))
-_NO_FORCE = _read_only(np.zeros(3))
+DIAGNOSTICS = {
+    "in_stance": slice(0, 1),  # 1 in stance, 0 in flight
+    "stance_index": slice(1, 2),
+    "target": slice(2, 5),  # the next foothold [m]
+    "touchdown_height": slice(5, 6),  # [m] the CoM's at the coming touch-down
+}
+"""The rows of a running command's diagnostics in the compiled tick's, each an array."""
 
 ON_FLIGHT = 1e-9
 """Largest difference [m], [m/s] of a state from the planned ballistic flight to reuse its plan."""
@@ -215,7 +219,9 @@ class RunningController:
         self.stance_index = 0
         self.placed: list[FloatArray] = []
         self.target = reference.foothold(0, 0.0).position
-        self._touchdown_height = -math.inf  # no touch-down before the first preview
+        # The tick between events: the stance force, the flight's touch-down height, the
+        # last state; no touch-down before the first preview (height −inf).
+        self._tick = _core.RunnerTick(parameters.mass, GRAVITY_VECTOR, touchdown_from_height)
         self._stance_start = 0.0
         self._stance_plan: _Plan | None = None
         self._next_plan: _Plan | None = None
@@ -226,19 +232,25 @@ class RunningController:
         self._vertical_start = 0.0  # [s] into the stance
         self._apex = 0.0  # [m] the stance's flight aims at
         self._impact_pending = False  # the vertical plan is still the touch-down's
-        self._weight_support = -gravity_force(parameters.mass)  # [N]
         self._placed_heading = 0.0  # [rad] of travel at the last placed foothold
         self._footholds = _read_only(self.target.reshape(1, 3).copy())  # placed, then previewed [m]
-        self._index_row = _read_only(np.array([0.0]))  # diagnostics, made when they change
-        self._height_row = _read_only(np.array([self._touchdown_height]))
-        self._previous: tuple[float, FloatArray, FloatArray] | None = None  # last (t, x, v)
         self._takeoff: float | None = None  # [s] start of the current flight
         self._takeoff_gait: tuple[float, GaitParameters] | None = None  # (take-off, its gait)
 
     @property
     def touchdown_height(self) -> float:
         """The CoM height [m] below which the coming touch-down happens (−inf before a preview)."""
-        return self._touchdown_height
+        return self._tick.touchdown_height
+
+    @property
+    def compiled_ticks(self) -> _core.RunnerTick | None:
+        """The compiled tick that stands for :meth:`update` until its next event.
+
+        For a point-mass simulator that runs the ticks between events itself
+        (:func:`~footfall.sim.point_mass.simulate_point_mass`); None when the preview is
+        solved every tick (``preview_every_tick``).
+        """
+        return None if self.preview_every_tick else self._tick
 
     @property
     def touchdown_time(self) -> float:
@@ -472,68 +484,65 @@ class RunningController:
 
     # -- control --------------------------------------------------------------------------
 
-    def update(self, t: float, com: ComState) -> CentroidalCommand:
-        """Return the command at time ``t`` [s] for the measured CoM state."""
+    def update(
+        self, t: float, com: ComState, applied_external_force: npt.ArrayLike | None = None
+    ) -> CentroidalCommand:
+        """Return the command at time ``t`` [s] for the measured CoM state.
+
+        ``applied_external_force`` is not used (BID running has no disturbance observer);
+        it makes the runner a point-mass simulator's controller as the walker is.
+        """
         time = as_scalar(t, "t")
         x, v = com.position, com.velocity
         eager = self.preview_every_tick
+        tick = self._tick
+        previous = None if eager else tick.previous  # the last tick's (t, x, v)
         if self.phase is RunningPhase.STANCE and time - self._stance_start >= self._stance_time():
-            if not eager and self._previous is not None:
-                self._predict_next(*self._previous)  # as the last stance tick would have
+            if previous is not None:
+                self._predict_next(*previous)  # as the last stance tick would have
             self.phase = RunningPhase.FLIGHT
             self.stance_index += 1
             self._takeoff = time
-            self._touchdown_height = -math.inf  # no touch-down before this flight's preview
+            tick.set_touchdown_height(-math.inf)  # no touch-down before this flight's preview
             if self._next_plan is not None:
                 self.target = self._next_plan.feet[0]
         if (
             self.touchdown_from_height
             and self.phase is RunningPhase.FLIGHT
-            and x[2] < self._touchdown_height
+            and x[2] < tick.touchdown_height
             and v[2] < 0.0
         ):
-            if not eager and self._previous is not None:
-                self.target = self._flight_plan(*self._previous)[0].feet[0]  # as the last tick
+            if previous is not None:
+                self.target = self._flight_plan(*previous)[0].feet[0]  # as the last tick
             self._touch_down(time, x, v)
         if self.phase is RunningPhase.FLIGHT:
-            force = _NO_FORCE
             if self._takeoff is None:
                 self._takeoff = time  # the run starts in flight
             if eager or self.parameters.max_touchdown_leg is not None:
-                plan, self._touchdown_height = self._flight_plan(time, x, v)
+                plan, height = self._flight_plan(time, x, v)
                 self.target = plan.feet[0]
+                flight = self._flight
+                assert flight is not None
+                tick.hold_flight(height, flight.time, flight.position, flight.velocity, ON_FLIGHT)
             else:  # the guarded touch-down height (6.8) needs no preview
-                floor = float(self.target[2])
-                self._touchdown_height = floor + relative_touchdown_height(
-                    x[2],
-                    v[2],
-                    floor,
+                tick.begin_guarded_flight(
+                    float(self.target[2]),
                     self._flight_gait(self._takeoff).touchdown_height,
                     self.parameters.min_apex_clearance,
                 )
         else:
             self._replan_after_impact(time, float(x[2]), float(v[2]))
-            force = self._stance_force(time)
             if eager:
                 self._predict_next(time, x, v)
-        if not eager:
-            self._previous = (time, x.copy(), v.copy())
+        tick.show(float(self.stance_index), self._footholds[len(self.placed)])
+        force, diagnostics = tick.tick(time, x, v)
         in_stance = self.phase is RunningPhase.STANCE
-        if self._touchdown_height != self._height_row[0]:
-            self._height_row = _read_only(np.array([self._touchdown_height]))
-        if self.stance_index != self._index_row[0]:
-            self._index_row = _read_only(np.array([float(self.stance_index)]))
         return CentroidalCommand(
             external_force=force,
             support=(self.stance_index,) if in_stance else (),
             footholds=self._footholds,
             phase=self.stance_index,
-            diagnostics={
-                "in_stance": _IN_STANCE if in_stance else _IN_FLIGHT,
-                "stance_index": self._index_row,
-                "target": self._footholds[len(self.placed)],
-                "touchdown_height": self._height_row,
-            },
+            diagnostics={name: diagnostics[rows] for name, rows in DIAGNOSTICS.items()},
         )
 
     def _set_upcoming(self, feet: FloatArray) -> None:
@@ -588,6 +597,14 @@ class RunningController:
         self._set_upcoming(plan.feet[1:])
         self._stance_start = t
         self.phase = RunningPhase.STANCE
+        self._tick.begin_stance(
+            t,
+            self._stance_time(),
+            self._stance_polynomial,
+            self._vertical.coefficients,
+            0.0,
+            self.parameters.impact_replan,
+        )
 
     def _replan_after_impact(self, t: float, z: float, vz: float) -> None:
         """Plan the vertical (6.22), (6.17) again from (z [m], ż [m/s]) at ``t`` [s], once.
@@ -602,23 +619,11 @@ class RunningController:
         self._impact_pending = False
         try:
             self._vertical = VerticalPlan.through(z, vz, self._stance_time() - t_s, self._apex)
+            self._vertical_start = t_s
         except InfeasibleGaitError:
-            return
-        self._vertical_start = t_s
-
-    def _stance_force(self, t: float) -> FloatArray:
-        """Return F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) of the stance plan.
-
-        Frozen at touch-down; its vertical planned once more after an impact
-        (``impact_replan``).
-        """
-        t_s = t - self._stance_start
+            pass  # the touch-down's plan goes on
         assert self._vertical is not None
-        # ndarray.dot: the product of @ at half its call cost on a tick's small arrays.
-        horizontal = self._stance_polynomial.dot(time_vector(t_s, ORDER, 2))
-        vertical = self._vertical.evaluate(t_s - self._vertical_start, 2)
-        acceleration = np.array([horizontal[0], horizontal[1], vertical])
-        return self.parameters.mass * acceleration + self._weight_support
+        self._tick.set_vertical(self._vertical.coefficients, self._vertical_start)
 
     def _predict_next(self, t: float, x: FloatArray, v: FloatArray) -> None:
         """Predict the take-off by (6.43) and solve the next preview."""

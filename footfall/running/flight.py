@@ -4,6 +4,9 @@ In flight the CoM is ballistic, x(t) = x₀ + ẋ₀ t + g t²/2 (6.3), ẋ(t) =
 apex comes after Δt_apex = ż/g (6.5), the touch-down at height z_TD after Δt_TD (6.6), and
 the touch-down state follows (6.7). The relative touch-down height is limited by (6.8) so
 that the apex stays at least Δ_apex,TD,min above it and (6.6) stays real.
+
+(6.3)–(6.4), (6.8) and (6.14) are computed by the compiled core, whose runner tick
+evaluates them in flight.
 """
 
 from __future__ import annotations
@@ -14,6 +17,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY, GRAVITY_VECTOR
 from footfall.errors import InfeasibleGaitError
@@ -30,7 +34,7 @@ def ballistic_state(position: npt.ArrayLike, velocity: npt.ArrayLike, t: float) 
     """Return the CoM state after ``t`` [s] of flight (6.3)–(6.4)."""
     x0 = np.asarray(position, dtype=np.float64)
     v0 = np.asarray(velocity, dtype=np.float64)
-    return CartesianState(x0 + v0 * t + 0.5 * t**2 * GRAVITY_VECTOR, v0 + t * GRAVITY_VECTOR)
+    return CartesianState(*_core.ballistic_state(x0, v0, float(t), GRAVITY_VECTOR))
 
 
 def time_to_apex(vertical_velocity: float) -> float:
@@ -40,7 +44,7 @@ def time_to_apex(vertical_velocity: float) -> float:
 
 def apex_height(height: float, vertical_velocity: float) -> float:
     """Return the apex height z + ż²/(2g) [m] of the current flight (6.14)."""
-    return height + vertical_velocity**2 / (2.0 * GRAVITY)
+    return _core.apex_height(height, vertical_velocity, GRAVITY)
 
 
 def time_to_touchdown(height: float, vertical_velocity: float, touchdown_height: float) -> float:
@@ -80,4 +84,6 @@ def relative_touchdown_height(
     min_apex_clearance: float,
 ) -> float:
     """Return Δz_TD = min(Δz_TD,des, z − z_floor + ż²/(2g) − Δ_apex,TD,min) [m] (6.8)."""
-    return min(desired, apex_height(height, vertical_velocity) - floor - min_apex_clearance)
+    return _core.relative_touchdown_height(
+        height, vertical_velocity, floor, desired, min_apex_clearance, GRAVITY
+    )

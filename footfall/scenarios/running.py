@@ -293,7 +293,7 @@ class RunningScenario(Experiment):
         controller = RunningController(self.reference, variant.parameters, preview_every_tick=False)
         p = variant.parameters
         log = simulate_point_mass(
-            lambda t, com, _: controller.update(t, com),
+            controller,
             self.initial,
             p.mass,
             self.terrain,

@@ -5,6 +5,7 @@
 #include <nanobind/stl/tuple.h>
 
 #include "point_mass.hpp"
+#include "running.hpp"
 #include "walking.hpp"
 
 namespace nb = nanobind;
@@ -81,7 +82,7 @@ void bind_reduced(nb::module_& m) {
                    [](const DisturbanceObserver& self) -> Vector3 { return self.estimate(); });
 
   nb::class_<CompiledTicks>(m, "CompiledTicks")
-      .def("event_due", &CompiledTicks::event_due, "t"_a)
+      .def("event_due", &CompiledTicks::event_due, "t"_a, "x"_a, "velocity"_a)
       .def_prop_ro("diagnostic_size", &CompiledTicks::diagnostic_size);
 
   nb::class_<WalkerTick, CompiledTicks>(m, "WalkerTick")
@@ -108,6 +109,46 @@ void bind_reduced(nb::module_& m) {
         const auto& s = self.snapshot();
         if (!s) return nb::none();
         return nb::make_tuple(s->time, s->position, s->velocity, s->force_estimate);
+      });
+
+  m.def("time_vector", &time_vector, "t"_a, "order"_a, "derivative"_a);
+  m.def(
+      "ballistic_state",
+      [](const Vector3& position, const Vector3& velocity, double t, const Vector3& gravity) {
+        CartesianState s = ballistic_state(position, velocity, t, gravity);
+        return nb::make_tuple(s.position, s.velocity);
+      },
+      "position"_a, "velocity"_a, "t"_a, "gravity"_a);
+  m.def("apex_height", &apex_height, "height"_a, "vertical_velocity"_a, "g"_a);
+  m.def("relative_touchdown_height", &relative_touchdown_height, "height"_a,
+        "vertical_velocity"_a, "floor"_a, "desired"_a, "min_apex_clearance"_a, "g"_a);
+
+  nb::class_<RunnerTick, CompiledTicks>(m, "RunnerTick")
+      .def(nb::init<double, const Vector3&, bool>(), "mass"_a, "gravity"_a,
+           "touchdown_from_height"_a)
+      .def("begin_stance", &RunnerTick::begin_stance, "start"_a, "stance_time"_a,
+           "horizontal"_a, "vertical"_a, "vertical_start"_a, "replan_at"_a.none())
+      .def("set_vertical", &RunnerTick::set_vertical, "vertical"_a, "vertical_start"_a)
+      .def("begin_guarded_flight", &RunnerTick::begin_guarded_flight, "floor"_a, "desired"_a,
+           "min_apex_clearance"_a)
+      .def("hold_flight", &RunnerTick::hold_flight, "touchdown_height"_a, "t0"_a, "x0"_a,
+           "v0"_a, "tolerance"_a)
+      .def("show", &RunnerTick::show, "index"_a, "target"_a)
+      .def("set_touchdown_height", &RunnerTick::set_touchdown_height, "height"_a)
+      .def("stance_force", &RunnerTick::stance_force, "t"_a)
+      .def(
+          "tick",
+          [](RunnerTick& self, double t, const Vector3& x, const Vector3& velocity) {
+            Eigen::Matrix<double, runner_diagnostic_size, 1> diagnostics;
+            const Vector3 force = self.tick(t, x, velocity, Vector3::Zero(), diagnostics.data());
+            return nb::make_tuple(force, Eigen::VectorXd(diagnostics));
+          },
+          "t"_a, "x"_a, "velocity"_a)
+      .def_prop_ro("touchdown_height", &RunnerTick::touchdown_height)
+      .def_prop_ro("previous", [](const RunnerTick& self) -> nb::object {
+        const auto& p = self.previous();
+        if (!p) return nb::none();
+        return nb::make_tuple(std::get<0>(*p), std::get<1>(*p), std::get<2>(*p));
       });
 
   nb::class_<PointMassLoop>(m, "PointMassLoop")

@@ -80,7 +80,7 @@ void PointMassLoop::run(CompiledTicks& controller, Eigen::Index until) {
   Eigen::RowVectorXd row(diagnostics_.cols());
   while (tick_ < until) {
     const double t = time();
-    if (controller.event_due(t)) return;
+    if (controller.event_due(t, position_, velocity_)) return;
     const Vector3 desired = controller.tick(t, position_, velocity_, applied_, row.data());
     record(desired, foot_, row.data());
     advance();

@@ -17,8 +17,9 @@ Vector3 point_foot_leg_force(const Vector3& desired, const Vector3& com, const V
 class CompiledTicks {
  public:
   virtual ~CompiledTicks() = default;
-  // Whether the tick at t [s] needs the controller's Python update (a plan changes).
-  virtual bool event_due(double t) const = 0;
+  // Whether the tick at t [s] in the CoM state (x [m], ẋ [m/s]) needs the controller's
+  // Python update (its plan changes).
+  virtual bool event_due(double t, const Vector3& x, const Vector3& velocity) const = 0;
   // F_ext,des [N] at t for the CoM state; the diagnostics' diagnostic_size() values written.
   virtual Vector3 tick(double t, const Vector3& x, const Vector3& velocity,
                        const Vector3& applied, double* diagnostics) = 0;

@@ -111,7 +111,7 @@ void WalkerTick::restart_adjustments() {
   snapshot_.reset();
 }
 
-bool WalkerTick::event_due(double t) const {
+bool WalkerTick::event_due(double t, const Vector3&, const Vector3&) const {
   // The placement tolerance is WalkingController's: a touch-down time within 1 ns counts.
   return !phase_ || t < valid_from_ || t >= valid_until_ || next_placement_ <= t + 1e-9;
 }

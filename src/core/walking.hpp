@@ -114,7 +114,7 @@ class WalkerTick final : public CompiledTicks {
   // At a placement: the next adjustment moment is the next tick; the snapshot is dropped.
   void restart_adjustments();
 
-  bool event_due(double t) const override;
+  bool event_due(double t, const Vector3& x, const Vector3& velocity) const override;
   // F_ext,des [N]; diagnostics: walker_diagnostic_rows × 3, row-major. `applied` is the
   // contact force applied since the last tick (the observer's F_ext).
   Vector3 tick(double t, const Vector3& x, const Vector3& velocity, const Vector3& applied,

@@ -1,0 +1,100 @@
+// The per-tick part of BID running (thesis chapter 6), and a runner's tick made of it.
+//
+// Python plans (footfall.running: the previewed stances, footholds and polynomials, the
+// touch-down and take-off) at its events; between them every tick is the stance force of the
+// plan frozen at touch-down (6.44)–(6.45), or in flight the guarded touch-down height (6.8),
+// with the conditions that end them (Sec. 6.2), all here.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <tuple>
+
+#include "point_mass.hpp"
+
+namespace footfall {
+
+// t⁽ᵈ⁾(t): entry k is k!/(k−d)! t^(k−d) for k ≥ d, else 0 (3.1)–(3.2); order n + 1 entries.
+Vector time_vector(double t, int order, int derivative);
+
+struct CartesianState {
+  Vector3 position, velocity;
+};
+
+// The CoM state after t [s] of flight from (x [m], ẋ [m/s]) under g [m/s²] (6.3)–(6.4).
+CartesianState ballistic_state(const Vector3& position, const Vector3& velocity, double t,
+                               const Vector3& gravity);
+
+// The apex height z + ż²/(2g) [m] of the current flight (6.14); g [m/s²] > 0.
+double apex_height(double height, double vertical_velocity, double g);
+
+// Δz_TD = min(Δz_TD,des, z − z_floor + ż²/(2g) − Δ_apex,TD,min) [m] (6.8).
+double relative_touchdown_height(double height, double vertical_velocity, double floor,
+                                 double desired, double min_apex_clearance, double g);
+
+// The rows of a runner tick's diagnostics: in stance (1 or 0), stance index, target (3),
+// touch-down height [m].
+inline constexpr int runner_diagnostic_size = 6;
+
+// One BID runner's tick between its events. Python (RunningController) owns the plans and
+// tells it the stance or flight it is in.
+class RunnerTick final : public CompiledTicks {
+ public:
+  RunnerTick(double mass, const Vector3& gravity, bool touchdown_from_height);
+
+  // A stance from `start` [s] lasting T_s [s]: the CoM's horizontal polynomials (rows x, y;
+  // ascending powers of the time in stance), the vertical one's from `vertical_start` [s]
+  // into the stance, and the time into the stance [s] at which the vertical is planned
+  // again (none: never).
+  void begin_stance(double start, double stance_time, const Ref<Matrix>& horizontal,
+                    const Ref<Vector>& vertical, double vertical_start,
+                    std::optional<double> replan_at);
+  // The stance's vertical polynomial from `vertical_start` [s] on; no replan pending.
+  void set_vertical(const Ref<Vector>& vertical, double vertical_start);
+  // A flight whose touch-down height follows the guard (6.8) every tick: floor [m], Δz_TD,des [m].
+  void begin_guarded_flight(double floor, double desired, double min_apex_clearance);
+  // A flight with a touch-down height [m] planned from the state (t0, x0, ẋ0), held while the
+  // CoM stays within `tolerance` [m, m/s] of that ballistic flight.
+  void hold_flight(double touchdown_height, double t0, const Vector3& x0, const Vector3& v0,
+                   double tolerance);
+  // What the diagnostics show of the plan: the stance index and the next foothold [m].
+  void show(double index, const Vector3& target) {
+    index_ = index;
+    target_ = target;
+  }
+  void set_touchdown_height(double height) { touchdown_height_ = height; }
+
+  // F_ext,des = m [ẍ, ÿ, z̈](t_s) − F_g (6.44)–(6.45) at t [s] of the stance [N].
+  Vector3 stance_force(double t) const;
+
+  bool event_due(double t, const Vector3& x, const Vector3& velocity) const override;
+  Vector3 tick(double t, const Vector3& x, const Vector3& velocity, const Vector3& applied,
+               double* diagnostics) override;
+  int diagnostic_size() const override { return runner_diagnostic_size; }
+
+  double touchdown_height() const { return touchdown_height_; }
+  // The state of the last tick, (t, x, ẋ).
+  const std::optional<std::tuple<double, Vector3, Vector3>>& previous() const { return previous_; }
+
+ private:
+  enum class Mode { none, stance, guarded_flight, held_flight };
+  double mass_;
+  Vector3 gravity_;
+  bool touchdown_from_height_;
+  Mode mode_ = Mode::none;
+  double index_ = 0.0;
+  Vector3 target_ = Vector3::Zero();
+  double touchdown_height_ = -std::numeric_limits<double>::infinity();
+  // stance
+  double start_ = 0.0, stance_time_ = 0.0, vertical_start_ = 0.0;
+  Matrix horizontal_;
+  Vector vertical_;
+  std::optional<double> replan_at_;
+  // flight
+  double floor_ = 0.0, desired_ = 0.0, clearance_ = 0.0;
+  double held_time_ = 0.0, tolerance_ = 0.0;
+  Vector3 held_position_, held_velocity_;
+  std::optional<std::tuple<double, Vector3, Vector3>> previous_;
+};
+
+}  // namespace footfall
