@@ -17,35 +17,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY
-from footfall.math import time_vector
 from footfall.running.vertical import VerticalPlan
 
 ORDER = 5
 """Horizontal polynomial order: six parameters."""
 
 
-_TOUCHDOWN_ROWS = np.array([time_vector(0.0, ORDER, d) for d in range(3)])
-"""t_χ(0), t_χ̇(0), t_χ̈(0): the touch-down rows of B_χ (6.18), the same for every stance."""
-
-
 def _takeoff_rows(stance_time: float, flight_time: float) -> tuple[FloatArray, FloatArray]:
     """Return B_χ of (6.18), shape (5, 6), and S of (6.39), shape (2, 6).
 
-    They share the take-off rows t_χ̇(T_s) and t_χ(T_s) + T_f t_χ̇(T_s) (6.19).
+    They share the take-off rows t_χ̇(T_s) and t_χ(T_s) + T_f t_χ̇(T_s) (6.19); the first
+    three rows of B are t_χ(0), t_χ̇(0), t_χ̈(0).
     """
-    T = stance_time
-    velocity = time_vector(T, ORDER, 1)
-    landing = time_vector(T, ORDER, 0) + flight_time * velocity  # (6.19)
-    B = np.empty((5, ORDER + 1))
-    B[:3] = _TOUCHDOWN_ROWS
-    B[3] = time_vector(T, ORDER, 2)
-    B[4] = landing
-    S = np.empty((2, ORDER + 1))
-    S[0] = landing
-    S[1] = velocity
-    return B, S
+    return _core.takeoff_rows(float(stance_time), float(flight_time))
+
+
+def _vertical(vertical: VerticalPlan, floor: float) -> _core.StanceVertical:
+    """Return what the compiled maps need of a vertical plan over ``floor`` [m]."""
+    z_td, zd_td = vertical.coefficients[0], vertical.coefficients[1]
+    return _core.StanceVertical(
+        z_td, zd_td, vertical.stance_time, vertical.null_parameter, float(floor), GRAVITY
+    )
 
 
 def boundary_matrix(stance_time: float, flight_time: float) -> FloatArray:
@@ -66,67 +61,23 @@ def intersection_map(vertical: VerticalPlan, floor: float, t: float) -> FloatArr
 
 
 def mean_intersection_map(vertical: VerticalPlan, floor: float) -> FloatArray:
-    """Return e_χ of (6.28), shape (6,): the stance mean of d_χ(t) (6.27)."""
-    T, p = vertical.stance_time, vertical.null_parameter
-    z_td, zd_td, g = vertical.coefficients[0], vertical.coefficients[1], GRAVITY
-    return np.array(
-        [
-            1.0,
-            T / 2.0,
-            0.0,
-            T**3 / 4.0,
-            (floor - z_td - zd_td * T / 2.0 + g * T**2 / 6.0) / p + T**4 / 2.0,
-            5.0 * T / (2.0 * p) * (floor - z_td - 5.0 * zd_td * T / 9.0 + 7.0 * g * T**2 / 36.0)
-            + 19.0 * T**5 / 18.0,
-        ]
-    )
+    """Return e_χ of (6.28), shape (6,): the stance mean of d_χ(t) (6.27).
 
+    With z_TD, ż_TD, p̃_z of the vertical plan,
 
-_MOMENT_POWERS = np.add.outer(np.arange(5), np.arange(5)) + 2
-"""Powers of T_s in the entries of T_χ (6.34)."""
-_MOMENT_NUMERATORS = np.array(
-    [
-        [1, 1, 3, 1, 5],
-        [1, 4, 1, 8, 5],
-        [3, 1, 9, 3, 5],
-        [1, 8, 3, 16, 1],
-        [5, 5, 5, 1, 25],
-    ],
-    dtype=np.float64,
-)
-_MOMENT_DENOMINATORS = np.array(
-    [
-        [12, 12, 40, 15, 84],
-        [12, 45, 12, 105, 72],
-        [40, 12, 112, 40, 72],
-        [15, 105, 40, 225, 15],
-        [84, 72, 72, 15, 396],
-    ],
-    dtype=np.float64,
-)
-"""T_χ (6.34) = numerators · T_s^powers / denominators, entry by entry."""
+        e_χ = [1, T/2, 0, T³/4, (z_floor − z_TD − ż_TD T/2 + g T²/6)/p̃_z + T⁴/2,
+               5T/(2p̃_z) (z_floor − z_TD − 5ż_TD T/9 + 7g T²/36) + 19T⁵/18].
+    """
+    return _core.mean_intersection_map(_vertical(vertical, floor))
 
 
 def spread_matrix(vertical: VerticalPlan, floor: float) -> FloatArray:
-    """Return M_χ = Φ T Φᵀ (6.32)–(6.34), shape (6, 6): the mean-square spread pᵀ M p."""
-    T, p = vertical.stance_time, vertical.null_parameter
-    z_td, zd_td, g = vertical.coefficients[0], vertical.coefficients[1], GRAVITY
-    v1 = floor - z_td - zd_td * T
-    v2 = g * T / 2.0 - zd_td
-    v3 = 2.0 * p * T**2 + g / 2.0
-    c = 5.0 / (3.0 * p)
-    Phi = np.array(
-        [
-            [0.0, 0.0, 0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 1.0, 0.0, 0.0],
-            [-zd_td / p, g / (2.0 * p), 2.0 * T, 0.0, 0.0],
-            [c * v1, c * v2, c * v3, 5.0 * T / 3.0, -2.0 / 3.0],
-        ]
-    )  # (6.33)
-    Tf = _MOMENT_NUMERATORS * T**_MOMENT_POWERS / _MOMENT_DENOMINATORS  # (6.34)
-    return Phi @ Tf @ Phi.T
+    """Return M_χ = Φ T Φᵀ (6.32)–(6.34), shape (6, 6): the mean-square spread pᵀ M p.
+
+    Φ (6.33) maps the reduced parameters to p_χ; T (6.34) holds the moments of the stance,
+    entry (i, j) a rational multiple of T_s^(i+j+2).
+    """
+    return _core.spread_matrix(_vertical(vertical, floor))
 
 
 @dataclass(frozen=True)
@@ -172,18 +123,4 @@ def stance_maps(vertical: VerticalPlan, floor: float, flight_time: float) -> Sta
     determinant is −12 T_s⁴ (T_s + 2 T_f)), is one 5 × 5 inverse that also gives r (6.11),
     where B⁺ would take a singular value decomposition per stance and tick.
     """
-    B, S = _takeoff_rows(vertical.stance_time, flight_time)
-    B5_inverse = np.linalg.inv(B[:, :ORDER])
-    r = np.empty(ORDER + 1)
-    r[:ORDER] = -(B5_inverse @ B[:, ORDER])  # (6.11)
-    r[ORDER] = 1.0
-    M = spread_matrix(vertical, floor)
-    G = np.zeros((ORDER + 1, ORDER))
-    G[:ORDER] = B5_inverse
-    Mr = M @ r  # M is symmetric: rᵀ M = (M r)ᵀ
-    Omega_G = G - r[:, None] * (Mr @ G) / float(r @ Mr)  # (6.35)–(6.36)
-    e = mean_intersection_map(vertical, floor)
-    Omega_Pi, Omega_pi = Omega_G[:, :2], Omega_G[:, 4]
-    e_plus = Omega_pi / float(e @ Omega_pi)  # (6.37)
-    A_td = Omega_Pi - e_plus[:, None] * (e @ Omega_Pi)
-    return StanceMaps(A_td, e_plus, S, e, Omega_G, M)  # S: (6.39)
+    return StanceMaps(*_core.stance_maps(_vertical(vertical, floor), float(flight_time)))

@@ -123,6 +123,34 @@ void bind_reduced(nb::module_& m) {
   m.def("relative_touchdown_height", &relative_touchdown_height, "height"_a,
         "vertical_velocity"_a, "floor"_a, "desired"_a, "min_apex_clearance"_a, "g"_a);
 
+  nb::class_<StanceVertical>(m, "StanceVertical")
+      .def(
+          "__init__",
+          [](StanceVertical* self, double touchdown_height, double touchdown_velocity,
+             double stance_time, double null_parameter, double floor, double g) {
+            new (self) StanceVertical{touchdown_height, touchdown_velocity, stance_time,
+                                      null_parameter, floor, g};
+          },
+          "touchdown_height"_a, "touchdown_velocity"_a, "stance_time"_a, "null_parameter"_a,
+          "floor"_a, "g"_a);
+  m.def(
+      "takeoff_rows",
+      [](double stance_time, double flight_time) {
+        auto [B, S] = takeoff_rows(stance_time, flight_time);
+        return nb::make_tuple(B, S);
+      },
+      "stance_time"_a, "flight_time"_a);
+  m.def("mean_intersection_map", &mean_intersection_map, "stance"_a);
+  m.def("spread_matrix", &spread_matrix, "stance"_a);
+  m.def(
+      "stance_maps",
+      [](const StanceVertical& stance, double flight_time) {
+        StanceMaps maps = stance_maps(stance, flight_time);
+        return nb::make_tuple(maps.touchdown_map, maps.foot_map, maps.next_touchdown,
+                              maps.mean_intersection, maps.focusing, maps.spread);
+      },
+      "stance"_a, "flight_time"_a);
+
   nb::class_<RunnerTick, CompiledTicks>(m, "RunnerTick")
       .def(nb::init<double, const Vector3&, bool>(), "mass"_a, "gravity"_a,
            "touchdown_from_height"_a)

@@ -123,3 +123,86 @@ Vector3 RunnerTick::tick(double t, const Vector3& x, const Vector3& velocity, co
 }
 
 }  // namespace footfall
+
+namespace footfall {
+
+namespace {
+constexpr int horizontal_order = 5;  // quintics: six parameters (Sec. 6.4.2)
+}
+
+std::pair<Matrix, Matrix> takeoff_rows(double stance_time, double flight_time) {
+  const double T = stance_time;
+  const Vector velocity = time_vector(T, horizontal_order, 1);
+  const Vector landing = time_vector(T, horizontal_order, 0) + flight_time * velocity;  // (6.19)
+  Matrix B(5, horizontal_order + 1), S(2, horizontal_order + 1);
+  for (int d = 0; d < 3; ++d) B.row(d) = time_vector(0.0, horizontal_order, d).transpose();
+  B.row(3) = time_vector(T, horizontal_order, 2).transpose();
+  B.row(4) = landing.transpose();
+  S.row(0) = landing.transpose();
+  S.row(1) = velocity.transpose();
+  return {B, S};
+}
+
+Vector mean_intersection_map(const StanceVertical& s) {
+  const double T = s.stance_time, p = s.null_parameter, z = s.touchdown_height;
+  const double zd = s.touchdown_velocity, g = s.g, floor = s.floor;
+  Vector e(6);
+  e << 1.0, T / 2.0, 0.0, std::pow(T, 3) / 4.0,
+      (floor - z - zd * T / 2.0 + g * (T * T) / 6.0) / p + std::pow(T, 4) / 2.0,
+      5.0 * T / (2.0 * p) * (floor - z - 5.0 * zd * T / 9.0 + 7.0 * g * (T * T) / 36.0) +
+          19.0 * std::pow(T, 5) / 18.0;
+  return e;
+}
+
+Matrix spread_matrix(const StanceVertical& s) {
+  const double T = s.stance_time, p = s.null_parameter, zd = s.touchdown_velocity, g = s.g;
+  const double v1 = s.floor - s.touchdown_height - zd * T;
+  const double v2 = g * T / 2.0 - zd;
+  const double v3 = 2.0 * p * (T * T) + g / 2.0;
+  const double c = 5.0 / (3.0 * p);
+  Matrix Phi = Matrix::Zero(6, 5);  // (6.33)
+  Phi(1, 0) = 1.0;
+  Phi(3, 2) = 1.0;
+  Phi.row(4) << -zd / p, g / (2.0 * p), 2.0 * T, 0.0, 0.0;
+  Phi.row(5) << c * v1, c * v2, c * v3, 5.0 * T / 3.0, -2.0 / 3.0;
+  // T_χ (6.34): entry (i, j) is numerator T_s^(i+j+2) / denominator.
+  static constexpr double numerators[5][5] = {
+      {1, 1, 3, 1, 5}, {1, 4, 1, 8, 5}, {3, 1, 9, 3, 5}, {1, 8, 3, 16, 1}, {5, 5, 5, 1, 25}};
+  static constexpr double denominators[5][5] = {{12, 12, 40, 15, 84},
+                                                {12, 45, 12, 105, 72},
+                                                {40, 12, 112, 40, 72},
+                                                {15, 105, 40, 225, 15},
+                                                {84, 72, 72, 15, 396}};
+  Matrix moments(5, 5);
+  for (int i = 0; i < 5; ++i)
+    for (int j = 0; j < 5; ++j)
+      moments(i, j) = numerators[i][j] * std::pow(T, i + j + 2) / denominators[i][j];
+  return Phi * moments * Phi.transpose();
+}
+
+StanceMaps stance_maps(const StanceVertical& stance, double flight_time) {
+  constexpr int n = horizontal_order;
+  auto [B, S] = takeoff_rows(stance.stance_time, flight_time);
+  // Any right inverse G of B gives the same Ω G (Ω removes B's null direction r): G = [B₅⁻¹; 0]
+  // with B₅ the first five columns, invertible for T_s > 0, which also gives r (6.11).
+  const Matrix B5_inverse = B.leftCols(n).inverse();
+  Vector r(n + 1);
+  r.head(n) = -(B5_inverse * B.col(n));  // (6.11)
+  r[n] = 1.0;
+  StanceMaps maps;
+  maps.spread = spread_matrix(stance);
+  Matrix G = Matrix::Zero(n + 1, n);
+  G.topRows(n) = B5_inverse;
+  const Vector Mr = maps.spread * r;  // M is symmetric: rᵀ M = (M r)ᵀ
+  maps.focusing = G - r * ((Mr.transpose() * G) / r.dot(Mr));  // (6.35)–(6.36)
+  maps.mean_intersection = mean_intersection_map(stance);
+  const Vector& e = maps.mean_intersection;
+  const Vector omega_pi = maps.focusing.col(4);
+  maps.foot_map = omega_pi / e.dot(omega_pi);  // (6.37)
+  const Matrix omega_Pi = maps.focusing.leftCols(2);
+  maps.touchdown_map = omega_Pi - maps.foot_map * (e.transpose() * omega_Pi);
+  maps.next_touchdown = S;  // (6.39)
+  return maps;
+}
+
+}  // namespace footfall

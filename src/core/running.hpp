@@ -98,3 +98,35 @@ class RunnerTick final : public CompiledTicks {
 };
 
 }  // namespace footfall
+
+namespace footfall {
+
+// What the horizontal maps need of a stance's vertical plan (6.22): z_TD [m], ż_TD [m/s],
+// T_s [s], p̃_z [m/s⁴], the floor [m] and g [m/s²].
+struct StanceVertical {
+  double touchdown_height, touchdown_velocity, stance_time, null_parameter, floor, g;
+};
+
+// B_χ (6.18), 5 × 6, with the take-off acceleration row (see boundary_matrix in Python), and
+// S (6.39), 2 × 6: the rows t_χ(T_s) + T_f t_χ̇(T_s) (6.19) and t_χ̇(T_s).
+std::pair<Matrix, Matrix> takeoff_rows(double stance_time, double flight_time);
+
+// e_χ (6.28): the stance mean of the floor intersection map d_χ(t) (6.26)–(6.27).
+Vector mean_intersection_map(const StanceVertical& stance);
+
+// M_χ = Φ T Φᵀ (6.32)–(6.34), 6 × 6: the mean-square spread pᵀ M p of the intersections.
+Matrix spread_matrix(const StanceVertical& stance);
+
+struct StanceMaps {
+  Matrix touchdown_map;     // A_TD,χ (6.37), 6 × 2
+  Vector foot_map;          // e_χ^⊕ (6.37), 6
+  Matrix next_touchdown;    // S (6.39), 2 × 6
+  Vector mean_intersection; // e_χ (6.28), 6
+  Matrix focusing;          // Ω_χ B_χ⁺ (6.36), 6 × 5
+  Matrix spread;            // M_χ (6.32), 6 × 6
+};
+
+// The maps (6.35)–(6.39) of a stance followed by a flight of T_f [s].
+StanceMaps stance_maps(const StanceVertical& stance, double flight_time);
+
+}  // namespace footfall
