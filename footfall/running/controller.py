@@ -449,7 +449,8 @@ class RunningController:
                 new[0] = offsets[0]  # the touch-down has happened
             else:
                 new[0] = min(new[0], guard)
-            if np.allclose(new, offsets):
+            # np.allclose's test (rtol 1e-5, atol 1e-8), without its cost on N values
+            if np.all(np.abs(new - offsets) <= 1e-8 + 1e-5 * np.abs(offsets)):
                 break
             offsets = new
         return plan, floor + offsets[0]

@@ -5,13 +5,12 @@ apex comes after Δt_apex = ż/g (6.5), the touch-down at height z_TD after Δt_
 the touch-down state follows (6.7). The relative touch-down height is limited by (6.8) so
 that the apex stays at least Δ_apex,TD,min above it and (6.6) stays real.
 
-(6.3)–(6.4), (6.8) and (6.14) are computed by the compiled core, whose runner tick
+(6.3)–(6.4), (6.6), (6.8) and (6.14) are computed by the compiled core, whose runner tick
 evaluates them in flight.
 """
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
@@ -20,7 +19,6 @@ import numpy.typing as npt
 from footfall import _core
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY, GRAVITY_VECTOR
-from footfall.errors import InfeasibleGaitError
 
 
 class CartesianState(NamedTuple):
@@ -56,14 +54,9 @@ def time_to_touchdown(height: float, vertical_velocity: float, touchdown_height:
         The flight never comes down to ``touchdown_height`` from above it (the apex is below
         it).
     """
-    t_apex = time_to_apex(vertical_velocity)
-    radicand = t_apex**2 + 2.0 / GRAVITY * (height - touchdown_height)
-    if radicand < 0.0:
-        raise InfeasibleGaitError(
-            f"the apex at {apex_height(height, vertical_velocity):.3f} m lies below the "
-            f"touch-down height {touchdown_height:.3f} m"
-        )
-    return t_apex + math.sqrt(radicand)
+    return _core.time_to_touchdown(
+        float(height), float(vertical_velocity), float(touchdown_height), GRAVITY
+    )
 
 
 def touchdown_state(

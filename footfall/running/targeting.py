@@ -8,7 +8,7 @@ Chaining them, p_N is affine in τ₁ and the footholds (6.40), and so is the la
 velocity (:func:`terminal_velocity_map`); the terminal constraint χ̇_TO,N = 0 (6.41) then
 fixes the first foothold, the control variable, while all later footholds are the desired
 ones (6.42) — or, where the first must not cross the other leg, any one foothold given the
-rest.
+rest. The compiled core chains the preview, its maps and parameters.
 """
 
 from __future__ import annotations
@@ -19,13 +19,12 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY
 from footfall.errors import InvalidInputError
-from footfall.math import time_vector
-from footfall.running.flight import time_to_touchdown
-from footfall.running.horizontal import ORDER, StanceMaps, stance_maps
+from footfall.running.horizontal import StanceMaps
 from footfall.running.vertical import VerticalPlan
 
 
@@ -84,22 +83,19 @@ def vertical_preview(
         raise InvalidInputError(
             f"the apex ({apex_offset} m) must lie above the touch-down height ({offsets} m)"
         )
-    stances = []
-    z_td, zd_td = float(touchdown_height), float(touchdown_velocity)
-    floor, durations, rises = z_floor.tolist(), T_s.tolist(), offsets.tolist()  # Python floats
-    for i in range(len(floor)):
-        last = i == len(floor) - 1
-        apex = None if last else floor[i + 1] + apex_offset  # (6.15)
-        vertical = VerticalPlan.through(z_td, zd_td, durations[i], apex)
-        flight = 0.0
-        if not last:
-            z_to, zd_to = vertical.takeoff()
-            z_td = floor[i + 1] + rises[i]
-            flight = time_to_touchdown(z_to, zd_to, z_td)  # (6.6)
-            zd_td = zd_to - GRAVITY * flight
-        maps = stance_maps(vertical, floor[i], flight)
-        stances.append(PreviewedStance(vertical, floor[i], flight, maps))
-    return tuple(stances)
+    chain = _core.vertical_preview(
+        float(touchdown_height),
+        float(touchdown_velocity),
+        z_floor,
+        T_s,
+        np.ascontiguousarray(offsets),
+        float(apex_offset),
+        GRAVITY,
+    )
+    return tuple(
+        PreviewedStance(VerticalPlan(p_z, T, p), floor, flight, StanceMaps(*maps))
+        for p_z, T, p, floor, flight, maps in chain
+    )
 
 
 class TerminalVelocityMap(NamedTuple):
@@ -135,14 +131,8 @@ def terminal_velocity_map(stances: tuple[PreviewedStance, ...]) -> TerminalVeloc
     Backwards from h_N = t_χ̇(T_s,N)ᵀ: h_i = h_{i+1} A_TD,i+1 S_i, so that the foot row is
     h_i e_i^⊕ and the touch-down row h_1 A_TD,1.
     """
-    n = len(stances)
-    row = time_vector(stances[-1].vertical.stance_time, ORDER, 1)  # (6.41)
-    foot = np.empty(n)
-    for i in range(n - 1, -1, -1):
-        if i < n - 1:
-            row = row @ stances[i + 1].maps.touchdown_map @ stances[i].maps.next_touchdown
-        foot[i] = row @ stances[i].maps.foot_map
-    return TerminalVelocityMap(row @ stances[0].maps.touchdown_map, foot)
+    maps = [stance.maps for stance in stances]
+    return TerminalVelocityMap(*_core.terminal_velocity_map(maps, stances[-1].vertical.stance_time))
 
 
 def first_foothold(
@@ -168,8 +158,4 @@ def horizontal_parameters(
     """Return p_χ,i of every stance, shape (N, 6), by alternating (6.38) and (6.39)."""
     tau = as_array(touchdown, "touchdown", (2,))
     footholds = as_array(feet, "feet", (len(stances),))
-    parameters = np.empty((len(stances), ORDER + 1))
-    for i, (stance, foot) in enumerate(zip(stances, footholds.tolist(), strict=True)):
-        parameters[i] = stance.maps.parameters(tau, foot)
-        tau = stance.maps.next_touchdown @ parameters[i]
-    return parameters
+    return _core.horizontal_parameters([stance.maps for stance in stances], tau, footholds)

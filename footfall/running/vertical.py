@@ -8,20 +8,18 @@ solutions form a line p_z,0 + r_z p̃_z (6.10)–(6.11), explicitly (6.22)
 
 The fifth condition is the apex of the following flight, z_TO + ż_TO²/(2g) = z_apex,des
 (6.12)–(6.16), whose valid root is (6.17); the last previewed stance instead ends at rest
-vertically, ż_TO,N = 0.
+vertically, ż_TO,N = 0. The compiled core computes (6.17) and (6.22), for the planner's
+previews (:func:`~footfall.running.targeting.vertical_preview`) and here alike.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import numpy as np
-
+from footfall import _core
 from footfall._checks import as_positive_duration
 from footfall._typing import FloatArray
 from footfall.centroidal import GRAVITY
-from footfall.errors import InfeasibleGaitError
 from footfall.math import time_vector
 
 
@@ -30,27 +28,24 @@ def apex_null_space_parameter(
 ) -> float:
     """Return p̃_z of (6.17) for the apex height ``apex`` [m] after the stance.
 
+    p̃_z = (2ż_TD − g T_s − Γ)/(4T_s³) with Γ = √(g (g T_s² − 4ż_TD T_s + 8(z_apex − z_TD))),
+    computed by the compiled core (the preview plans every stance with it).
+
     Raises
     ------
     InfeasibleGaitError
         The radicand of Γ is negative: no stance of this duration reaches the apex.
     """
     T = as_positive_duration(stance_time, "stance time T_s")
-    g = GRAVITY
-    radicand = g * (g * T**2 - 4.0 * touchdown_velocity * T + 8.0 * (apex - touchdown_height))
-    if radicand < 0.0:
-        raise InfeasibleGaitError(
-            f"no stance of {T} s from z_TD = {touchdown_height:.3f} m, ż_TD = "
-            f"{touchdown_velocity:.3f} m/s reaches the apex {apex:.3f} m (6.17)"
-        )
-    gamma = math.sqrt(radicand)
-    return (2.0 * touchdown_velocity - g * T - gamma) / (4.0 * T**3)
+    return _core.apex_null_space_parameter(
+        float(touchdown_height), float(touchdown_velocity), T, float(apex), GRAVITY
+    )
 
 
 def rest_null_space_parameter(touchdown_velocity: float, stance_time: float) -> float:
     """Return p̃_z giving ż_TO = 0: ż_TD − g T − 2 p̃_z T³ = 0 (terminal constraint)."""
     T = as_positive_duration(stance_time, "stance time T_s")
-    return (touchdown_velocity - GRAVITY * T) / (2.0 * T**3)
+    return _core.rest_null_space_parameter(float(touchdown_velocity), T, GRAVITY)
 
 
 @dataclass(frozen=True)
@@ -87,20 +82,11 @@ class VerticalPlan:
             No real root (6.17), or the root takes off downwards: the apex would lie
             behind the take-off, and the next flight would not rise.
         """
-        if apex is None:
-            p = rest_null_space_parameter(touchdown_velocity, stance_time)
-        else:
-            p = apex_null_space_parameter(touchdown_height, touchdown_velocity, stance_time, apex)
-        coefficients = np.array(
-            [touchdown_height, touchdown_velocity, -0.5 * GRAVITY, -2.0 * stance_time * p, p]
-        )  # (6.22)
-        plan = cls(coefficients, stance_time, p)
-        if apex is not None and plan.evaluate(stance_time, 1) < 0.0:  # ż_TO
-            raise InfeasibleGaitError(
-                f"the stance would take off downwards towards the apex {apex:.3f} m "
-                f"(z_TD = {touchdown_height:.3f} m, ż_TD = {touchdown_velocity:.3f} m/s)"
-            )
-        return plan
+        T = as_positive_duration(stance_time, "stance time T_s")
+        coefficients, p = _core.vertical_plan_through(
+            float(touchdown_height), float(touchdown_velocity), T, apex, GRAVITY
+        )  # (6.17) or rest, (6.22)
+        return cls(coefficients, T, p)
 
     def evaluate(self, t: float, derivative: int = 0) -> float:
         """Return z⁽ᵈ⁾(t) [m/sᵈ] (6.2)."""

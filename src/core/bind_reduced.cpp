@@ -3,6 +3,7 @@
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/optional.h>
 #include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
 
 #include "point_mass.hpp"
 #include "running.hpp"
@@ -150,6 +151,76 @@ void bind_reduced(nb::module_& m) {
                               maps.mean_intersection, maps.focusing, maps.spread);
       },
       "stance"_a, "flight_time"_a);
+
+  m.def("time_to_touchdown", &time_to_touchdown, "height"_a, "vertical_velocity"_a,
+        "touchdown_height"_a, "g"_a);
+  m.def("apex_null_space_parameter", &apex_null_space_parameter, "touchdown_height"_a,
+        "touchdown_velocity"_a, "stance_time"_a, "apex"_a, "g"_a);
+  m.def("rest_null_space_parameter", &rest_null_space_parameter, "touchdown_velocity"_a,
+        "stance_time"_a, "g"_a);
+  m.def(
+      "vertical_plan_through",
+      [](double touchdown_height, double touchdown_velocity, double stance_time,
+         std::optional<double> apex, double g) {
+        VerticalPlan plan =
+            vertical_plan_through(touchdown_height, touchdown_velocity, stance_time, apex, g);
+        return nb::make_tuple(std::move(plan.coefficients), plan.null_parameter);
+      },
+      "touchdown_height"_a, "touchdown_velocity"_a, "stance_time"_a, "apex"_a.none(), "g"_a);
+  m.def(
+      "vertical_preview",
+      [](double touchdown_height, double touchdown_velocity, const Ref<Vector>& floors,
+         const Ref<Vector>& stance_times, const Ref<Vector>& touchdown_offsets,
+         double apex_offset, double g) {
+        std::vector<PreviewedStance> stances =
+            vertical_preview(touchdown_height, touchdown_velocity, floors, stance_times,
+                             touchdown_offsets, apex_offset, g);
+        nb::list out;
+        for (PreviewedStance& s : stances) {
+          StanceMaps& maps = s.maps;
+          out.append(nb::make_tuple(
+              std::move(s.vertical.coefficients), s.vertical.stance_time,
+              s.vertical.null_parameter, s.floor, s.flight_time,
+              nb::make_tuple(std::move(maps.touchdown_map), std::move(maps.foot_map),
+                             std::move(maps.next_touchdown), std::move(maps.mean_intersection),
+                             std::move(maps.focusing), std::move(maps.spread))));
+        }
+        return out;
+      },
+      "touchdown_height"_a, "touchdown_velocity"_a, "floors"_a, "stance_times"_a,
+      "touchdown_offsets"_a, "apex_offset"_a, "g"_a);
+
+  // The maps of a preview's stances from Python's StanceMaps (touchdown, foot, next rows).
+  auto stance_list = [](const nb::sequence& items) {
+    std::vector<StanceMaps> stances;
+    stances.reserve(nb::len(items));
+    for (nb::handle item : items) {
+      StanceMaps maps;
+      maps.touchdown_map = nb::cast<Matrix>(item.attr("touchdown_map"));
+      maps.foot_map = nb::cast<Vector>(item.attr("foot_map"));
+      maps.next_touchdown = nb::cast<Matrix>(item.attr("next_touchdown"));
+      if (maps.touchdown_map.rows() != 6 || maps.touchdown_map.cols() != 2 ||
+          maps.foot_map.size() != 6 || maps.next_touchdown.rows() != 2 ||
+          maps.next_touchdown.cols() != 6)
+        throw InvalidInput("stance maps of the wrong shape");
+      stances.push_back(std::move(maps));
+    }
+    return stances;
+  };
+  m.def(
+      "horizontal_parameters",
+      [stance_list](const nb::sequence& maps, const Eigen::Vector2d& touchdown,
+                    const Ref<Vector>& feet) {
+        return horizontal_parameters(stance_list(maps), touchdown, feet);
+      },
+      "maps"_a, "touchdown"_a, "feet"_a);
+  m.def(
+      "terminal_velocity_map",
+      [stance_list](const nb::sequence& maps, double last_stance_time) {
+        auto [touchdown, foot] = terminal_velocity_map(stance_list(maps), last_stance_time);
+        return nb::make_tuple(touchdown, foot);
+      },
+      "maps"_a, "last_stance_time"_a);
 
   nb::class_<RunnerTick, CompiledTicks>(m, "RunnerTick")
       .def(nb::init<double, const Vector3&, bool>(), "mass"_a, "gravity"_a,

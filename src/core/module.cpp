@@ -80,6 +80,9 @@ NB_MODULE(_core, m) {
     } catch (const InvalidInput& invalid) {
       nb::object type = nb::module_::import_("footfall.errors").attr("InvalidInputError");
       PyErr_SetString(type.ptr(), invalid.what());
+    } catch (const InfeasibleGait& infeasible) {
+      nb::object type = nb::module_::import_("footfall.errors").attr("InfeasibleGaitError");
+      PyErr_SetString(type.ptr(), infeasible.what());
     }
   });
   bind_reduced(m);

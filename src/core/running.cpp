@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 
 namespace footfall {
 
@@ -203,6 +205,132 @@ StanceMaps stance_maps(const StanceVertical& stance, double flight_time) {
   maps.touchdown_map = omega_Pi - maps.foot_map * (e.transpose() * omega_Pi);
   maps.next_touchdown = S;  // (6.39)
   return maps;
+}
+
+}  // namespace footfall
+
+namespace footfall {
+
+namespace {
+std::string format(const char* pattern, double a, double b = 0.0, double c = 0.0,
+                   double d = 0.0) {
+  char text[256];
+  std::snprintf(text, sizeof text, pattern, a, b, c, d);
+  return text;
+}
+}  // namespace
+
+double time_to_touchdown(double height, double vertical_velocity, double touchdown_height,
+                         double g) {
+  const double t_apex = vertical_velocity / g;  // (6.5)
+  const double radicand = t_apex * t_apex + 2.0 / g * (height - touchdown_height);
+  if (radicand < 0.0)
+    throw InfeasibleGait(format("the apex at %.3f m lies below the touch-down height %.3f m",
+                                apex_height(height, vertical_velocity, g), touchdown_height));
+  return t_apex + std::sqrt(radicand);
+}
+
+double apex_null_space_parameter(double touchdown_height, double touchdown_velocity,
+                                 double stance_time, double apex, double g) {
+  const double T = stance_time;
+  if (!(std::isfinite(T) && T > 0.0)) throw InvalidInput("stance time T_s must be positive");
+  const double radicand =
+      g * (g * (T * T) - 4.0 * touchdown_velocity * T + 8.0 * (apex - touchdown_height));
+  if (radicand < 0.0)
+    throw InfeasibleGait(format(
+        "no stance of %g s from z_TD = %.3f m, ż_TD = %.3f m/s reaches the apex %.3f m (6.17)",
+        T, touchdown_height, touchdown_velocity, apex));
+  const double gamma = std::sqrt(radicand);
+  return (2.0 * touchdown_velocity - g * T - gamma) / (4.0 * std::pow(T, 3));
+}
+
+double rest_null_space_parameter(double touchdown_velocity, double stance_time, double g) {
+  const double T = stance_time;
+  if (!(std::isfinite(T) && T > 0.0)) throw InvalidInput("stance time T_s must be positive");
+  return (touchdown_velocity - g * T) / (2.0 * std::pow(T, 3));
+}
+
+VerticalPlan vertical_plan_through(double touchdown_height, double touchdown_velocity,
+                                   double stance_time, std::optional<double> apex, double g) {
+  const double p =
+      apex ? apex_null_space_parameter(touchdown_height, touchdown_velocity, stance_time, *apex, g)
+           : rest_null_space_parameter(touchdown_velocity, stance_time, g);
+  VerticalPlan plan{Vector(5), stance_time, p};
+  plan.coefficients << touchdown_height, touchdown_velocity, -0.5 * g, -2.0 * stance_time * p,
+      p;  // (6.22)
+  if (apex && time_vector(stance_time, 4, 1).dot(plan.coefficients) < 0.0)  // ż_TO
+    throw InfeasibleGait(format(
+        "the stance would take off downwards towards the apex %.3f m (z_TD = %.3f m, ż_TD = "
+        "%.3f m/s)",
+        *apex, touchdown_height, touchdown_velocity));
+  return plan;
+}
+
+std::vector<PreviewedStance> vertical_preview(double touchdown_height, double touchdown_velocity,
+                                              const Ref<Vector>& floors,
+                                              const Ref<Vector>& stance_times,
+                                              const Ref<Vector>& touchdown_offsets,
+                                              double apex_offset, double g) {
+  const Eigen::Index n = floors.size();
+  if (n < 2) throw InvalidInput("the BID preview needs at least two stances");
+  if (stance_times.size() != n || touchdown_offsets.size() != n - 1)
+    throw InvalidInput("one stance time per floor, one touch-down offset per later stance");
+  std::vector<PreviewedStance> stances;
+  stances.reserve(n);
+  double z_td = touchdown_height, zd_td = touchdown_velocity;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const bool last = i == n - 1;
+    const std::optional<double> apex =
+        last ? std::nullopt : std::optional<double>(floors[i + 1] + apex_offset);  // (6.15)
+    VerticalPlan vertical = vertical_plan_through(z_td, zd_td, stance_times[i], apex, g);
+    double flight = 0.0;
+    if (!last) {
+      const double T = vertical.stance_time;
+      const double z_to = time_vector(T, 4, 0).dot(vertical.coefficients);
+      const double zd_to = time_vector(T, 4, 1).dot(vertical.coefficients);
+      z_td = floors[i + 1] + touchdown_offsets[i];
+      flight = time_to_touchdown(z_to, zd_to, z_td, g);  // (6.6)
+      zd_td = zd_to - g * flight;
+    }
+    const StanceVertical shape{vertical.coefficients[0], vertical.coefficients[1],
+                               vertical.stance_time,     vertical.null_parameter,
+                               floors[i],                g};
+    StanceMaps maps = stance_maps(shape, flight);
+    stances.push_back({std::move(vertical), floors[i], flight, std::move(maps)});
+  }
+  return stances;
+}
+
+}  // namespace footfall
+
+namespace footfall {
+
+Matrix horizontal_parameters(const std::vector<StanceMaps>& stances,
+                             const Eigen::Vector2d& touchdown, const Ref<Vector>& feet) {
+  const Eigen::Index n = static_cast<Eigen::Index>(stances.size());
+  if (feet.size() != n) throw InvalidInput("one foothold per previewed stance");
+  Matrix parameters(n, horizontal_order + 1);
+  Vector tau = touchdown;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const StanceMaps& maps = stances[i];
+    const Vector p = maps.touchdown_map * tau + maps.foot_map * feet[i];  // (6.38)
+    parameters.row(i) = p.transpose();
+    tau = maps.next_touchdown * p;  // (6.39)
+  }
+  return parameters;
+}
+
+std::pair<Vector, Vector> terminal_velocity_map(const std::vector<StanceMaps>& stances,
+                                                double last_stance_time) {
+  const Eigen::Index n = static_cast<Eigen::Index>(stances.size());
+  if (n == 0) throw InvalidInput("a preview needs stances");
+  Eigen::RowVectorXd row = time_vector(last_stance_time, horizontal_order, 1).transpose();
+  Vector foot(n);
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    if (i < n - 1) row = (row * stances[i + 1].touchdown_map) * stances[i].next_touchdown;
+    foot[i] = row.dot(stances[i].foot_map.transpose());
+  }
+  return {(row * stances[0].touchdown_map).transpose(), foot};
 }
 
 }  // namespace footfall

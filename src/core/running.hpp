@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <tuple>
+#include <vector>
 
 #include "point_mass.hpp"
 
@@ -128,5 +129,57 @@ struct StanceMaps {
 
 // The maps (6.35)–(6.39) of a stance followed by a flight of T_f [s].
 StanceMaps stance_maps(const StanceVertical& stance, double flight_time);
+
+// Δt_TD = Δt_apex + √(Δt_apex² + 2(z − z_TD)/g) [s] (6.6), Δt_apex = ż/g (6.5); throws
+// InfeasibleGait where the flight never comes down to z_TD from above it.
+double time_to_touchdown(double height, double vertical_velocity, double touchdown_height,
+                         double g);
+
+// p̃_z of (6.17) for the apex [m] after a stance of T_s [s] from (z_TD [m], ż_TD [m/s]);
+// throws InfeasibleGait where the radicand of Γ is negative.
+double apex_null_space_parameter(double touchdown_height, double touchdown_velocity,
+                                 double stance_time, double apex, double g);
+
+// p̃_z giving ż_TO = 0: ż_TD − g T_s − 2 p̃_z T_s³ = 0 (the preview's terminal constraint).
+double rest_null_space_parameter(double touchdown_velocity, double stance_time, double g);
+
+// One stance's vertical quartic p_z = [z_TD, ż_TD, −g/2, −2 T_s p̃_z, p̃_z] (6.22).
+struct VerticalPlan {
+  Vector coefficients;  // ascending powers of the time in stance [s]
+  double stance_time;   // T_s [s]
+  double null_parameter;  // p̃_z [m/s⁴]
+};
+
+// The plan to the apex [m], or to rest (ż_TO = 0) for none; throws InfeasibleGait where
+// (6.17) has no real root or the stance would take off downwards to its apex.
+VerticalPlan vertical_plan_through(double touchdown_height, double touchdown_velocity,
+                                   double stance_time, std::optional<double> apex, double g);
+
+struct PreviewedStance {
+  VerticalPlan vertical;
+  double floor;        // z_floor,i [m]
+  double flight_time;  // T_f,i [s] after it; 0 for the last
+  StanceMaps maps;
+};
+
+// The chained stances of the BID preview (Sec. 6.4.1): each aims at the apex Δz_apex above
+// the next floor (6.15)–(6.17), the last at rest; the flights follow from the take-offs
+// (6.5)–(6.6) down to the next touch-down, Δz_TD,i above its floor.
+std::vector<PreviewedStance> vertical_preview(double touchdown_height, double touchdown_velocity,
+                                              const Ref<Vector>& floors,
+                                              const Ref<Vector>& stance_times,
+                                              const Ref<Vector>& touchdown_offsets,
+                                              double apex_offset, double g);
+
+// p_χ,i of every stance (rows, N × 6) by alternating p_i = A_TD,i τ_i + e_i^⊕ χ_foot,i (6.38)
+// and τ_{i+1} = S_i p_i (6.39), from the first touch-down state τ₁ [m, m/s] and the footholds.
+Matrix horizontal_parameters(const std::vector<StanceMaps>& stances, const Eigen::Vector2d& touchdown,
+                             const Ref<Vector>& feet);
+
+// The rows of χ̇_TO,N in τ₁ (2) and in the footholds (N) (6.40)–(6.41): backwards from
+// h_N = t_χ̇(T_s,N)ᵀ, h_i = h_{i+1} A_TD,i+1 S_i; the foot row is h_i e_i^⊕, the touch-down
+// row h_1 A_TD,1.
+std::pair<Vector, Vector> terminal_velocity_map(const std::vector<StanceMaps>& stances,
+                                                double last_stance_time);
 
 }  // namespace footfall

@@ -21,4 +21,9 @@ struct InvalidInput : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A gait that cannot be planned; Python sees footfall.errors.InfeasibleGaitError.
+struct InfeasibleGait : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace footfall
