@@ -14,7 +14,38 @@ using namespace nb::literals;
 
 namespace footfall {
 
-using Rows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+namespace {
+
+using Array = nb::ndarray<nb::numpy, double>;
+
+// An Eigen vector or row-major matrix as a NumPy array that owns it. nanobind's own caster
+// copies arrays under 1 KB through NumPy's copy(), four times the cost (2 µs a 3-vector).
+template <typename M>
+Array numpy(M&& value) {
+  using T = std::decay_t<M>;
+  static_assert(T::ColsAtCompileTime == 1 || T::IsRowMajor, "row-major matrices only");
+  T* heap = new T(std::forward<M>(value));
+  nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<T*>(p); });
+  if constexpr (T::ColsAtCompileTime == 1) {
+    const std::size_t shape[1] = {static_cast<std::size_t>(heap->size())};
+    return Array(heap->data(), 1, shape, owner);
+  } else {
+    const std::size_t shape[2] = {static_cast<std::size_t>(heap->rows()),
+                                  static_cast<std::size_t>(heap->cols())};
+    return Array(heap->data(), 2, shape, owner);
+  }
+}
+
+}  // namespace
+
+namespace {
+nb::tuple maps_tuple(StanceMaps&& maps) {
+  return nb::make_tuple(numpy(std::move(maps.touchdown_map)), numpy(std::move(maps.foot_map)),
+                        numpy(std::move(maps.next_touchdown)),
+                        numpy(std::move(maps.mean_intersection)), numpy(std::move(maps.focusing)),
+                        numpy(std::move(maps.spread)));
+}
+}  // namespace
 
 void bind_reduced(nb::module_& m) {
   m.def(
@@ -31,8 +62,18 @@ void bind_reduced(nb::module_& m) {
         return nb::make_tuple(shape.eps, shape.s);
       },
       "t"_a, "T"_a, "b"_a);
-  m.def("point_foot_leg_force", &point_foot_leg_force, "desired"_a, "com"_a, "foot"_a);
-  m.def("lean_shift", &lean_shift, "force_estimate"_a, "b"_a, "mass"_a);
+  m.def(
+      "point_foot_leg_force",
+      [](const Vector3& desired, const Vector3& com, const Vector3& foot) {
+        return numpy(point_foot_leg_force(desired, com, foot));
+      },
+      "desired"_a, "com"_a, "foot"_a);
+  m.def(
+      "lean_shift",
+      [](const Vector3& force_estimate, double b, double mass) {
+        return numpy(lean_shift(force_estimate, b, mass));
+      },
+      "force_estimate"_a, "b"_a, "mass"_a);
 
   nb::class_<DcmPhase>(m, "DcmPhase")
       .def(
@@ -49,7 +90,8 @@ void bind_reduced(nb::module_& m) {
       "dcm_reference",
       [](const DcmPhase& phase, double t, double b, double dz_vrp) {
         DcmPoint p = dcm_reference(phase, t, b, dz_vrp);
-        return nb::make_tuple(p.dcm, p.dcm_velocity, p.vrp, p.ecmp, p.time_in_phase);
+        return nb::make_tuple(numpy(p.dcm), numpy(p.dcm_velocity), numpy(p.vrp), numpy(p.ecmp),
+                              p.time_in_phase);
       },
       "phase"_a, "t"_a, "b"_a, "dz_vrp"_a);
 
@@ -65,7 +107,8 @@ void bind_reduced(nb::module_& m) {
       [](const DcmLaw& law, const Vector3& x, const Vector3& dcm, const Vector3& vrp_ref,
          const Vector3& dcm_ref, const Vector3& force_estimate) {
         DcmTracking c = dcm_track(law, x, dcm, vrp_ref, dcm_ref, force_estimate);
-        return nb::make_tuple(c.vrp, c.external_force, c.ecmp, c.lean);
+        return nb::make_tuple(numpy(c.vrp), numpy(c.external_force), numpy(c.ecmp),
+                              numpy(c.lean));
       },
       "law"_a, "x"_a, "dcm"_a, "vrp_ref"_a, "dcm_ref"_a, "force_estimate"_a);
 
@@ -74,13 +117,13 @@ void bind_reduced(nb::module_& m) {
            "initial_velocity"_a, "force_limit"_a)
       .def(
           "estimate_from",
-          [](DisturbanceObserver& self, const Vector3& velocity) -> Vector3 {
-            return self.estimate_from(velocity);
+          [](DisturbanceObserver& self, const Vector3& velocity) {
+            return numpy(Vector3(self.estimate_from(velocity)));
           },
           "velocity"_a)
       .def("advance", &DisturbanceObserver::advance, "known_force"_a, "dt"_a)
       .def_prop_ro("estimate",
-                   [](const DisturbanceObserver& self) -> Vector3 { return self.estimate(); });
+                   [](const DisturbanceObserver& self) { return numpy(Vector3(self.estimate())); }, nb::rv_policy::move);
 
   nb::class_<CompiledTicks>(m, "CompiledTicks")
       .def("event_due", &CompiledTicks::event_due, "t"_a, "x"_a, "velocity"_a)
@@ -100,24 +143,29 @@ void bind_reduced(nb::module_& m) {
              const Vector3& applied) {
             Eigen::Matrix<double, walker_diagnostic_rows, 3, Eigen::RowMajor> diagnostics;
             const Vector3 force = self.tick(t, x, velocity, applied, diagnostics.data());
-            return nb::make_tuple(force, Rows(diagnostics));
+            return nb::make_tuple(numpy(force), numpy(diagnostics));
           },
           "t"_a, "x"_a, "velocity"_a, "applied"_a)
       .def_prop_ro("last_time", &WalkerTick::last_time)
-      .def_prop_ro("last_force", [](const WalkerTick& self) -> Vector3 { return self.last_force(); })
+      .def_prop_ro("last_force",
+                   [](const WalkerTick& self) { return numpy(Vector3(self.last_force())); }, nb::rv_policy::move)
       .def_prop_ro("adjustment_due", &WalkerTick::adjustment_due)
       .def_prop_ro("snapshot", [](const WalkerTick& self) -> nb::object {
         const auto& s = self.snapshot();
         if (!s) return nb::none();
-        return nb::make_tuple(s->time, s->position, s->velocity, s->force_estimate);
-      });
+        return nb::make_tuple(s->time, numpy(Vector3(s->position)), numpy(Vector3(s->velocity)),
+                              numpy(Vector3(s->force_estimate)));
+      }, nb::rv_policy::move);
 
-  m.def("time_vector", &time_vector, "t"_a, "order"_a, "derivative"_a);
+  m.def(
+      "time_vector",
+      [](double t, int order, int derivative) { return numpy(time_vector(t, order, derivative)); },
+      "t"_a, "order"_a, "derivative"_a);
   m.def(
       "ballistic_state",
       [](const Vector3& position, const Vector3& velocity, double t, const Vector3& gravity) {
         CartesianState s = ballistic_state(position, velocity, t, gravity);
-        return nb::make_tuple(s.position, s.velocity);
+        return nb::make_tuple(numpy(s.position), numpy(s.velocity));
       },
       "position"_a, "velocity"_a, "t"_a, "gravity"_a);
   m.def("apex_height", &apex_height, "height"_a, "vertical_velocity"_a, "g"_a);
@@ -138,17 +186,21 @@ void bind_reduced(nb::module_& m) {
       "takeoff_rows",
       [](double stance_time, double flight_time) {
         auto [B, S] = takeoff_rows(stance_time, flight_time);
-        return nb::make_tuple(B, S);
+        return nb::make_tuple(numpy(std::move(B)), numpy(std::move(S)));
       },
       "stance_time"_a, "flight_time"_a);
-  m.def("mean_intersection_map", &mean_intersection_map, "stance"_a);
-  m.def("spread_matrix", &spread_matrix, "stance"_a);
+  m.def(
+      "mean_intersection_map",
+      [](const StanceVertical& stance) { return numpy(mean_intersection_map(stance)); },
+      "stance"_a);
+  m.def(
+      "spread_matrix", [](const StanceVertical& stance) { return numpy(spread_matrix(stance)); },
+      "stance"_a);
   m.def(
       "stance_maps",
       [](const StanceVertical& stance, double flight_time) {
         StanceMaps maps = stance_maps(stance, flight_time);
-        return nb::make_tuple(maps.touchdown_map, maps.foot_map, maps.next_touchdown,
-                              maps.mean_intersection, maps.focusing, maps.spread);
+        return maps_tuple(std::move(maps));
       },
       "stance"_a, "flight_time"_a);
 
@@ -164,7 +216,7 @@ void bind_reduced(nb::module_& m) {
          std::optional<double> apex, double g) {
         VerticalPlan plan =
             vertical_plan_through(touchdown_height, touchdown_velocity, stance_time, apex, g);
-        return nb::make_tuple(std::move(plan.coefficients), plan.null_parameter);
+        return nb::make_tuple(numpy(std::move(plan.coefficients)), plan.null_parameter);
       },
       "touchdown_height"_a, "touchdown_velocity"_a, "stance_time"_a, "apex"_a.none(), "g"_a);
   m.def(
@@ -177,13 +229,9 @@ void bind_reduced(nb::module_& m) {
                              touchdown_offsets, apex_offset, g);
         nb::list out;
         for (PreviewedStance& s : stances) {
-          StanceMaps& maps = s.maps;
-          out.append(nb::make_tuple(
-              std::move(s.vertical.coefficients), s.vertical.stance_time,
-              s.vertical.null_parameter, s.floor, s.flight_time,
-              nb::make_tuple(std::move(maps.touchdown_map), std::move(maps.foot_map),
-                             std::move(maps.next_touchdown), std::move(maps.mean_intersection),
-                             std::move(maps.focusing), std::move(maps.spread))));
+          out.append(nb::make_tuple(numpy(std::move(s.vertical.coefficients)),
+                                    s.vertical.stance_time, s.vertical.null_parameter, s.floor,
+                                    s.flight_time, maps_tuple(std::move(s.maps))));
         }
         return out;
       },
@@ -211,14 +259,14 @@ void bind_reduced(nb::module_& m) {
       "horizontal_parameters",
       [stance_list](const nb::sequence& maps, const Eigen::Vector2d& touchdown,
                     const Ref<Vector>& feet) {
-        return horizontal_parameters(stance_list(maps), touchdown, feet);
+        return numpy(horizontal_parameters(stance_list(maps), touchdown, feet));
       },
       "maps"_a, "touchdown"_a, "feet"_a);
   m.def(
       "terminal_velocity_map",
       [stance_list](const nb::sequence& maps, double last_stance_time) {
         auto [touchdown, foot] = terminal_velocity_map(stance_list(maps), last_stance_time);
-        return nb::make_tuple(touchdown, foot);
+        return nb::make_tuple(numpy(std::move(touchdown)), numpy(std::move(foot)));
       },
       "maps"_a, "last_stance_time"_a);
 
@@ -240,15 +288,16 @@ void bind_reduced(nb::module_& m) {
           [](RunnerTick& self, double t, const Vector3& x, const Vector3& velocity) {
             Eigen::Matrix<double, runner_diagnostic_size, 1> diagnostics;
             const Vector3 force = self.tick(t, x, velocity, Vector3::Zero(), diagnostics.data());
-            return nb::make_tuple(force, Eigen::VectorXd(diagnostics));
+            return nb::make_tuple(numpy(force), numpy(diagnostics));
           },
           "t"_a, "x"_a, "velocity"_a)
       .def_prop_ro("touchdown_height", &RunnerTick::touchdown_height)
       .def_prop_ro("previous", [](const RunnerTick& self) -> nb::object {
         const auto& p = self.previous();
         if (!p) return nb::none();
-        return nb::make_tuple(std::get<0>(*p), std::get<1>(*p), std::get<2>(*p));
-      });
+        return nb::make_tuple(std::get<0>(*p), numpy(Vector3(std::get<1>(*p))),
+                              numpy(Vector3(std::get<2>(*p))));
+      }, nb::rv_policy::move);
 
   nb::class_<PointMassLoop>(m, "PointMassLoop")
       .def(nb::init<double, double, Eigen::Index, bool, const Vector3&, const Vector3&,
@@ -257,9 +306,9 @@ void bind_reduced(nb::module_& m) {
            "forces"_a, "kicks"_a, "diagnostic_size"_a)
       .def_prop_ro("tick", &PointMassLoop::tick)
       .def_prop_ro("time", &PointMassLoop::time)
-      .def_prop_ro("position", [](const PointMassLoop& s) -> Vector3 { return s.position(); })
-      .def_prop_ro("velocity", [](const PointMassLoop& s) -> Vector3 { return s.velocity(); })
-      .def_prop_ro("applied", [](const PointMassLoop& s) -> Vector3 { return s.applied(); })
+      .def_prop_ro("position", [](const PointMassLoop& s) { return numpy(Vector3(s.position())); }, nb::rv_policy::move)
+      .def_prop_ro("velocity", [](const PointMassLoop& s) { return numpy(Vector3(s.velocity())); }, nb::rv_policy::move)
+      .def_prop_ro("applied", [](const PointMassLoop& s) { return numpy(Vector3(s.applied())); }, nb::rv_policy::move)
       .def(
           "record",
           [](PointMassLoop& self, const Vector3& desired, const std::optional<Vector3>& foot,
