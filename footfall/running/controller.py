@@ -40,9 +40,9 @@ from footfall.running.horizontal import ORDER
 from footfall.running.reference import DesiredFoothold, FootholdReference, Joystick
 from footfall.running.targeting import (
     PreviewedStance,
-    horizontal_parameters,
+    chained_stances,
+    horizontal_parameters_xy,
     terminal_velocity_map,
-    vertical_preview,
 )
 from footfall.running.vertical import VerticalPlan
 
@@ -381,8 +381,13 @@ class RunningController:
             # off to an apex just above itself: no stance takes off downwards to its apex.
             clearance = self.parameters.min_apex_clearance
             apex = max(gait.apex_height, position[2] - feet[0, 2] + clearance)
-            return vertical_preview(
-                position[2], velocity[2], feet[:, 2], [gait.stance_time] * n, offsets[1:], apex
+            return chained_stances(
+                float(position[2]),
+                float(velocity[2]),
+                np.ascontiguousarray(feet[:, 2]),
+                np.full(n, gait.stance_time),
+                np.ascontiguousarray(offsets[1:]),
+                float(apex),
             )
 
         feet, desired = footholds([gait.flight_time] * (n - 1))
@@ -394,10 +399,7 @@ class RunningController:
                 stances = vertical(feet)
         if fixed_first is None:
             self._control_footholds(stances, position, velocity, feet, desired)
-        parameters = np.empty((2, n, ORDER + 1))
-        for axis in range(2):
-            tau = np.array([position[axis], velocity[axis]])
-            parameters[axis] = horizontal_parameters(stances, tau, feet[:, axis])
+        parameters = horizontal_parameters_xy(stances, position, velocity, feet)
         return _Plan(stances, feet, parameters, offsets, touchdown_time)
 
     def _plan(
@@ -461,12 +463,11 @@ class RunningController:
         legs = np.empty(len(plan.stances))
         td = np.array(position, dtype=float)
         for j, stance in enumerate(plan.stances):
-            legs[j] = float(np.linalg.norm(td - plan.feet[j]))
+            leg = td - plan.feet[j]
+            legs[j] = math.sqrt(float(leg.dot(leg)))  # np.linalg.norm's, at a third of its cost
             if j + 1 < len(plan.stances):
-                nxt = [stance.maps.next_touchdown @ plan.parameters[a, j] for a in range(2)]
-                td = np.array(
-                    [nxt[0][0], nxt[1][0], plan.feet[j + 1, 2] + plan.touchdown_offsets[j + 1]]
-                )
+                x, y = plan.parameters[:, j].dot(stance.maps.next_touchdown[0]).tolist()  # (6.39)
+                td = np.array([x, y, plan.feet[j + 1, 2] + plan.touchdown_offsets[j + 1]])
         return legs
 
     def _flight_plan(self, t: float, x: FloatArray, v: FloatArray) -> tuple[_Plan, float]:

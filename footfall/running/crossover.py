@@ -25,11 +25,14 @@ def keep_side(
 
     ``heading`` [rad] is the direction of travel at ``other``; only x and y change.
     """
-    left = np.array([-math.sin(heading), math.cos(heading), 0.0])
-    lateral = float((foothold - other) @ left) * side.lateral_sign
+    left_x, left_y = -math.sin(heading), math.cos(heading)  # the unit normal left of travel
+    sign = side.lateral_sign
+    # Scalars: the planner asks several times per preview solve, where 3-vectors cost more.
+    lateral = ((foothold[0] - other[0]) * left_x + (foothold[1] - other[1]) * left_y) * sign
     if lateral >= margin:
         return foothold
-    return foothold + (margin - lateral) * side.lateral_sign * left
+    shift = (margin - lateral) * sign
+    return np.array([foothold[0] + shift * left_x, foothold[1] + shift * left_y, foothold[2]])
 
 
 def avoid_cross_over(

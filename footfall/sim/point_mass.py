@@ -299,7 +299,7 @@ def _push_kicks(pushes: Sequence[Push], step: float, steps: int) -> FloatArray:
 
 _NO_ROWS = np.zeros((0, 3))  # no perturbation force, or no push
 
-FALL_CHECK_TICKS = 50
+FALL_CHECK_TICKS = 200
 """Ticks between fall checks, each over the ticks since the last.
 
 The ground under the CoM and the legs' lengths are checked for many ticks at once (a

@@ -255,11 +255,21 @@ void bind_reduced(nb::module_& m) {
     }
     return stances;
   };
+  // Per horizontal axis k (rows of τ₁, columns of the footholds): a (k, N, 6) array.
   m.def(
       "horizontal_parameters",
-      [stance_list](const nb::sequence& maps, const Eigen::Vector2d& touchdown,
-                    const Ref<Vector>& feet) {
-        return numpy(horizontal_parameters(stance_list(maps), touchdown, feet));
+      [stance_list](const nb::sequence& maps, const Ref<Matrix>& touchdown,
+                    const Ref<Matrix>& feet) {
+        const std::vector<StanceMaps> stances = stance_list(maps);
+        const Eigen::Index axes = touchdown.rows(), n = static_cast<Eigen::Index>(stances.size());
+        if (touchdown.cols() != 2 || feet.rows() != n || feet.cols() != axes)
+          throw InvalidInput("touch-down states (k × 2) and footholds (N × k) of k axes");
+        Matrix all(axes * n, 6);
+        for (Eigen::Index axis = 0; axis < axes; ++axis)
+          all.middleRows(axis * n, n) =
+              horizontal_parameters(stances, touchdown.row(axis).transpose(), feet.col(axis));
+        Array out = numpy(std::move(all));
+        return out.cast().attr("reshape")(axes, n, 6);
       },
       "maps"_a, "touchdown"_a, "feet"_a);
   m.def(

@@ -305,8 +305,8 @@ std::vector<PreviewedStance> vertical_preview(double touchdown_height, double to
 
 namespace footfall {
 
-Matrix horizontal_parameters(const std::vector<StanceMaps>& stances,
-                             const Eigen::Vector2d& touchdown, const Ref<Vector>& feet) {
+Matrix horizontal_parameters(const std::vector<StanceMaps>& stances, const Vector& touchdown,
+                             const Ref<Vector>& feet) {
   const Eigen::Index n = static_cast<Eigen::Index>(stances.size());
   if (feet.size() != n) throw InvalidInput("one foothold per previewed stance");
   Matrix parameters(n, horizontal_order + 1);
