@@ -8,9 +8,11 @@ but a busy machine still slows a run down, hence the least), the CPU time per 1 
 simulation runs faster than real time on one core. A push envelope or a gain study of
 hundreds of runs needs this to be large (the goal: 100×, 10 µs per tick).
 
-The last row, ``loop only``, is the floor under every scenario: the simulator's loop (leg
-projection, integration, log) with a controller that returns one fixed command, holding
-the weight over a foot below the CoM.
+The loop and the walker's and runner's ticks between their events are compiled
+(``footfall._core``); what is left in Python is planning at the events (phase changes,
+touch-downs, take-offs). The last row, ``loop only``, is the loop under a controller
+written in Python, one that has no compiled ticks and returns one fixed command every tick
+(holding the weight over a foot below the CoM): the floor of such a controller.
 
 Usage: ``make bench`` (or ``python benchmarks/bench_point_mass.py [--repeats N] [NAME ...]``).
 """
@@ -77,7 +79,7 @@ def main() -> None:
     """Print the table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("names", nargs="*", default=SCENARIOS, help="scenarios to time")
-    parser.add_argument("--repeats", type=int, default=3, help="runs per scenario (the least)")
+    parser.add_argument("--repeats", type=int, default=5, help="runs per scenario (the least)")
     args = parser.parse_args()
     header = f"{'scenario':18} {'simulated [s]':>14} {'CPU [s]':>9} {'per tick [µs]':>14}"
     print(f"{header} {'x real time':>12}")

@@ -134,10 +134,10 @@ def simulate_point_mass(
     step = as_positive_duration(dt, "dt")
     steps = round(as_positive_duration(duration, "duration") / step)
     falls = falls or FallCriteria()
-    if isinstance(controller, TickedController):
-        update, compiled = controller.update, controller.compiled_ticks
-    else:
-        update, compiled = controller, None
+    update: Controller = (
+        controller.update if isinstance(controller, TickedController) else controller
+    )
+    compiled = controller.compiled_ticks if isinstance(controller, TickedController) else None
     times = np.arange(steps + 1) * step  # t = k Δt, as each tick computes it
     forces = [p for p in perturbations if not isinstance(p, Push)]
     pushes = [p for p in perturbations if isinstance(p, Push)]
