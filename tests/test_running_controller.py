@@ -1,9 +1,11 @@
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
 from footfall.centroidal import ComState
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidGainError, InvalidInputError
 from footfall.footsteps import FlatTerrain, Footstep, Side
 from footfall.math import time_vector
 from footfall.running import (
@@ -160,6 +162,36 @@ def test_preview_only_where_used_gives_the_same_run() -> None:
     assert len(eager.footholds) == len(lazy.footholds) >= 4
     np.testing.assert_allclose(lazy.footholds, eager.footholds, atol=1e-9)
     np.testing.assert_allclose(np.array(lazy.com), np.array(eager.com), atol=1e-9)
+
+
+def test_a_preview_period_keeps_the_motion_and_solves_fewer_previews(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    # An unperturbed point mass: its flights stay on the parabola their first preview was
+    # solved for, and the stance force is frozen at touch-down, so previews every 20 ms
+    # (and at each phase's first update) give the same motion as previews every tick.
+    solves = {"count": 0}
+    plan = RunningController._plan
+
+    def counted(self, *args, **kwargs):  # type: ignore[no-untyped-def]
+        solves["count"] += 1
+        return plan(self, *args, **kwargs)
+
+    monkeypatch.setattr(RunningController, "_plan", counted)
+    joystick = Joystick([0.0, 1.0], [0.5, 1.5], lateral_offset=0.1)
+    runs, counts = [], []
+    for period in (0.0, 0.02):
+        solves["count"] = 0
+        parameters = replace(PARAMETERS, preview_period=period)
+        runs.append(run(joystick, parameters, 2.6, every_tick=True)[0])
+        counts.append(solves["count"])
+    every, periodic = runs
+    assert len(periodic.footholds) == len(every.footholds) >= 4
+    np.testing.assert_allclose(periodic.footholds, every.footholds, atol=1e-9)
+    np.testing.assert_allclose(periodic.com, every.com, atol=1e-9)
+    assert counts[1] < counts[0] / 5
+    with pytest.raises(InvalidGainError, match="preview_period"):
+        replace(PARAMETERS, preview_period=-0.01)
 
 
 def test_terminal_velocity_rows_equal_the_chained_stance_maps() -> None:

@@ -88,6 +88,13 @@ class RunningParameters:
         the frozen plan, zero force at touch-down (6.9), does not know of. The new plan
         starts from zero force too, so the commanded vertical force drops to zero there
         and rises again. None: frozen at touch-down, as the thesis's point mass.
+    preview_period
+        Least time [s] between two previews of a runner that previews at every update
+        (``preview_every_tick``, a whole-body robot): the flight's (its target (6.42) and
+        touch-down time) and the stance's (the next foothold from the predicted take-off
+        (6.43)). 0: every update. The first update of a flight or a stance previews
+        whatever the period; the stance force is frozen at touch-down either way, so a
+        period delays only the swing feet's targets.
     """
 
     mass: float
@@ -101,6 +108,7 @@ class RunningParameters:
     leg_length_iterations: int = 3
     gait_design: GaitDesign | None = None
     impact_replan: float | None = None
+    preview_period: float = 0.0
 
     def __post_init__(self) -> None:
         for name in ("mass", "stance_time", "touchdown_height", "min_apex_clearance"):
@@ -113,6 +121,10 @@ class RunningParameters:
             )
         if self.preview < 2:
             raise InvalidInputError(f"the BID preview needs N >= 2 stances, got {self.preview}")
+        if not (math.isfinite(self.preview_period) and self.preview_period >= 0.0):
+            raise InvalidGainError(
+                f"preview_period must be finite and >= 0, got {self.preview_period} s"
+            )
         if self.impact_replan is not None and not 0.0 < self.impact_replan < self.stance_time:
             raise InvalidGainError(
                 f"impact_replan must lie inside the stance, got {self.impact_replan} s"
@@ -236,6 +248,7 @@ class RunningController:
         self._footholds = _read_only(self.target.reshape(1, 3).copy())  # placed, then previewed [m]
         self._takeoff: float | None = None  # [s] start of the current flight
         self._takeoff_gait: tuple[float, GaitParameters] | None = None  # (take-off, its gait)
+        self._next_preview = -math.inf  # [s] of the next preview of an eager runner
 
     @property
     def touchdown_height(self) -> float:
@@ -505,6 +518,7 @@ class RunningController:
             self.phase = RunningPhase.FLIGHT
             self.stance_index += 1
             self._takeoff = time
+            self._next_preview = -math.inf  # the flight's first update previews
             tick.set_touchdown_height(-math.inf)  # no touch-down before this flight's preview
             if self._next_plan is not None:
                 self.target = self._next_plan.feet[0]
@@ -517,10 +531,15 @@ class RunningController:
             if previous is not None:
                 self.target = self._flight_plan(*previous)[0].feet[0]  # as the last tick
             self._touch_down(time, x, v)
+        preview = eager and time >= self._next_preview
+        if preview:
+            self._next_preview = time + self.parameters.preview_period
         if self.phase is RunningPhase.FLIGHT:
             if self._takeoff is None:
                 self._takeoff = time  # the run starts in flight
-            if eager or self.parameters.max_touchdown_leg is not None:
+            if eager and not preview:
+                pass  # the last preview's target and touch-down height hold
+            elif eager or self.parameters.max_touchdown_leg is not None:
                 plan, height = self._flight_plan(time, x, v)
                 self.target = plan.feet[0]
                 flight = self._flight
@@ -534,7 +553,7 @@ class RunningController:
                 )
         else:
             self._replan_after_impact(time, float(x[2]), float(v[2]))
-            if eager:
+            if preview:
                 self._predict_next(time, x, v)
         tick.show(float(self.stance_index), self._footholds[len(self.placed)])
         force, diagnostics = tick.tick(time, x, v)
@@ -599,6 +618,7 @@ class RunningController:
         self._set_upcoming(plan.feet[1:])
         self._stance_start = t
         self.phase = RunningPhase.STANCE
+        self._next_preview = -math.inf  # the stance's first update previews
         self._tick.begin_stance(
             t,
             self._stance_time(),

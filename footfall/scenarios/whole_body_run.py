@@ -16,8 +16,9 @@ robot: ``flight_fraction`` f_flight, and as shares of the robot's straight-leg C
 (:func:`~footfall.whole_body.straight_leg_com_height`) the largest stride
 (``stride``, Δx_stride,max / h), the touch-down leg (``touchdown_leg``, l_leg,TD,max / h) and
 the nominal touch-down height (``touchdown_height``, Δz_TD,nominal / h), and the nominal
-apex rise ``apex_rise`` [m], and ``impact_replan`` [s] (the runner's
-:class:`~footfall.running.RunningParameters`; 0, the default: none). The defaults are the
+apex rise ``apex_rise`` [m], ``impact_replan`` [s] (the runner's
+:class:`~footfall.running.RunningParameters`; 0, the default: none) and
+``preview_period`` [s] (0, the default: a preview every tick). The defaults are the
 thesis's Toro values (f_flight 0.7, 1.4 m, 0.86 m, 0.86 m, 0.06 m) over Talos's
 h = 0.928 m, standing in for Toro's, which the text does not give. ``preview`` is the
 BID preview's N. ``[robots.NAME]`` may replace the keys of both tables.
@@ -200,6 +201,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
         )
         preview = gait.get("preview", int, 3)
         impact_replan = gait.get("impact_replan", float, 0.0)
+        preview_period = gait.get("preview_period", float, 0.0)
         gait.finish()
         parameters = RunningParameters(
             model.total_mass,
@@ -210,6 +212,7 @@ class WholeBodyRunScenario(WholeBodyExperiment):
             max_touchdown_leg=design.max_touchdown_leg,
             gait_design=design,
             impact_replan=impact_replan or None,
+            preview_period=preview_period,
         )
         return cls(
             *file.header(),
