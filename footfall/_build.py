@@ -8,6 +8,7 @@ sources is refused instead.
 
 from __future__ import annotations
 
+from functools import cache
 from pathlib import Path
 
 from footfall import _core
@@ -25,8 +26,12 @@ def stale_sources(sources: Path, module: Path) -> list[str]:
     return sorted(path.name for path in sources.iterdir() if path.stat().st_mtime > built)
 
 
+@cache
 def require_current_core() -> None:
-    """Refuse a compiled core older than its sources.
+    """Refuse a compiled core older than its sources (checked once per process).
+
+    Called where the package first needs the core: the toolbox, the reduced models'
+    interface (:mod:`footfall.centroidal`) and the whole-body controller.
 
     Raises
     ------

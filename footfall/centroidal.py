@@ -13,8 +13,11 @@ import numpy as np
 import numpy.typing as npt
 
 from footfall import _core
+from footfall._build import require_current_core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
+
+require_current_core()  # the reduced models compute their per-tick formulas there
 
 GRAVITY = 9.81
 """g [m/s²]; the world z axis points up."""

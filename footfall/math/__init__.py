@@ -1,12 +1,14 @@
 """The toolbox of thesis chapter 3.
 
 Polynomials, pole placement, constraint attractors, quaternions, quaternion splines and
-tracking, pseudo-inverses and null spaces. Pure numpy and scipy; everything else in
-footfall builds on it.
+tracking, pseudo-inverses and null spaces. numpy and scipy, and the compiled core for the
+scalar polynomial rows and blend weights (:func:`time_vector`, :func:`quintic_blend_weights`)
+that the reduced models' compiled ticks use too; everything else in footfall builds on it.
 """
 
 from __future__ import annotations
 
+from footfall._build import require_current_core
 from footfall.math.constraint_attractor import (
     AccelerationBounds,
     AttractorPoles,
@@ -63,6 +65,8 @@ from footfall.math.quaternion_tracking import (
     regulation_acceleration,
     tracking_acceleration,
 )
+
+require_current_core()  # the toolbox computes some of its formulas there
 
 __all__ = [
     "IDENTITY",
