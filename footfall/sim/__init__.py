@@ -3,7 +3,12 @@
 from __future__ import annotations
 
 from footfall.sim.perturbations import ForceRamp, ForceWindow, Perturbation, Push
-from footfall.sim.point_mass import FallCriteria, SimulationLog, simulate_point_mass
+from footfall.sim.point_mass import (
+    FallCriteria,
+    SimulationLog,
+    TickedController,
+    simulate_point_mass,
+)
 
 __all__ = [
     "FallCriteria",
@@ -12,5 +17,6 @@ __all__ = [
     "Perturbation",
     "Push",
     "SimulationLog",
+    "TickedController",
     "simulate_point_mass",
 ]
