@@ -11,6 +11,12 @@ the next foothold becomes the control variable. Footholds keep their legs from c
 :class:`~footfall.running.reference.Joystick` and a
 :class:`~footfall.running.gait.GaitDesign`, the gait follows the commanded speed
 (6.47)–(6.52).
+
+Between its events (touch-down, take-off, an impact re-plan, a flight leaving its
+parabola) a tick is the compiled core's (``footfall._core.RunnerTick``: the stance force,
+the flight's touch-down height); :meth:`RunningController.update` handles the events in
+Python and calls it, and a point-mass simulator runs it alone
+(:attr:`RunningController.compiled_ticks`).
 """
 
 from __future__ import annotations

@@ -8,6 +8,11 @@ Footholds: a footstep is *placed* at its touchdown time, at its target of that i
 and stays there. The reference is always planned through the placed footsteps and the
 *planned* positions of the others, so after a perturbation the plan routes the DCM back
 onto the original footsteps while step adjustment moves only the next target.
+
+Between its events (a phase change, a placement) a tick is the compiled core's
+(``footfall._core.WalkerTick``: observer, reference, tracking law and the point-foot
+adjustment clock); :meth:`WalkingController.update` handles the events in Python and
+calls it, and a point-mass simulator runs it alone (:attr:`WalkingController.compiled_ticks`).
 """
 
 from __future__ import annotations
