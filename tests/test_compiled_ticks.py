@@ -125,3 +125,13 @@ def test_a_controller_without_compiled_ticks_is_called_every_tick() -> None:
     start = ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3))
     log = simulate_point_mass(update, start, 60.0, FlatTerrain(), 0.5)
     assert len(calls) == len(log.time) == 501
+
+
+def test_progress_is_reported_through_compiled_ticks() -> None:
+    controller = walker()
+    start = ComState(controller.planner.reference(controller.sequence(), 0.0).dcm, np.zeros(3))
+    done: list[float] = []
+    simulate_point_mass(controller, start, 60.0, CraterTerrain(), DURATION, progress=done.append)
+    # Once per thousand ticks, at the thousandth: the compiled stretches report too.
+    ticks = round(DURATION / 1e-3)
+    assert done == [k * 1000 / ticks for k in range(1, ticks // 1000)]

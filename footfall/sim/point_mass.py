@@ -156,6 +156,13 @@ def simulate_point_mass(
     run = _Run(loop, terrain, falls)
     feet: dict[int, tuple[int, FloatArray]] = {}  # footstep index: (tick of landing, foothold)
     reported = 0  # the thousands of ticks reported to ``progress``
+
+    def report() -> None:
+        nonlocal reported
+        if progress is not None and loop.tick // 1000 > reported:
+            reported = loop.tick // 1000
+            progress(loop.tick / steps)
+
     while True:
         if compiled is not None and loop.tick < steps:
             until = min(run.checked + FALL_CHECK_TICKS, steps)
@@ -163,6 +170,7 @@ def simulate_point_mass(
             if loop.tick == until < steps:  # no event: the batch is done
                 if run.check(loop.tick):
                     break
+                report()
                 continue
         k = loop.tick  # the controller's own update: an event, the last tick, or no compiled tick
         try:
@@ -186,9 +194,7 @@ def simulate_point_mass(
         if k == steps:
             break
         loop.advance()
-        if progress is not None and loop.tick // 1000 > reported:
-            reported = loop.tick // 1000
-            progress(loop.tick / steps)
+        report()
     if run.fell and run.fall_reason.startswith("no feasible plan"):
         run.check(loop.tick)  # a fall may have come first
     return run.log(feet)
