@@ -543,15 +543,14 @@ class RunningController:
         if self.phase is RunningPhase.FLIGHT:
             if self._takeoff is None:
                 self._takeoff = time  # the run starts in flight
-            if eager and not preview:
-                pass  # the last preview's target and touch-down height hold
-            elif eager or self.parameters.max_touchdown_leg is not None:
+            # An eager runner between previews keeps the last one's target and touch-down height.
+            if preview or (not eager and self.parameters.max_touchdown_leg is not None):
                 plan, height = self._flight_plan(time, x, v)
                 self.target = plan.feet[0]
                 flight = self._flight
                 assert flight is not None
                 tick.hold_flight(height, flight.time, flight.position, flight.velocity, ON_FLIGHT)
-            else:  # the guarded touch-down height (6.8) needs no preview
+            elif not eager:  # the guarded touch-down height (6.8) needs no preview
                 tick.begin_guarded_flight(
                     float(self.target[2]),
                     self._flight_gait(self._takeoff).touchdown_height,

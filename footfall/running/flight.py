@@ -5,7 +5,7 @@ apex comes after Δt_apex = ż/g (6.5), the touch-down at height z_TD after Δt_
 the touch-down state follows (6.7). The relative touch-down height is limited by (6.8) so
 that the apex stays at least Δ_apex,TD,min above it and (6.6) stays real.
 
-(6.3)–(6.4), (6.6), (6.8) and (6.14) are computed by the compiled core, whose runner tick
+(6.3)–(6.6), (6.8) and (6.14) are computed by the compiled core, whose runner tick
 evaluates them in flight.
 """
 
@@ -37,7 +37,7 @@ def ballistic_state(position: npt.ArrayLike, velocity: npt.ArrayLike, t: float) 
 
 def time_to_apex(vertical_velocity: float) -> float:
     """Return Δt_apex = ż/g [s] (6.5); negative after the apex."""
-    return vertical_velocity / GRAVITY
+    return _core.time_to_apex(float(vertical_velocity), GRAVITY)
 
 
 def apex_height(height: float, vertical_velocity: float) -> float:

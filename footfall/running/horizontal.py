@@ -107,10 +107,6 @@ class StanceMaps:
     focusing: FloatArray
     spread: FloatArray
 
-    def parameters(self, touchdown: FloatArray, foot: float) -> FloatArray:
-        """Return p_χ = A_TD τ + e^⊕ χ_foot (6.38) [m, m/s, ...], shape (6,)."""
-        return self.touchdown_map @ touchdown + self.foot_map * foot
-
 
 def stance_maps(vertical: VerticalPlan, floor: float, flight_time: float) -> StanceMaps:
     """Return the maps (6.36)–(6.39) of a stance with ``vertical`` plan over ``floor`` [m].

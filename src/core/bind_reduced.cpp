@@ -168,6 +168,7 @@ void bind_reduced(nb::module_& m) {
         return nb::make_tuple(numpy(s.position), numpy(s.velocity));
       },
       "position"_a, "velocity"_a, "t"_a, "gravity"_a);
+  m.def("time_to_apex", &time_to_apex, "vertical_velocity"_a, "g"_a);
   m.def("apex_height", &apex_height, "height"_a, "vertical_velocity"_a, "g"_a);
   m.def("relative_touchdown_height", &relative_touchdown_height, "height"_a,
         "vertical_velocity"_a, "floor"_a, "desired"_a, "min_apex_clearance"_a, "g"_a);
@@ -292,7 +293,6 @@ void bind_reduced(nb::module_& m) {
            "v0"_a, "tolerance"_a)
       .def("show", &RunnerTick::show, "index"_a, "target"_a)
       .def("set_touchdown_height", &RunnerTick::set_touchdown_height, "height"_a)
-      .def("stance_force", &RunnerTick::stance_force, "t"_a)
       .def(
           "tick",
           [](RunnerTick& self, double t, const Vector3& x, const Vector3& velocity) {

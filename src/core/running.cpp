@@ -24,6 +24,8 @@ CartesianState ballistic_state(const Vector3& position, const Vector3& velocity,
   return {position + velocity * t + (0.5 * (t * t)) * gravity, velocity + t * gravity};
 }
 
+double time_to_apex(double vertical_velocity, double g) { return vertical_velocity / g; }
+
 double apex_height(double height, double vertical_velocity, double g) {
   return height + vertical_velocity * vertical_velocity / (2.0 * g);
 }
@@ -222,7 +224,7 @@ std::string format(const char* pattern, double a, double b = 0.0, double c = 0.0
 
 double time_to_touchdown(double height, double vertical_velocity, double touchdown_height,
                          double g) {
-  const double t_apex = vertical_velocity / g;  // (6.5)
+  const double t_apex = time_to_apex(vertical_velocity, g);
   const double radicand = t_apex * t_apex + 2.0 / g * (height - touchdown_height);
   if (radicand < 0.0)
     throw InfeasibleGait(format("the apex at %.3f m lies below the touch-down height %.3f m",

@@ -26,6 +26,9 @@ struct CartesianState {
 CartesianState ballistic_state(const Vector3& position, const Vector3& velocity, double t,
                                const Vector3& gravity);
 
+// Δt_apex = ż/g [s] (6.5); negative after the apex.
+double time_to_apex(double vertical_velocity, double g);
+
 // The apex height z + ż²/(2g) [m] of the current flight (6.14); g [m/s²] > 0.
 double apex_height(double height, double vertical_velocity, double g);
 
