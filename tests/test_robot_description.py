@@ -37,6 +37,7 @@ G1_AS_DATACLASS = RobotDescription(
     right_foot=FootDescription("right_ankle_roll_link", (0.035, 0.0, -0.035)),
     sole=SoleRectangle(front=0.085, back=0.085, half_width=0.0275),
     torso_frame="torso_link",
+    sole_margin=0.005,
     posture={
         **{f"{side}_hip_pitch_joint": -0.3 for side in ("left", "right")},
         **{f"{side}_knee_joint": 0.6 for side in ("left", "right")},
@@ -44,6 +45,28 @@ G1_AS_DATACLASS = RobotDescription(
         "left_shoulder_roll_joint": 0.2,
         "right_shoulder_roll_joint": -0.2,
         **{f"{side}_elbow_joint": 1.0 for side in ("left", "right")},
+    },
+    armature={  # Unitree's motors, reflected through their gears [kg m²]
+        **{
+            f"{side}_{joint}_joint": inertia
+            for side in ("left", "right")
+            for joint, inertia in (
+                ("hip_pitch", 0.010178),
+                ("hip_roll", 0.025102),
+                ("hip_yaw", 0.010178),
+                ("knee", 0.025102),
+                ("ankle_pitch", 0.0072194),
+                ("ankle_roll", 0.0072194),
+                *((f"shoulder_{axis}", 0.0036097) for axis in ("pitch", "roll", "yaw")),
+                ("elbow", 0.0036097),
+                ("wrist_roll", 0.0036097),
+                ("wrist_pitch", 0.00425),
+                ("wrist_yaw", 0.00425),
+            )
+        },
+        "waist_yaw_joint": 0.010178,
+        "waist_roll_joint": 0.0072194,
+        "waist_pitch_joint": 0.0072194,
     },
 )
 
@@ -87,6 +110,8 @@ def test_summaries_list_every_built_in_robot() -> None:
             r"'controller.sole_margn' \(did you mean 'sole_margin'",
         ),
         ("[posture]\nknee = 'bent'\n", r"'posture.knee' must be a number"),
+        ("[armature]\nknee = -0.01\n", r"'armature.knee' must be a finite inertia >= 0"),
+        ("[armature]\nknee = nan\n", r"'armature.knee' must be a finite inertia >= 0"),
         ("repair_inertias = 1\n", r"'repair_inertias' must be true or false"),
         ("[controller]\nsole_margin = 0.06\n", r"sole margin must lie in"),
     ],

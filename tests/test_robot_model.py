@@ -1,9 +1,11 @@
+from dataclasses import replace
+
 import numpy as np
 import pinocchio as pin
 import pytest
 
-from footfall.errors import InvalidInputError
-from footfall.robot.description import ROBOTS, TALOS
+from footfall.errors import InvalidInputError, RobotModelError
+from footfall.robot.description import G1, ROBOTS, TALOS
 from footfall.robot.model import RobotModel
 
 FRAMES = {
@@ -108,6 +110,25 @@ def test_mass_matrix_is_symmetric_positive_definite_and_h_is_gravity_at_rest(
     np.testing.assert_allclose(
         R @ robot.nonlinear_effects[:3], [0, 0, robot.total_mass * 9.81], rtol=1e-12, atol=1e-9
     )
+
+
+def test_the_armature_adds_its_inertias_to_the_mass_matrix_diagonal() -> None:
+    with_motors = RobotModel(G1)
+    links_only = RobotModel(replace(G1, armature={}))
+    q, v = state(with_motors)
+    with_motors.update(q, v)
+    links_only.update(q, v)
+    armature = np.zeros(with_motors.nv)
+    for joint, inertia in G1.armature.items():
+        armature[6 + with_motors.joint_index(joint)] = inertia
+    assert armature[6:].min() > 0.0  # every G1 joint has its motor
+    # The kinetic energy ½ vᵀ M v gains ½ Σ a_i v_i², and nothing else changes.
+    np.testing.assert_allclose(
+        with_motors.mass_matrix - links_only.mass_matrix, np.diag(armature), atol=1e-12
+    )
+    np.testing.assert_allclose(with_motors.nonlinear_effects, links_only.nonlinear_effects)
+    with pytest.raises(RobotModelError, match="no joint 'ankle' for its armature"):
+        RobotModel(replace(G1, armature={"ankle": 0.01}))
 
 
 def test_inverse_mass_matrix_inverts_the_mass_matrix(robot: RobotModel) -> None:

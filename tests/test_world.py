@@ -113,6 +113,17 @@ def test_joint_damping_friction_and_armature_reach_every_actuated_joint(talos) -
     assert not model.dof_damping[:6].any()  # the free joint is untouched
 
 
+def test_the_robots_armature_is_simulated_and_the_worlds_adds_to_it() -> None:
+    g1 = get_robot("g1")
+    robot = RobotModel(g1)
+    own = np.array([g1.armature[name] for name in robot.joint_names])
+    nominal = build_mujoco_model(g1, visuals=False)
+    np.testing.assert_array_equal(nominal.dof_armature[6:], own)  # MuJoCo's joint order
+    heavier = build_mujoco_model(g1, visuals=False, world=WorldDifference(joint_armature=0.01))
+    np.testing.assert_allclose(heavier.dof_armature[6:], own + 0.01, rtol=1e-15)
+    assert not heavier.dof_armature[:6].any()
+
+
 @pytest.mark.parametrize("delay_ticks", [0, 3])
 def test_the_torque_response_is_the_first_order_laws_closed_form(delay_ticks: int) -> None:
     dt, time_constant = 1e-3, 0.02

@@ -26,6 +26,9 @@ ones required::
     [posture]                       # optional: joint angles [rad] over the SRDF's
     LKneePitch = 0.5
 
+    [armature]                      # optional: the motors' reflected rotor inertia [kg m²]
+    LKneePitch = 0.02               # per joint; joints not named have none
+
     [controller]                    # optional: the controller defaults
     upper_body_posture_weight = 1e-2
     sole_margin = 0.0               # [m]
@@ -42,6 +45,7 @@ Unknown keys are refused by name, with the nearest known key.
 from __future__ import annotations
 
 import difflib
+import math
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -132,6 +136,12 @@ class RobotDescription:
     posture
         Joint angles [rad] of the reference posture (bent knees), overriding the SRDF;
         joints not named stay at zero (or at the SRDF value).
+    armature
+        Reflected rotor inertia [kg m²] per joint name (a motor's rotor inertia times its
+        gear ratio squared, added to the joint's diagonal of the mass matrix), in the
+        controller's model and the simulated robot alike; joints not named have none. On
+        a light distal link it dominates: G1's ankle roll link alone has about 0.4 g m²
+        about its axis, its two ankle motors 7.2 g m².
     upper_body_posture_weight
         Whole-body posture weight of the joints off the legs [1/(rad/s²)²], the default of
         ``WbcGains.upper_body_posture_weight``: how firmly arms, waist and head keep their
@@ -161,6 +171,7 @@ class RobotDescription:
     srdf: str | None = None
     posture_name: str | None = None
     posture: dict[str, float] = field(default_factory=dict)
+    armature: dict[str, float] = field(default_factory=dict)
     upper_body_posture_weight: float = 1e-2
     sole_margin: float = 0.0
     max_step_adjustment: float = 0.2
@@ -268,6 +279,18 @@ def _posture(value: Any, key: str) -> dict[str, float]:
     return _fields(value, f"{key}.", dict.fromkeys(joints, _number))
 
 
+def _inertia(value: Any, key: str) -> float:
+    inertia = _number(value, key)
+    if not (math.isfinite(inertia) and inertia >= 0.0):
+        raise _refuse(key, "a finite inertia >= 0 kg m²", value)
+    return inertia
+
+
+def _armature(value: Any, key: str) -> dict[str, float]:
+    joints = value if isinstance(value, Mapping) else ()  # any joint name; the model checks
+    return _fields(value, f"{key}.", dict.fromkeys(joints, _inertia))
+
+
 def _gains(value: Any, key: str) -> dict[str, float]:
     names = value if isinstance(value, Mapping) else ()  # WbcGains checks the names
     return _fields(value, f"{key}.", dict.fromkeys(names, _number))
@@ -289,6 +312,7 @@ _TOP: dict[str, _Reader] = {
     "right_foot": _foot,
     "sole": _sole,
     "posture": _posture,
+    "armature": _armature,
     "controller": _controller,
     "wbc": _gains,
 }

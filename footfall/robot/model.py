@@ -53,7 +53,7 @@ class RobotModel:
     Raises
     ------
     RobotModelError
-        The URDF lacks a frame the description names.
+        The URDF lacks a frame or a joint the description names.
     InertiaError
         The URDF has inertias MuJoCo refuses and the description asks for no repair.
     """
@@ -65,6 +65,7 @@ class RobotModel:
         self.model = pin.buildModelFromXML(urdf.text, pin.JointModelFreeFlyer())
         for side, foot in (("left", description.left_foot), ("right", description.right_foot)):
             self._add_sole(sole_frame_name(description, side), foot)
+        self._set_armature(description.armature)
         self.data = self.model.createData()
         self._frame_ids: dict[str, int] = {}
         self.total_mass = float(pin.computeTotalMass(self.model))
@@ -88,6 +89,17 @@ class RobotModel:
             name, parent.parentJoint, parent_id, parent.placement * offset, pin.FrameType.OP_FRAME
         )
         self.model.addFrame(frame)
+
+    def _set_armature(self, armature: dict[str, float]) -> None:
+        """Add the motors' reflected inertias to M's diagonal (Pinocchio's ``armature``)."""
+        values = np.zeros(self.model.nv)
+        for joint, inertia in armature.items():
+            if not self.model.existJointName(joint):
+                raise RobotModelError(
+                    f"{self.description.name} has no joint {joint!r} for its armature"
+                )
+            values[self.model.idx_vs[self.model.getJointId(joint)]] = inertia
+        self.model.armature = values
 
     def _reference_configuration(self) -> FloatArray:
         """Return the reference posture: the SRDF's, overridden by the description's angles."""

@@ -375,6 +375,7 @@ def build_mujoco_model(
             continue
         set_joint_damping(joint, 0.0)
         joint.frictionloss = 0.0
+        joint.armature = description.armature.get(joint.name, 0.0)  # the controller's too
         limit = float(joint.actfrcrange[1]) if joint.actfrclimited else 0.0
         # MuJoCo's URDF import also clamps the joint's total actuator force to the effort
         # limit (actfrcrange): the motor's ctrlrange below is the one limit we keep.

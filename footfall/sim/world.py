@@ -13,8 +13,9 @@ The controller's Pinocchio model is always the robot description's nominal URDF;
   (time constant [s], damping ratio) and ``solimp`` (five numbers, see MuJoCo's
   "Solver parameters");
 - joints: viscous damping [N m s/rad], dry friction (MuJoCo's ``frictionloss``) [N m] and
-  rotor inertia (``armature``) [kg m²] on every actuated joint (all zero in the nominal
-  world);
+  rotor inertia (``armature``) [kg m²] on every actuated joint (damping and friction
+  zero in the nominal world, the armature the robot description's, which the controller's
+  model has too; the world's armature adds to it);
 - motors: a pure delay [s] of the commanded torques and a first-order response of time
   constant T [s] (:class:`~footfall.sim.signals.TorqueResponse`).
 
@@ -96,7 +97,8 @@ class WorldDifference:
     joint_friction
         Dry friction [N m] (MuJoCo's ``frictionloss``) on every actuated joint.
     joint_armature
-        Rotor inertia [kg m²] on every actuated joint.
+        Rotor inertia [kg m²] on every actuated joint, beyond the robot's own
+        (``RobotDescription.armature``, which the controller's model has too).
     torque_delay
         Pure delay [s] between a commanded torque and the motor's (whole time steps).
     torque_time_constant
@@ -276,7 +278,7 @@ def apply_world_difference(
             continue
         set_joint_damping(joint, world.joint_damping)
         joint.frictionloss = world.joint_friction
-        joint.armature = world.joint_armature
+        joint.armature += world.joint_armature
 
 
 def set_joint_damping(joint: mujoco.MjsJoint, damping: float) -> None:
