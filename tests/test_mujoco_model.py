@@ -127,6 +127,8 @@ def test_bad_robot_input_raises_named_errors() -> None:
     broken = replace(TALOS, left_foot=FootDescription("no_such_link"))
     with pytest.raises(RobotModelError, match="no frame 'no_such_link'"):
         RobotModel(broken)
+    with pytest.raises(RobotModelError, match="no MuJoCo joint 'knee' for the armature"):
+        build_mujoco_model(replace(G1, armature={"knee": 0.01}), visuals=False)
     robot = RobotModel(G1)
     with pytest.raises(NonFiniteValueError):
         robot.update(np.full(robot.nq, np.nan), np.zeros(robot.nv))

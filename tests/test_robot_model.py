@@ -127,8 +127,9 @@ def test_the_armature_adds_its_inertias_to_the_mass_matrix_diagonal() -> None:
         with_motors.mass_matrix - links_only.mass_matrix, np.diag(armature), atol=1e-12
     )
     np.testing.assert_allclose(with_motors.nonlinear_effects, links_only.nonlinear_effects)
-    with pytest.raises(RobotModelError, match="no joint 'ankle' for its armature"):
-        RobotModel(replace(G1, armature={"ankle": 0.01}))
+    for name in ("ankle", "root_joint"):  # no joint, the floating base
+        with pytest.raises(RobotModelError, match=f"no one-axis joint '{name}' for its armature"):
+            RobotModel(replace(G1, armature={name: 0.01}))
 
 
 def test_inverse_mass_matrix_inverts_the_mass_matrix(robot: RobotModel) -> None:

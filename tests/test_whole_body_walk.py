@@ -10,8 +10,10 @@ from footfall import api
 from footfall.centroidal import ComState
 from footfall.errors import ScenarioError
 from footfall.robot import TALOS, RobotModel, get_robot
+from footfall.scenarios.push_envelope import directions, survives
 from footfall.scenarios.registry import load_scenario
 from footfall.scenarios.whole_body_walk import SOLE_GAP, WholeBodyWalkScenario, stance_slip
+from footfall.sim import Push
 from tests.test_footsteps import sole_distance
 
 SHORT_WALK = """
@@ -87,6 +89,19 @@ def test_on_slippery_ground_a_pyramid_inside_the_grounds_cone_keeps_the_soles(
     assert metrics["fell"] is False
     assert metrics["stance_slip_max_m"] < 0.015
     assert metrics["stance_twist_max_deg"] < 5.0
+
+
+@pytest.mark.parametrize("phase", ["mid-single", "late-single"])
+def test_g1_pushed_back_at_issue_14s_bar_keeps_walking(phase: str) -> None:
+    # Issue 14's bar: 60 % of G1's 16.7 N s envelope pushed back 0.3 s into a step. These
+    # two cells need both of G1's description's fixes (README, "Why G1 fell backwards"):
+    # without its motors' inertia (armature) it falls in late single support, without the
+    # 5 mm sole margin in mid single support.
+    walk = WholeBodyWalkScenario.from_file("walk-push", "g1")
+    alone = walk.perturbed((), walk.duration)  # without the file's own pushes
+    push_time = walk.push_moments(None, (phase,))[phase]
+    bar = 1.0005 * 0.6 * 16.7 / walk.settings.mass  # [m/s]
+    assert survives(alone, Push(push_time, bar * directions()["back"]), 3.0)
 
 
 def test_with_sensing_noise_the_controller_walks_and_the_log_stays_true(tmp_path: Path) -> None:

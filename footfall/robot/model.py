@@ -94,11 +94,12 @@ class RobotModel:
         """Add the motors' reflected inertias to M's diagonal (Pinocchio's ``armature``)."""
         values = np.zeros(self.model.nv)
         for joint, inertia in armature.items():
-            if not self.model.existJointName(joint):
+            index = self.model.getJointId(joint) if self.model.existJointName(joint) else 0
+            if index == 0 or self.model.joints[index].nv != 1:
                 raise RobotModelError(
-                    f"{self.description.name} has no joint {joint!r} for its armature"
+                    f"{self.description.name} has no one-axis joint {joint!r} for its armature"
                 )
-            values[self.model.idx_vs[self.model.getJointId(joint)]] = inertia
+            values[self.model.idx_vs[index]] = inertia
         self.model.armature = values
 
     def _reference_configuration(self) -> FloatArray:

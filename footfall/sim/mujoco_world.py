@@ -336,7 +336,7 @@ def build_mujoco_model(
     Raises
     ------
     RobotModelError
-        The URDF lacks a foot's parent body.
+        The URDF lacks a foot's parent body or a joint the armature names.
     InvalidInputError
         A terrain MuJoCo cannot show (see :func:`add_terrain`), or ``world`` names a body
         the robot lacks.
@@ -370,6 +370,9 @@ def build_mujoco_model(
             friction=GROUND_FRICTION,
         )
         body.add_site(name=sole_frame_name(description, side), pos=list(foot.sole_offset))
+    unknown = set(description.armature) - {joint.name for joint in spec.joints}
+    if unknown:
+        raise RobotModelError(f"no MuJoCo joint {sorted(unknown)[0]!r} for the armature")
     for joint in spec.joints:
         if joint.type == mujoco.mjtJoint.mjJNT_FREE:
             continue
