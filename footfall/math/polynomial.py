@@ -15,8 +15,6 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from functools import lru_cache
-from math import factorial
 from typing import NamedTuple
 
 import numpy as np
@@ -50,24 +48,12 @@ class TrajectoryPoint(NamedTuple):
     acceleration: FloatArray
 
 
-@lru_cache(maxsize=32)
-def _falling_factorials(order: int) -> FloatArray:
-    """Table F[d, k] = k!/(k − d)! for k ≥ d, else 0; shape (n + 1, n + 1)."""
-    table = np.zeros((order + 1, order + 1))
-    for d in range(order + 1):
-        for k in range(d, order + 1):
-            table[d, k] = factorial(k) // factorial(k - d)
-    table.setflags(write=False)
-    return table
-
-
 def _time_matrix(tau: FloatArray, derivatives: npt.NDArray[np.int_], order: int) -> FloatArray:
     """Rows t⁽ᵈⁱ⁾(τᵢ)ᵀ of (3.3) for 1-D τ and d of equal length; d > n gives a zero row."""
-    powers = np.arange(order + 1)
-    exponents = np.maximum(powers - derivatives[:, np.newaxis], 0)
-    falling = _falling_factorials(order)[np.minimum(derivatives, order)]
-    falling = np.where((derivatives <= order)[:, np.newaxis], falling, 0.0)
-    return falling * tau[:, np.newaxis] ** exponents
+    rows: FloatArray = _core.time_matrix(
+        np.ascontiguousarray(tau, dtype=np.float64), derivatives.astype(np.int32), order
+    )
+    return rows
 
 
 def time_vector(t: npt.ArrayLike, order: int, derivative: int = 0) -> FloatArray:
@@ -218,6 +204,7 @@ def quintic_blend(
 
     which meets the boundary conditions (5.37): zero velocity and acceleration at both ends.
     Outside [0, T] the blend holds its end points (at rest), so the result is C2 for all t.
+    The weights are :func:`quintic_blend_weights`' at each instant (the compiled core's).
 
     Parameters
     ----------
@@ -238,9 +225,10 @@ def quintic_blend(
     x1 = as_array(end, "end")
     if x0.shape != x1.shape:
         raise InvalidInputError(f"start and end must share one shape, got {x0.shape}, {x1.shape}")
-    tau = np.clip(as_array(t, "t") / T, 0.0, 1.0)[(...,) + (np.newaxis,) * x0.ndim]
+    times = as_array(t, "t")
+    rows = _core.quintic_blend_weight_rows(np.ascontiguousarray(times.reshape(-1)), T)
+    w, w_dot, w_ddot = (
+        rows[:, k].reshape(times.shape)[(...,) + (np.newaxis,) * x0.ndim] for k in range(3)
+    )
     delta = x1 - x0
-    position = x0 + tau**3 * (10.0 - 15.0 * tau + 6.0 * tau**2) * delta  # (5.34)
-    velocity = 30.0 * tau**2 * (1.0 - tau) ** 2 / T * delta  # (5.35)
-    acceleration = 60.0 * tau * (1.0 - 3.0 * tau + 2.0 * tau**2) / T**2 * delta  # (5.36)
-    return TrajectoryPoint(position, velocity, acceleration)
+    return TrajectoryPoint(x0 + w * delta, w_dot * delta, w_ddot * delta)  # (5.34)–(5.36)

@@ -56,6 +56,12 @@ void bind_reduced(nb::module_& m) {
       },
       "t"_a, "duration"_a);
   m.def(
+      "quintic_blend_weight_rows",
+      [](const Ref<Vector>& t, double duration) {
+        return numpy(quintic_blend_weight_rows(t, duration));
+      },
+      "t"_a, "duration"_a);
+  m.def(
       "phase_shape",
       [](double t, double T, double b) {
         const PhaseShape shape = phase_shape(t, T, b);
@@ -161,6 +167,12 @@ void bind_reduced(nb::module_& m) {
       "time_vector",
       [](double t, int order, int derivative) { return numpy(time_vector(t, order, derivative)); },
       "t"_a, "order"_a, "derivative"_a);
+  m.def(
+      "time_matrix",
+      [](const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives, int order) {
+        return numpy(time_matrix(t, derivatives, order));
+      },
+      "t"_a, "derivatives"_a, "order"_a);
   m.def(
       "ballistic_state",
       [](const Vector3& position, const Vector3& velocity, double t, const Vector3& gravity) {

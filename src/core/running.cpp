@@ -19,6 +19,14 @@ Vector time_vector(double t, int order, int derivative) {
   return row;
 }
 
+Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives, int order) {
+  if (t.size() != derivatives.size()) throw InvalidInput("one derivative order per instant");
+  Matrix rows(t.size(), order + 1);
+  for (Eigen::Index i = 0; i < t.size(); ++i)
+    rows.row(i) = time_vector(t[i], order, derivatives[i]).transpose();
+  return rows;
+}
+
 CartesianState ballistic_state(const Vector3& position, const Vector3& velocity, double t,
                                const Vector3& gravity) {
   return {position + velocity * t + (0.5 * (t * t)) * gravity, velocity + t * gravity};

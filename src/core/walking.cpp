@@ -16,6 +16,15 @@ BlendWeights quintic_blend_weights(double t, double duration) {
   };
 }
 
+Matrix quintic_blend_weight_rows(const Ref<Vector>& t, double duration) {
+  Matrix rows(t.size(), 3);
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    const BlendWeights w = quintic_blend_weights(t[i], duration);
+    rows.row(i) << w.w, w.w_dot, w.w_ddot;
+  }
+  return rows;
+}
+
 PhaseShape phase_shape(double t, double T, double b) {
   const double eps = std::exp((t - T) / b);
   const double b2 = b * b, T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;

@@ -19,6 +19,9 @@ struct BlendWeights {
 // w(t) = τ³(10 − 15τ + 6τ²) with τ = t/T held in [0, 1], and its rates (5.34)–(5.36).
 BlendWeights quintic_blend_weights(double t, double duration);
 
+// Row i is (w, ẇ, ẅ) at tᵢ.
+Matrix quintic_blend_weight_rows(const Ref<Vector>& t, double duration);
+
 struct PhaseShape {
   double eps, s;
 };
