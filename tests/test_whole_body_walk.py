@@ -93,8 +93,9 @@ def test_on_slippery_ground_a_pyramid_inside_the_grounds_cone_keeps_the_soles(
 
 @pytest.mark.parametrize("phase", ["mid-single", "late-single"])
 def test_g1_pushed_back_at_issue_14s_bar_keeps_walking(phase: str) -> None:
-    # Issue 14's bar: 60 % of G1's 16.7 N s envelope pushed back 0.3 s into a step. These
-    # two cells need both of G1's description's fixes (README, "Why G1 fell backwards"):
+    # Issue 14's bar backwards: 60 % of the 16.7 N s G1 survived 0.3 s into a step in an
+    # earlier release. These two cells need both of G1's description's fixes (README, "Why
+    # G1 fell backwards"):
     # without its motors' inertia (armature) it falls in late single support, without the
     # 5 mm sole margin in mid single support.
     walk = WholeBodyWalkScenario.from_file("walk-push", "g1")
