@@ -11,6 +11,7 @@ from footfall.errors import InvalidInputError, ScenarioError
 from footfall.footsteps import FiniteFootGait, Side, straight_walk
 from footfall.running import Joystick, RunningController, RunningParameters, RunningPhase
 from footfall.scenarios.whole_body_run import TILTED_SOLE, WholeBodyRunScenario, contact_metrics
+from footfall.sim import ForceWindow
 from footfall.walking import WalkingController, WalkingParameters
 from footfall.whole_body import (
     FootMeasurement,
@@ -238,3 +239,41 @@ def test_a_negative_narrowing_is_refused(tmp_path: Path) -> None:
     path.write_text(text.replace("narrowing_steps = 4", "narrowing_steps = -1"))
     with pytest.raises(ScenarioError, match="narrowing_steps"):
         WholeBodyRunScenario.from_file(path, "g1")
+
+
+@pytest.mark.parametrize(("robot", "speed"), [("g1", 3.0), ("talos", 2.0)])
+def test_run_turn_curves_through_90_degrees_on_5_m_then_turns_45_within_a_second(
+    robot: str, speed: float
+) -> None:
+    scenario = WholeBodyRunScenario.from_file("run-turn", robot)
+    start = ComState(np.zeros(3), np.array([speed, 0.0, 0.0]))
+    path = scenario.joystick(0.0, start, 0.0, Side.LEFT)
+    knots = np.array(scenario.times)
+    turning = np.nonzero(np.array(scenario.yaw_rates) > 0.0)[0]
+    assert turning.tolist() == [2, 3, 6, 7]  # two turns, each held between two knots
+    # The curve, held at v / 5 m from knot 2 to knot 3: a chord of 2 R sin(Δθ / 2).
+    (x0, y0, heading0), (x1, y1, heading1) = path.pose(knots[2]), path.pose(knots[3])
+    held = heading1 - heading0
+    assert held == pytest.approx(speed / 5.0 * (knots[3] - knots[2]), rel=1e-9)
+    assert np.hypot(x1 - x0, y1 - y0) == pytest.approx(2 * 5.0 * np.sin(held / 2), rel=1e-3)
+    # With its ramps in and out, the curve turns by 90°, the second turn by 45° in 1 s.
+    assert path.pose(knots[5])[2] - path.pose(knots[1])[2] == pytest.approx(np.pi / 2, abs=1e-4)
+    assert path.pose(knots[8])[2] - path.pose(knots[5])[2] == pytest.approx(np.pi / 4, abs=1e-4)
+    assert knots[8] - knots[5] == pytest.approx(1.0)
+    assert set(scenario.speeds[:-1]) == {speed}  # at the run speed throughout both turns
+
+
+@pytest.mark.parametrize(("robot", "mass"), [("g1", 33.34), ("talos", 90.27)])
+def test_run_forces_are_fig_6_15s_scaled_by_mass_and_act_at_its_times_of_the_run(
+    robot: str, mass: float
+) -> None:
+    scenario = WholeBodyRunScenario.from_file("run-forces", robot)
+    backwards, sideways = scenario.perturbations
+    assert isinstance(backwards, ForceWindow)
+    assert isinstance(sideways, ForceWindow)
+    assert scenario.walk is not None  # the run begins as its last footstep lands
+    run_start = (scenario.walk.steps + 1) * scenario.walk.step_duration  # 4.2 s
+    assert (backwards.start - run_start, backwards.end - run_start) == pytest.approx((3.5, 4.5))
+    assert (sideways.start - run_start, sideways.end - run_start) == pytest.approx((5.5, 6.5))
+    np.testing.assert_allclose(backwards.force, [-150.0 * mass / 76.0, 0.0, 0.0], atol=0.1)
+    np.testing.assert_allclose(sideways.force, [0.0, 80.0 * mass / 76.0, 0.0], atol=0.1)
