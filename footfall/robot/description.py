@@ -274,9 +274,10 @@ def _sole(value: Any, key: str) -> SoleRectangle:
     return SoleRectangle(**_fields(value, f"{key}.", dict.fromkeys(edges, _number), edges))
 
 
-def _posture(value: Any, key: str) -> dict[str, float]:
-    joints = value if isinstance(value, Mapping) else ()  # any joint name; numbers only
-    return _fields(value, f"{key}.", dict.fromkeys(joints, _number))
+def _named_values(value: Any, key: str, reader: _Reader) -> dict[str, Any]:
+    """Return a table of any names (checked where they are used), each value read by ``reader``."""
+    names = value if isinstance(value, Mapping) else ()
+    return _fields(value, f"{key}.", dict.fromkeys(names, reader))
 
 
 def _inertia(value: Any, key: str) -> float:
@@ -286,14 +287,16 @@ def _inertia(value: Any, key: str) -> float:
     return inertia
 
 
+def _posture(value: Any, key: str) -> dict[str, float]:
+    return _named_values(value, key, _number)  # joint names: the model checks them
+
+
 def _armature(value: Any, key: str) -> dict[str, float]:
-    joints = value if isinstance(value, Mapping) else ()  # any joint name; the model checks
-    return _fields(value, f"{key}.", dict.fromkeys(joints, _inertia))
+    return _named_values(value, key, _inertia)  # joint names: the model checks them
 
 
 def _gains(value: Any, key: str) -> dict[str, float]:
-    names = value if isinstance(value, Mapping) else ()  # WbcGains checks the names
-    return _fields(value, f"{key}.", dict.fromkeys(names, _number))
+    return _named_values(value, key, _number)  # WbcGains checks the names
 
 
 def _controller(value: Any, key: str) -> dict[str, float]:
