@@ -57,12 +57,21 @@ set_target_properties(daqp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/core/daqp_qp.cpp
                     src/core/bind_reduced.cpp src/core/walking.cpp src/core/running.cpp
-                    src/core/point_mass.cpp)
+                    src/core/point_mass.cpp src/core/rigid_body.cpp src/core/whole_body_qp.cpp
+                    src/core/bind_whole_body.cpp)
 # The reduced models' ticks round as NumPy's element-wise operations do (no fused
 # multiply-adds), so that a run does not depend on which of them computed a tick.
 set_source_files_properties(src/core/walking.cpp src/core/running.cpp src/core/point_mass.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)
+# Pinocchio's algorithms are compiled from the `pin` wheel's headers (and Boost's, from its
+# cmeel-boost dependency), not linked from its library: that library was built for another
+# instruction set, and its data structures' layout follows Eigen's alignment for it. The
+# definitions are those Pinocchio's CMake package gives its users (its joint variant needs
+# Boost.MPL lists of 30 types); its package is not used, since it would link the library.
+set_source_files_properties(src/core/rigid_body.cpp PROPERTIES
+  INCLUDE_DIRECTORIES "${CMEEL_PREFIX}/include"
+  COMPILE_DEFINITIONS "BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30;BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_FUSION_INVOKE_MAX_ARITY=12")
 target_compile_definitions(_core PRIVATE FOOTFALL_DAQP_VERSION="${DAQP_VERSION}")
 target_compile_options(_core PRIVATE -O3 "-march=${FOOTFALL_CORE_ARCH}")
 install(TARGETS _core LIBRARY DESTINATION footfall)

@@ -8,8 +8,8 @@ Then the standing tick with the torso task's rows written in Python (a user's ta
 the compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
 swing, QP) over 3 s of the ``walk`` scenario, in three runs, each against its floor measured
 in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
-(computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts, through its
-bindings) plus one warm-started DAQP solve timed in C++ (``footfall._core``). Beside it the
+(computeAllTerms, computeMinverse, the soles' and torso's Jacobians and drifts) plus one
+warm-started DAQP solve, both timed in C++ (``footfall._core``). Beside it the
 spread of one standing tick repeated on a frozen state (the machine's own jitter, against
 which to read the walking tick's 99th percentile); the first walk's first QPs solved again by
 DAQP, ProxQP and quadprog side by side; the running tick
@@ -36,13 +36,12 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from footfall import _core
 from footfall._typing import FloatArray
 from footfall.math import QuaternionGains, angular_acceleration_command, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotDescription, RobotModel, get_robot
-from footfall.robot.model import HYBRID, sole_frame_name
+from footfall.robot.model import compiled_dynamics, sole_frame_name
 from footfall.scenarios.whole_body_run import WholeBodyRunScenario
 from footfall.scenarios.whole_body_walk import WholeBodyWalkScenario
 from footfall.sim.mujoco_sim import MujocoRobot
@@ -183,24 +182,15 @@ def compare_solvers(problems: list[QpProblem]) -> dict[str, tuple[FloatArray, fl
 def pinocchio_times(robot: RobotModel, states: list[tuple[FloatArray, FloatArray]]) -> FloatArray:
     """Return the times [s] of the Pinocchio algorithms a tick runs, state by state.
 
-    computeAllTerms, computeMinverse, and the hybrid Jacobian and classical acceleration of
-    both soles and the torso: called through Pinocchio's Python bindings, which add about a
-    microsecond per call to the compiled algorithms.
+    computeAllTerms, computeMinverse, the frame placements, and the hybrid Jacobian and
+    classical acceleration of both soles and the torso: the compiled model's update
+    (``footfall._core.RigidBodyDynamics``), timed in C++ on a model of its own.
     """
-    model, data = robot.model, robot.data
+    dynamics = compiled_dynamics(robot.model)
     description = robot.description
     names = [sole_frame_name(description, side) for side in ("left", "right")]
     frames = [robot.frame_id(name) for name in (*names, description.torso_frame)]
-    times = []
-    for q, v in states:
-        start = time.perf_counter()
-        pin.computeAllTerms(model, data, q, v)
-        pin.computeMinverse(model, data, q)
-        for frame in frames:
-            pin.getFrameJacobian(model, data, frame, HYBRID)
-            pin.getFrameClassicalAcceleration(model, data, frame, HYBRID)
-        times.append(time.perf_counter() - start)
-    return np.array(times)
+    return np.array([dynamics.timed_update(q, v, frames) for q, v in states])
 
 
 RUN_TIME = 1.0

@@ -144,9 +144,11 @@ def test_an_impulse_changes_the_linear_momentum_by_itself(name: str) -> None:
     q[2] = 5.0  # in the air: no contact takes part
     sim.reset(q, v)
 
+    data = robot.model.createData()
+
     def momentum() -> np.ndarray:  # Pinocchio's centroidal linear momentum [N s]
         qq, vv = sim.state()
-        return np.array(pin.computeCentroidalMomentum(robot.model, robot.data, qq, vv).linear)
+        return np.array(pin.computeCentroidalMomentum(robot.model, data, qq, vv).linear)
 
     before = momentum()
     impulse = np.array([12.0, -7.0, 3.0])

@@ -158,3 +158,61 @@ def test_sole_corners_move_inwards_by_the_margin() -> None:
     for bad in (-0.01, sole.half_width):
         with pytest.raises(InvalidInputError, match="sole margin"):
             sole.corners(bad)
+
+
+def test_the_compiled_model_agrees_with_pinocchios_bindings(robot: RobotModel) -> None:
+    """Every result of an update against Pinocchio's Python bindings on the same model."""
+    q, v = state(robot)
+    robot.update(q, v)
+    model, data = robot.model, robot.model.createData()
+    pin.computeAllTerms(model, data, q, v)
+    pin.updateFramePlacements(model, data)
+    expected = {
+        "mass_matrix": np.triu(data.M) + np.triu(data.M, 1).T,
+        "inverse_mass_matrix": pin.computeMinverse(model, data, q),
+        "nonlinear_effects": data.nle,
+        "com": data.com[0],
+        "com_velocity": data.vcom[0],
+        "com_jacobian": data.Jcom,
+        "centroidal_matrix": data.Ag,
+        "centroidal_drift": data.dAg @ v,
+    }
+    # Relative as well: M⁻¹ reaches 1e3 (Romeo's light wrists), and the two builds round
+    # differently (the core's fused multiply-adds).
+    for name, value in expected.items():
+        np.testing.assert_allclose(
+            getattr(robot, name), value, rtol=1e-11, atol=1e-10, err_msg=name
+        )
+    hybrid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    for name in FRAMES[robot.description.name]:
+        frame = robot.frame_id(name)
+        placement = robot.frame_placement(name)
+        np.testing.assert_allclose(placement.homogeneous, data.oMf[frame].homogeneous, atol=1e-12)
+        jacobian = pin.getFrameJacobian(model, data, frame, hybrid)
+        np.testing.assert_allclose(robot.frame_jacobian(name), jacobian, atol=1e-12)
+        drift = pin.getFrameClassicalAcceleration(model, data, frame, hybrid).vector
+        np.testing.assert_allclose(robot.frame_drift(name), drift, atol=1e-10)
+
+
+def test_the_results_of_one_update_are_read_only_and_left_by_the_next() -> None:
+    robot = RobotModel(G1)
+    q, v = state(robot)
+    robot.update(q, v)
+    mass_matrix, jacobian = robot.mass_matrix, robot.frame_jacobian("footfall_left_sole")
+    assert not mass_matrix.flags.writeable
+    assert not jacobian.flags.writeable
+    before = mass_matrix.copy(), jacobian.copy()
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    np.testing.assert_array_equal(mass_matrix, before[0])
+    np.testing.assert_array_equal(jacobian, before[1])
+    assert not np.allclose(robot.frame_jacobian("footfall_left_sole"), before[1])
+
+
+def test_a_joint_the_compiled_model_lacks_is_refused_by_name() -> None:
+    from footfall.robot.model import compiled_dynamics
+
+    model = pin.Model()
+    joint = model.addJoint(0, pin.JointModelSpherical(), pin.SE3.Identity(), "ball")
+    model.appendBodyToJoint(joint, pin.Inertia.Random(), pin.SE3.Identity())
+    with pytest.raises(InvalidInputError, match="ball is a JointModelSpherical"):
+        compiled_dynamics(model)

@@ -1,7 +1,9 @@
 """The controller's rigid-body model: Pinocchio with a free-flyer base, always current.
 
-:class:`RobotModel` owns a Pinocchio model and data. One :meth:`RobotModel.update` runs, for
-a configuration q and velocity v, everything a control tick needs; the accessors only read
+:class:`RobotModel` owns a Pinocchio model, loaded by Pinocchio's Python bindings, and the
+same model rebuilt in :mod:`footfall._core` (``RigidBodyDynamics``), whose Pinocchio
+algorithms are compiled with it: one :meth:`RobotModel.update` runs there, for a
+configuration q and velocity v, everything a control tick needs; the accessors only read
 the results. Conventions (Pinocchio's): q = [base position (world) [m], base quaternion
 xyzw, joint angles [rad]]; v = [base linear and angular velocity in the *base* frame, joint
 rates]. Frame Jacobians and drifts are *hybrid* (LOCAL_WORLD_ALIGNED): velocities of the
@@ -14,9 +16,10 @@ import numpy as np
 import numpy.typing as npt
 import pinocchio as pin
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import RobotModelError
+from footfall.errors import InvalidInputError, RobotModelError
 from footfall.robot.description import FootDescription, RobotDescription, robot_file
 from footfall.robot.inertia import InertiaRepair
 from footfall.robot.urdf import dynamics_urdf
@@ -24,11 +27,57 @@ from footfall.robot.urdf import dynamics_urdf
 HYBRID = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-def _frozen(array: npt.ArrayLike) -> FloatArray:
-    """Return a read-only float copy: results of one update, shared by all its readers."""
-    result = np.array(array, dtype=np.float64)
-    result.flags.writeable = False
-    return result
+def _frozen(array: FloatArray) -> FloatArray:
+    """Return ``array`` (a fresh result of the core) read-only: shared by all its readers."""
+    array.flags.writeable = False
+    return array
+
+
+def compiled_dynamics(model: pin.Model) -> _core.RigidBodyDynamics:
+    """Return ``model`` rebuilt in :mod:`footfall._core`: joints, inertias, armature, frames.
+
+    Frame ids agree with ``model``'s.
+
+    Raises
+    ------
+    InvalidInputError
+        A joint of a kind the compiled model does not take (it takes free-flyer, revolute
+        and prismatic joints: those of a URDF), named.
+    """
+    joints = []
+    for index in range(1, model.njoints):
+        joint, placement, inertia = (
+            model.joints[index],
+            model.jointPlacements[index],
+            model.inertias[index],
+        )
+        kind = joint.shortname()
+        axis = np.array(joint.extract().axis) if "Unaligned" in kind else np.zeros(3)
+        joints.append(
+            _core.JointSpec(
+                model.names[index],
+                kind,
+                axis,
+                int(model.parents[index]),
+                placement.rotation,
+                placement.translation,
+                float(inertia.mass),
+                inertia.lever,
+                inertia.inertia,
+            )
+        )
+    frames = [
+        _core.FrameSpec(
+            frame.name,
+            int(frame.parentJoint),
+            int(frame.parentFrame),
+            frame.placement.rotation,
+            frame.placement.translation,
+            int(frame.type),
+        )
+        for frame in list(model.frames)[1:]  # frame 0, the universe, comes with every model
+    ]
+    return _core.RigidBodyDynamics(joints, frames, np.array(model.armature, dtype=np.float64))
 
 
 def sole_frame_name(description: RobotDescription, side: str) -> str:
@@ -66,7 +115,10 @@ class RobotModel:
         for side, foot in (("left", description.left_foot), ("right", description.right_foot)):
             self._add_sole(sole_frame_name(description, side), foot)
         self._set_armature(description.armature)
-        self.data = self.model.createData()
+        try:
+            self._dynamics = compiled_dynamics(self.model)
+        except InvalidInputError as error:
+            raise RobotModelError(f"{description.name}: {error}") from None
         self._frame_ids: dict[str, int] = {}
         self.total_mass = float(pin.computeTotalMass(self.model))
         self.reference_configuration = self._reference_configuration()
@@ -74,7 +126,9 @@ class RobotModel:
         self.joint_names: tuple[str, ...] = tuple(self.model.names[2:])
         self._q = self.reference_configuration.copy()
         self._v = np.zeros(self.model.nv)
+        self._results: dict[str, FloatArray] = {}
         self._jacobians: dict[str, FloatArray] = {}
+        self._drifts: dict[str, FloatArray] = {}
         self.update(self._q, self._v)
 
     def _add_sole(self, name: str, foot: FootDescription) -> None:
@@ -189,23 +243,25 @@ class RobotModel:
         ShapeMismatchError, NonFiniteValueError
             Bad q or v.
         """
-        m, d = self.model, self.data
-        self._q = as_array(q, "q", (m.nq,)).copy()
-        self._v = as_array(v, "v", (m.nv,)).copy()
-        # One pass for kinematics at zero acceleration (data.a: the frame drifts), Jacobians,
-        # M (symmetrised), h, the CoM quantities, A_g and its derivative Ȧ_g; M⁻¹ by the
-        # O(n²) articulated-body algorithm.
-        pin.computeAllTerms(m, d, self._q, self._v)
-        self._mass_matrix = _frozen(d.M)
-        self._nonlinear = _frozen(d.nle)
-        self._com = _frozen(d.com[0])
-        self._com_velocity = _frozen(d.vcom[0])
-        self._com_jacobian = _frozen(d.Jcom)
-        self._centroidal = _frozen(d.Ag)
-        self._inverse_mass_matrix = _frozen(pin.computeMinverse(m, d, self._q))
-        self._centroidal_drift = _frozen(d.dAg @ self._v)
-        pin.updateFramePlacements(m, d)
-        self._jacobians.clear()  # computed again on first use
+        self._q = as_array(q, "q", (self.nq,)).copy()
+        self._v = as_array(v, "v", (self.nv,)).copy()
+        self._dynamics.update(self._q, self._v)
+        # Read from the core on first use, then shared by every reader of this tick.
+        self._results.clear()
+        self._jacobians.clear()
+        self._drifts.clear()
+
+    def _result(self, name: str) -> FloatArray:
+        """Return the core's result ``name`` of the last update (read once, then shared)."""
+        result = self._results.get(name)
+        if result is None:
+            result = self._results[name] = _frozen(getattr(self._dynamics, name)())
+        return result
+
+    @property
+    def compiled(self) -> _core.RigidBodyDynamics:
+        """The compiled model that :meth:`update` runs (the whole-body QP reads it in C++)."""
+        return self._dynamics
 
     @property
     def q(self) -> FloatArray:
@@ -220,46 +276,49 @@ class RobotModel:
     @property
     def mass_matrix(self) -> FloatArray:
         """M(q), shape (nv, nv) [kg, kg m, kg m²]."""
-        return self._mass_matrix
+        return self._result("mass_matrix")
 
     @property
     def inverse_mass_matrix(self) -> FloatArray:
         """M(q)⁻¹, shape (nv, nv), symmetric."""
-        return self._inverse_mass_matrix
+        return self._result("inverse_mass_matrix")
 
     @property
     def nonlinear_effects(self) -> FloatArray:
         """h(q, v) = C(q, v) v + g(q), shape (nv,) [N, N m]."""
-        return self._nonlinear
+        return self._result("nonlinear_effects")
 
     @property
     def com(self) -> FloatArray:
         """CoM position in the world [m]."""
-        return self._com
+        return self._result("com")
 
     @property
     def com_velocity(self) -> FloatArray:
         """CoM velocity in the world [m/s]."""
-        return self._com_velocity
+        return self._result("com_velocity")
 
     @property
     def com_jacobian(self) -> FloatArray:
         """J_com with ċ = J_com v, shape (3, nv)."""
-        return self._com_jacobian
+        return self._result("com_jacobian")
 
     @property
     def centroidal_matrix(self) -> FloatArray:
         """A_g: [linear; angular] momentum about the CoM = A_g v, shape (6, nv)."""
-        return self._centroidal
+        return self._result("centroidal_matrix")
 
     @property
     def centroidal_drift(self) -> FloatArray:
         """Ȧ_g v [N, N m], shape (6,): the momentum rate at zero acceleration."""
-        return self._centroidal_drift
+        return self._result("centroidal_drift")
 
     def frame_placement(self, name: str) -> pin.SE3:
         """Return the world placement of frame ``name`` (a copy: later updates leave it)."""
-        return self.data.oMf[self.frame_id(name)].copy()
+        frame = self.frame_id(name)
+        return pin.SE3(
+            self._dynamics.frame_rotation(frame), self._dynamics.frame_translation(frame)
+        )
 
     def frame_jacobian(self, name: str) -> FloatArray:
         """Return the hybrid Jacobian of frame ``name``, shape (6, nv), linear rows first.
@@ -268,8 +327,7 @@ class RobotModel:
         """
         jacobian = self._jacobians.get(name)
         if jacobian is None:
-            frame = self.frame_id(name)
-            jacobian = _frozen(pin.getFrameJacobian(self.model, self.data, frame, HYBRID))
+            jacobian = _frozen(self._dynamics.frame_jacobian(self.frame_id(name)))
             self._jacobians[name] = jacobian
         return jacobian
 
@@ -277,8 +335,10 @@ class RobotModel:
         """Return J̇v of frame ``name`` [m/s², rad/s²]: its classical acceleration at q̈ = 0.
 
         Hybrid frame, linear first; the linear part includes the centripetal term ω × ṗ.
+        Read-only, shared like :meth:`frame_jacobian`.
         """
-        acceleration = pin.getFrameClassicalAcceleration(
-            self.model, self.data, self.frame_id(name), HYBRID
-        )
-        return np.array(acceleration.vector)
+        drift = self._drifts.get(name)
+        if drift is None:
+            drift = _frozen(self._dynamics.frame_drift(self.frame_id(name)))
+            self._drifts[name] = drift
+        return drift

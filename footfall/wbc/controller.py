@@ -10,6 +10,11 @@ limits by constraint attractors (Sec. 3.3), solved by a backend from
 :mod:`footfall.wbc.solvers`. The controller knows no task kind and no foot: adding a task
 is adding an object to its list.
 
+The QP is built in :mod:`footfall._core` (``WholeBodyQp``) from the compiled model's
+results: the maps, the input dynamics and the rows never pass through Python unless a task
+written in Python asks for them (:meth:`~footfall.wbc.Task.add_rows`), or :meth:`build`
+copies them out to be looked at.
+
 If the QP is infeasible because the torque limits cannot give the accelerations the
 joint-limit attractors ask for (a leg stretching to its knee limit at take-off, in flight,
 where no contact force helps), it is solved again without those rows and the result says
@@ -28,14 +33,15 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, RobotDescriptionError
 from footfall.math import AttractorPoles, MotionLimits, acceleration_bounds
 from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
-from footfall.wbc.contacts import ContactMaps, SoleContact, contact_maps
-from footfall.wbc.dynamics import InputDynamics, input_dynamics
-from footfall.wbc.qp import QpProblem, assemble
+from footfall.wbc.contacts import ContactMaps, SoleContact
+from footfall.wbc.dynamics import InputDynamics
+from footfall.wbc.qp import QpProblem
 from footfall.wbc.solvers import QpSolver, SolveStatus, get_solver
 from footfall.wbc.tasks.base import Task, TaskContext, TaskRows
 
@@ -205,51 +211,70 @@ class WholeBodyController:
             m.lowerPositionLimit[7:], m.upperPositionLimit[7:], m.velocityLimit[6:]
         )
         self._last_torques = np.zeros(robot.nv - 6)
-        self.torque_limits = (
-            robot.torque_limits if self.gains.torque_limits else np.full(robot.nv - 6, np.inf)
-        )  # τ_max [N m] of the QP
+        n_act = robot.nv - 6
+        limits = np.array(
+            robot.torque_limits if self.gains.torque_limits else np.full(n_act, np.inf)
+        )
+        limits.flags.writeable = False  # the compiled QP holds a copy of its own
+        self.torque_limits: FloatArray = limits  # τ_max [N m] of the QP
+        self._contact_indices = {name: i for i, name in enumerate(self.contacts)}
+        g = self.gains
+        self._qp = _core.WholeBodyQp(
+            robot.compiled,
+            [robot.frame_id(contact.frame) for contact in contacts],
+            [contact.basis for contact in contacts],
+            [contact.weight for contact in contacts],
+            g.torque_regularization,
+            g.force_regularization,
+            limits,
+            g.max_contact_force,
+        )
+
+    def _begin(self, active: Sequence[str], com_force: FloatArray | None) -> list[str]:
+        """Start the tick's QP in the core and add every row; return the row blocks' names."""
+        try:
+            indices = [self._contact_indices[name] for name in active]
+        except KeyError as error:
+            raise InvalidInputError(
+                f"no contact on frame {error.args[0]!r}; contacts: {', '.join(self.contacts)}"
+            ) from None
+        qp = self._qp
+        qp.begin(indices, com_force)
+        context = TaskContext(self.robot, qp=qp)
+        names = list(active)  # the contacts' stance rows come first
+        for task in self.tasks:
+            if task.add_rows(context, qp):
+                names.append(task.name)
+        return names
+
+    def _problem(self) -> QpProblem:
+        """Return the tick's QP (after :meth:`_begin`), joint limits by (3.11)–(3.12)."""
+        robot = self.robot
+        bounds = acceleration_bounds(
+            robot.q[7:], robot.v[6:], self.limits, self.gains.joint_limit_poles
+        )
+        return QpProblem(*self._qp.problem(bounds.lower, bounds.upper))
 
     def build(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcProblem:
         """Return this tick's rows and QP for the contacts named ``active`` (by frame).
 
         Call ``robot.update`` first. ``com_force`` [N] is a known force on the CoM besides
         the contacts, added to the equations of motion (:func:`~footfall.wbc.input_dynamics`):
-        the estimate of a disturbance the contacts need not carry.
+        the estimate of a disturbance the contacts need not carry. The rows and maps are
+        copied out of the compiled QP (:meth:`solve` does without them).
 
         Raises
         ------
         InvalidInputError
             ``active`` names a frame without a contact.
         """
-        robot, g = self.robot, self.gains
-        try:
-            stance = tuple(self.contacts[name] for name in active)
-        except KeyError as error:
-            raise InvalidInputError(
-                f"no contact on frame {error.args[0]!r}; contacts: {', '.join(self.contacts)}"
-            ) from None
-        maps = contact_maps(robot, stance)
-        dynamics = input_dynamics(robot, maps, com_force)
-        context = TaskContext(robot, dynamics, maps)
-        rows = [contact.rows(context) for contact in stance]
-        for task in self.tasks:
-            task_rows = task.rows(context)
-            if task_rows is not None:
-                rows.append(task_rows)
-        n_act, n_rho = dynamics.n_act, maps.generalized.shape[1]
-        regularization = np.concatenate(
-            (np.full(n_act, g.torque_regularization), np.full(n_rho, g.force_regularization))
-        )  # (4.28)
-        limit = self.torque_limits
-        lower = np.concatenate((-limit, np.zeros(n_rho)))
-        upper = np.concatenate((limit, np.full(n_rho, g.max_contact_force)))
-        bounds = acceleration_bounds(
-            robot.q[7:], robot.v[6:], self.limits, g.joint_limit_poles
-        )  # (3.11)–(3.12) on q̈_act = q̈_MB,act + Q_act u
-        offset = dynamics.multibody_acceleration[6:]
-        a_lower, a_upper = bounds.lower - offset, bounds.upper - offset
-        problem = assemble(rows, regularization, lower, upper, dynamics.Q[6:], a_lower, a_upper)
-        return WbcProblem(rows, problem, maps, dynamics)
+        names = self._begin(active, com_force)
+        problem = self._problem()
+        qp = self._qp
+        rows = [TaskRows(name, *qp.rows(block)) for block, name in enumerate(names)]
+        Q, multibody_acceleration = qp.dynamics()
+        dynamics = InputDynamics(Q, multibody_acceleration, qp.n_act)
+        return WbcProblem(rows, problem, ContactMaps(*qp.maps()), dynamics)
 
     def solve(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcResult:
         """Return the torques for the robot's current state and the ``active`` contacts.
@@ -257,8 +282,9 @@ class WholeBodyController:
         Call ``robot.update`` and set the tasks' references first. ``com_force``: see
         :meth:`build`.
         """
-        _, problem, maps, dynamics = self.build(active, com_force)
-        n_act, n_rho = dynamics.n_act, maps.generalized.shape[1]
+        self._begin(active, com_force)
+        problem = self._problem()
+        n_act, n_rho = self._qp.n_act, self._qp.n_u - self._qp.n_act
         solution = self.solver.solve(problem)
         relaxed = solution.u is None and problem.A.shape[0] > 0
         if relaxed:
@@ -271,18 +297,21 @@ class WholeBodyController:
                 np.clip(self._last_torques, -limit, limit),
                 np.zeros(n_rho),
                 {},
-                dynamics.multibody_acceleration,
+                self._qp.dynamics()[1],
                 solution.solve_time,
                 solution.status,
                 f"fallback: {solution.message}",
             )
         u = solution.u
         self._last_torques = u[:n_act].copy()
-        wrenches, start = {}, n_act
-        for name, basis in zip(active, maps.sole_wrenches, strict=True):
-            wrenches[name] = basis @ u[start : start + basis.shape[1]]
-            start += basis.shape[1]
-        qdd = dynamics.multibody_acceleration + dynamics.Q @ u
+        accelerations, wrenches = self._qp.outcome(u)
         return WbcResult(
-            u[:n_act], u[n_act:], wrenches, qdd, solution.solve_time, solution.status, "", relaxed
+            u[:n_act],
+            u[n_act:],
+            dict(zip(active, wrenches, strict=True)),
+            accelerations,
+            solution.solve_time,
+            solution.status,
+            "",
+            relaxed,
         )

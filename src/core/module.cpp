@@ -17,7 +17,8 @@ using namespace nb::literals;
 using namespace footfall;
 
 namespace footfall {
-void bind_reduced(nb::module_& m);  // bind_reduced.cpp
+void bind_reduced(nb::module_& m);     // bind_reduced.cpp
+void bind_whole_body(nb::module_& m);  // bind_whole_body.cpp
 }
 
 namespace {
@@ -86,6 +87,7 @@ NB_MODULE(_core, m) {
     }
   });
   bind_reduced(m);
+  bind_whole_body(m);
 
   m.def(
       "contact_maps",

@@ -35,7 +35,7 @@ import numpy.typing as npt
 from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import ShapeMismatchError
+from footfall.errors import InvalidInputError, ShapeMismatchError
 from footfall.robot.model import RobotModel
 from footfall.wbc.dynamics import InputDynamics
 
@@ -64,22 +64,58 @@ class TaskRows(NamedTuple):
     weights: FloatArray
 
 
-class TaskContext(NamedTuple):
+class TaskContext:
     """What a task's rows are built from, one tick (after ``RobotModel.update``).
+
+    Given either the dynamics and maps (a task tried alone), or the compiled QP of the tick,
+    from which they are read on first use: a tick whose tasks are all built in never
+    copies them out of the core.
 
     Attributes
     ----------
     robot
         The model, its state current.
-    dynamics
-        q̈ = q̈_MB + Q u (4.5)–(4.7) for this tick's contacts.
-    maps
-        The maps of the active contacts' force magnitudes ρ (4.1)–(4.4), (4.12).
+    qp
+        The tick's compiled QP (``footfall._core.WholeBodyQp``), or None.
+
+    Raises
+    ------
+    InvalidInputError
+        Neither the dynamics and maps nor a QP.
     """
 
-    robot: RobotModel
-    dynamics: InputDynamics
-    maps: ContactMaps
+    def __init__(
+        self,
+        robot: RobotModel,
+        dynamics: InputDynamics | None = None,
+        maps: ContactMaps | None = None,
+        qp: _core.WholeBodyQp | None = None,
+    ) -> None:
+        if qp is None and (dynamics is None or maps is None):
+            raise InvalidInputError("a task context needs the dynamics and maps, or the QP")
+        self.robot = robot
+        self.qp = qp
+        self._dynamics = dynamics
+        self._maps = maps
+
+    @property
+    def dynamics(self) -> InputDynamics:
+        """q̈ = q̈_MB + Q u (4.5)–(4.7) for this tick's contacts."""
+        if self._dynamics is None:
+            assert self.qp is not None  # checked at construction
+            Q, multibody_acceleration = self.qp.dynamics()
+            self._dynamics = InputDynamics(Q, multibody_acceleration, self.qp.n_act)
+        return self._dynamics
+
+    @property
+    def maps(self) -> ContactMaps:
+        """The maps of the active contacts' force magnitudes ρ (4.1)–(4.4), (4.12)."""
+        if self._maps is None:
+            from footfall.wbc.contacts import ContactMaps  # here: it imports this module
+
+            assert self.qp is not None
+            self._maps = ContactMaps(*self.qp.maps())
+        return self._maps
 
 
 class Task(ABC):
@@ -96,6 +132,19 @@ class Task(ABC):
     @abstractmethod
     def rows(self, context: TaskContext) -> TaskRows | None:
         """Return this tick's rows, or None when the task is inactive this tick."""
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        """Add this tick's rows to the compiled QP; return False when inactive this tick.
+
+        By default the rows of :meth:`rows`. The built-in tasks give the core what it needs
+        to form them (a frame and its desired acceleration, say) instead: the same rows,
+        without the task map passing through Python.
+        """
+        rows = self.rows(context)
+        if rows is None:
+            return False
+        qp.add_rows(rows.D, rows.d, rows.weights)
+        return True
 
 
 def task_weights(weight: npt.ArrayLike, size: int) -> FloatArray:

@@ -16,8 +16,10 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
+from footfall.robot.model import RobotModel
 from footfall.wbc.tasks.base import Task, TaskContext, TaskRows, task_weights
 
 
@@ -57,16 +59,27 @@ class ComWrenchTask(Task):
     def rows(self, context: TaskContext) -> TaskRows | None:
         """Return the rows of (4.11), or None without contacts or without a force."""
         com_wrench = context.maps.com_wrench
-        if self.external_force is None or not com_wrench.shape[1]:
+        force = self.external_force
+        if force is None or not com_wrench.shape[1]:
             return None
-        robot = context.robot
+        D = np.hstack((np.zeros((6, context.dynamics.n_act)), com_wrench))
+        return TaskRows(self.name, D, self._desired(context.robot, force), self.weights)
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        """Add the rows of :meth:`rows` to the compiled QP, which holds ^comA_ρ."""
+        force = self.external_force
+        if force is None or qp.n_u == qp.n_act:
+            return False
+        qp.add_wrench_rows(self._desired(context.robot, force), self.weights)
+        return True
+
+    def _desired(self, robot: RobotModel, force: npt.ArrayLike) -> FloatArray:
+        """Return [F_ext,des; τ_com,des] [N, N m] of (4.11), (4.10)."""
         angular_momentum = robot.centroidal_matrix[3:] @ robot.v
         com_torque: FloatArray = -self.angular_momentum_gain * angular_momentum  # (4.10)
-        D = np.hstack((np.zeros((6, context.dynamics.n_act)), com_wrench))
-        d = np.concatenate(
+        return np.concatenate(
             (
-                as_array(self.external_force, "external_force", (3,)),
+                as_array(force, "external_force", (3,)),
                 as_array(com_torque, "com_torque", (3,)),
             )
         )
-        return TaskRows(self.name, D, d, self.weights)

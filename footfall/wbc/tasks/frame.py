@@ -24,6 +24,7 @@ from enum import Enum
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.math import (
@@ -33,7 +34,14 @@ from footfall.math import (
     from_rotation_matrix,
     pole_placement_gains,
 )
-from footfall.wbc.tasks.base import Task, TaskContext, TaskRows, acceleration_rows
+from footfall.robot.model import RobotModel
+from footfall.wbc.tasks.base import (
+    Task,
+    TaskContext,
+    TaskRows,
+    acceleration_rows,
+    task_weights,
+)
 
 
 class FrameAxes(Enum):
@@ -113,10 +121,30 @@ class FrameTask(Task):
         InvalidInputError
             The reference lacks the position or orientation the task controls.
         """
+        desired = self._desired(context.robot)
+        if desired is None:
+            return None
+        robot, axes = context.robot, self.axes.value
+        J, drift = robot.frame_jacobian(self.frame)[axes], robot.frame_drift(self.frame)[axes]
+        return acceleration_rows(self.name, J, drift, desired, context.dynamics, self.weight)
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        """Add the rows of :meth:`rows` to the compiled QP, formed there from the frame."""
+        desired = self._desired(context.robot)
+        if desired is None:
+            return False
+        axes, robot = self.axes.value, context.robot
+        count = desired.size
+        weights = task_weights(self.weight, count)
+        qp.add_frame_rows(robot.frame_id(self.frame), axes.start, count, desired, weights, True)
+        return True
+
+    def _desired(self, robot: RobotModel) -> FloatArray | None:
+        """Return the desired acceleration of the rows controlled; None without a reference."""
         reference = self.reference
         if reference is None:
             return None
-        robot, axes = context.robot, self.axes.value
+        axes = self.axes.value
         J = robot.frame_jacobian(self.frame)[axes]
         placement = robot.frame_placement(self.frame)
         velocity = J @ robot.v
@@ -132,9 +160,7 @@ class FrameTask(Task):
                     zeta, velocity[-3:], reference.orientation, self._quaternion
                 )
             )  # (4.17), (4.25)
-        desired = parts[0] if len(parts) == 1 else np.concatenate(parts)
-        drift = robot.frame_drift(self.frame)[axes]
-        return acceleration_rows(self.name, J, drift, desired, context.dynamics, self.weight)
+        return parts[0] if len(parts) == 1 else np.concatenate(parts)
 
     def _linear(
         self, position: FloatArray, velocity: FloatArray, reference: FrameReference

@@ -10,8 +10,11 @@ from __future__ import annotations
 
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
+from footfall._typing import FloatArray
 from footfall.math import pole_placement_gains
+from footfall.robot.model import RobotModel
 from footfall.wbc.tasks.base import (
     Task,
     TaskContext,
@@ -56,9 +59,17 @@ class PostureTask(Task):
 
     def rows(self, context: TaskContext) -> TaskRows:
         """Return the rows of (4.27); the posture task is always active."""
-        robot = context.robot
-        k_p, k_d = self._pd
-        posture_acceleration = k_p * (robot.q[7:] - self.reference) + k_d * robot.v[6:]  # (4.26)
         return joint_acceleration_rows(
-            self.name, posture_acceleration, context.dynamics, self.weights
+            self.name, self._desired(context.robot), context.dynamics, self.weights
         )
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        """Add the rows of :meth:`rows` to the compiled QP, which holds Q."""
+        qp.add_joint_rows(self._desired(context.robot), self.weights, False)
+        return True
+
+    def _desired(self, robot: RobotModel) -> FloatArray:
+        """Return q̈_act,des [rad/s²] of (4.26)."""
+        k_p, k_d = self._pd
+        acceleration: FloatArray = k_p * (robot.q[7:] - self.reference) + k_d * robot.v[6:]
+        return acceleration

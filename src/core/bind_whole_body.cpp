@@ -1,0 +1,162 @@
+// footfall._core's compiled model (rigid_body.hpp) and QP builder (whole_body_qp.hpp) for
+// Python: footfall.robot.model and footfall.wbc.controller.
+#include <nanobind/eigen/dense.h>
+#include <nanobind/nanobind.h>
+#include <nanobind/stl/optional.h>
+#include <nanobind/stl/string.h>
+#include <nanobind/stl/tuple.h>
+#include <nanobind/stl/vector.h>
+
+#include <chrono>
+
+#include "rigid_body.hpp"
+#include "whole_body_qp.hpp"
+
+namespace nb = nanobind;
+using namespace nb::literals;
+
+namespace footfall {
+
+void bind_whole_body(nb::module_& m) {
+  nb::class_<JointSpec>(m, "JointSpec")
+      .def(
+          "__init__",
+          [](JointSpec* self, std::string name, std::string type, const Vector3& axis, int parent,
+             const Matrix3& rotation, const Vector3& translation, double mass,
+             const Vector3& lever, const Matrix3& inertia) {
+            new (self) JointSpec{std::move(name), std::move(type), axis, parent, rotation,
+                                 translation, mass, lever, inertia};
+          },
+          "name"_a, "type"_a, "axis"_a, "parent"_a, "rotation"_a, "translation"_a, "mass"_a,
+          "lever"_a, "inertia"_a);
+  nb::class_<FrameSpec>(m, "FrameSpec")
+      .def(
+          "__init__",
+          [](FrameSpec* self, std::string name, int parent_joint, int parent_frame,
+             const Matrix3& rotation, const Vector3& translation, int type) {
+            new (self)
+                FrameSpec{std::move(name), parent_joint, parent_frame, rotation, translation, type};
+          },
+          "name"_a, "parent_joint"_a, "parent_frame"_a, "rotation"_a, "translation"_a, "type"_a);
+
+  // Every accessor returns a copy: the next update leaves the arrays Python holds.
+  nb::class_<RigidBodyDynamics>(m, "RigidBodyDynamics")
+      .def(nb::init<const std::vector<JointSpec>&, const std::vector<FrameSpec>&, const Vector&>(),
+           "joints"_a, "frames"_a, "armature"_a)
+      .def_prop_ro("nq", &RigidBodyDynamics::nq)
+      .def_prop_ro("nv", &RigidBodyDynamics::nv)
+      .def_prop_ro("nframes", &RigidBodyDynamics::nframes)
+      .def("update", &RigidBodyDynamics::update, "q"_a, "v"_a)
+      .def("mass_matrix", [](const RigidBodyDynamics& d) { return Matrix(d.mass_matrix()); })
+      .def("inverse_mass_matrix",
+           [](const RigidBodyDynamics& d) { return Matrix(d.inverse_mass_matrix()); })
+      .def("nonlinear_effects",
+           [](const RigidBodyDynamics& d) { return Vector(d.nonlinear_effects()); })
+      .def("com", [](const RigidBodyDynamics& d) { return Vector3(d.com()); })
+      .def("com_velocity", [](const RigidBodyDynamics& d) { return Vector3(d.com_velocity()); })
+      .def("com_jacobian", [](const RigidBodyDynamics& d) { return Matrix(d.com_jacobian()); })
+      .def("centroidal_matrix",
+           [](const RigidBodyDynamics& d) { return Matrix(d.centroidal_matrix()); })
+      .def("centroidal_drift",
+           [](const RigidBodyDynamics& d) { return Vector(d.centroidal_drift()); })
+      .def("frame_rotation", &RigidBodyDynamics::frame_rotation, "frame"_a)
+      .def("frame_translation", &RigidBodyDynamics::frame_translation, "frame"_a)
+      .def(
+          "frame_jacobian",
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return Matrix(d.frame_jacobian(frame)); },
+          "frame"_a)
+      .def(
+          "frame_drift",
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return Vector(d.frame_drift(frame)); },
+          "frame"_a)
+      // The floor of a tick's model update (benchmarks/bench_wbc.py): the update and the
+      // frames' Jacobians and drifts, timed in C++ [s].
+      .def(
+          "timed_update",
+          [](RigidBodyDynamics& d, const Ref<Vector>& q, const Ref<Vector>& v,
+             const std::vector<Eigen::Index>& frames) {
+            const auto start = std::chrono::steady_clock::now();
+            d.update(q, v);
+            for (const Eigen::Index frame : frames) {
+              d.frame_jacobian(frame);
+              d.frame_drift(frame);
+            }
+            return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          },
+          "q"_a, "v"_a, "frames"_a);
+
+  nb::class_<WholeBodyQp>(m, "WholeBodyQp")
+      .def(
+          "__init__",
+          [](WholeBodyQp* self, RigidBodyDynamics& model, const std::vector<Eigen::Index>& frames,
+             const std::vector<Matrix>& bases, const std::vector<double>& weights,
+             double torque_regularization, double force_regularization,
+             const Vector& torque_limits, double max_contact_force) {
+            if (bases.size() != frames.size() || weights.size() != frames.size())
+              throw InvalidInput("one frame, wrench basis and weight per contact");
+            std::vector<ContactSpec> contacts;
+            for (std::size_t i = 0; i < frames.size(); ++i)
+              contacts.push_back({frames[i], bases[i], weights[i]});
+            new (self) WholeBodyQp(model, std::move(contacts), torque_regularization,
+                                   force_regularization, torque_limits, max_contact_force);
+          },
+          "model"_a, "frames"_a, "bases"_a, "weights"_a, "torque_regularization"_a,
+          "force_regularization"_a, "torque_limits"_a, "max_contact_force"_a,
+          nb::keep_alive<1, 2>())  // it reads the model's results
+      .def("begin", &WholeBodyQp::begin, "active"_a, "com_force"_a.none())
+      .def("add_rows", &WholeBodyQp::add_rows, "D"_a, "d"_a, "weights"_a)
+      .def("add_frame_rows", &WholeBodyQp::add_frame_rows, "frame"_a, "first"_a, "count"_a,
+           "desired"_a, "weights"_a, "per_input_change"_a)
+      .def("add_wrench_rows", &WholeBodyQp::add_wrench_rows, "desired"_a, "weights"_a)
+      .def("add_joint_rows", &WholeBodyQp::add_joint_rows, "desired"_a, "weights"_a,
+           "per_input_change"_a)
+      .def(
+          "problem",
+          [](const WholeBodyQp& qp, const Ref<Vector>& joint_lower, const Ref<Vector>& joint_upper) {
+            QpMatrices p = qp.problem(joint_lower, joint_upper);
+            return nb::make_tuple(std::move(p.H), std::move(p.f), std::move(p.lower),
+                                  std::move(p.upper), std::move(p.A), std::move(p.a_lower),
+                                  std::move(p.a_upper));
+          },
+          "joint_lower"_a, "joint_upper"_a)
+      .def_prop_ro("n_act", &WholeBodyQp::n_act)
+      .def_prop_ro("n_u", &WholeBodyQp::n_u)
+      .def_prop_ro("row_blocks", &WholeBodyQp::row_blocks)
+      .def(
+          "rows",
+          [](const WholeBodyQp& qp, std::size_t block) {
+            const TaskRows& rows = qp.rows(block);
+            return nb::make_tuple(Matrix(rows.D), Vector(rows.d), Vector(rows.weights));
+          },
+          "block"_a)
+      .def("maps",
+           [](const WholeBodyQp& qp) {
+             const ContactMaps& maps = qp.maps();
+             return nb::make_tuple(Matrix(maps.generalized), Matrix(maps.com_wrench),
+                                   nb::tuple(nb::cast(maps.sole_wrenches)));
+           })
+      .def("dynamics",
+           [](const WholeBodyQp& qp) {
+             const InputDynamics& dynamics = qp.dynamics();
+             return nb::make_tuple(Matrix(dynamics.Q), Vector(dynamics.multibody_acceleration));
+           })
+      // q̈ = q̈_MB + Q u (4.7) and each active contact's wrench B_w ρ_contact, for a solution u.
+      .def(
+          "outcome",
+          [](const WholeBodyQp& qp, const Ref<Vector>& u) {
+            if (u.size() != qp.n_u()) throw InvalidInput("u of the wrong size");
+            const InputDynamics& dynamics = qp.dynamics();
+            Vector accelerations = dynamics.multibody_acceleration;
+            accelerations.noalias() += dynamics.Q * u;
+            std::vector<Vector> wrenches;
+            Eigen::Index start = qp.n_act();
+            for (const Matrix& basis : qp.maps().sole_wrenches) {
+              wrenches.emplace_back(basis * u.segment(start, basis.cols()));
+              start += basis.cols();
+            }
+            return nb::make_tuple(std::move(accelerations), std::move(wrenches));
+          },
+          "u"_a);
+}
+
+}  // namespace footfall
