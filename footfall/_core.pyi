@@ -107,6 +107,55 @@ class RigidBodyDynamics:
     def frame_drift(self, frame: int) -> FloatArray: ...
     def timed_update(self, q: FloatArray, v: FloatArray, frames: Sequence[int]) -> float: ...
 
+# Quaternion tracking (src/core/quaternion): quaternions as [η, ε] arrays.
+
+def quaternion_from_rotation(rotation: FloatArray) -> FloatArray: ...
+def quaternion_product(a: FloatArray, b: FloatArray) -> FloatArray: ...
+def quaternion_transposed_product(a: FloatArray, b: FloatArray) -> FloatArray: ...
+def angular_acceleration(
+    zeta: FloatArray, zeta_dot: FloatArray, zeta_ddot: FloatArray
+) -> FloatArray: ...
+def regulation_acceleration(
+    zeta: FloatArray, zeta_dot: FloatArray, zeta_ref_c: FloatArray, stiffness: float, damping: float
+) -> FloatArray: ...
+def tracking_acceleration(
+    zeta: FloatArray,
+    zeta_dot: FloatArray,
+    zeta_ref: FloatArray,
+    zeta_ref_dot: FloatArray,
+    zeta_ref_ddot: FloatArray,
+    stiffness: float,
+    damping: float,
+) -> FloatArray: ...
+def angular_acceleration_command(
+    zeta: FloatArray,
+    omega: FloatArray,
+    zeta_ref: FloatArray,
+    zeta_ref_dot: FloatArray,
+    zeta_ref_ddot: FloatArray,
+    stiffness: float,
+    damping: float,
+) -> FloatArray: ...
+def frame_task_acceleration(
+    rotation: FloatArray,
+    position: FloatArray,
+    velocity: FloatArray,
+    first: int,
+    count: int,
+    linear: FloatArray,
+    orientation: FloatArray,
+    gains: FloatArray,
+) -> FloatArray: ...
+def acceleration_bounds(
+    position: FloatArray, velocity: FloatArray, limits: FloatArray, gains: FloatArray
+) -> tuple[FloatArray, FloatArray]: ...
+def posture_acceleration(
+    position: FloatArray, velocity: FloatArray, reference: FloatArray, k_p: float, k_d: float
+) -> FloatArray: ...
+def com_wrench_target(
+    force: FloatArray, centroidal: FloatArray, velocity: FloatArray, gain: float
+) -> FloatArray: ...
+
 class WholeBodyQp:
     def __init__(
         self,
@@ -118,6 +167,8 @@ class WholeBodyQp:
         force_regularization: float,
         torque_limits: FloatArray,
         max_contact_force: float,
+        joint_limits: FloatArray,
+        attractor_gains: FloatArray,
     ) -> None: ...
     def begin(self, active: Sequence[int], com_force: FloatArray | None) -> None: ...
     def add_rows(self, D: FloatArray, d: FloatArray, weights: FloatArray) -> None: ...
@@ -130,12 +181,26 @@ class WholeBodyQp:
         weights: FloatArray,
         per_input_change: bool,
     ) -> None: ...
+    def add_frame_task(
+        self,
+        frame: int,
+        first: int,
+        count: int,
+        linear: FloatArray,
+        orientation: FloatArray,
+        gains: FloatArray,
+        weights: FloatArray,
+    ) -> None: ...
     def add_wrench_rows(self, desired: FloatArray, weights: FloatArray) -> None: ...
     def add_joint_rows(
         self, desired: FloatArray, weights: FloatArray, per_input_change: bool
     ) -> None: ...
+    def add_wrench_task(self, force: FloatArray, gain: float, weights: FloatArray) -> None: ...
+    def add_posture_task(
+        self, reference: FloatArray, k_p: float, k_d: float, weights: FloatArray
+    ) -> None: ...
     def problem(
-        self, joint_lower: FloatArray, joint_upper: FloatArray
+        self, joint_limits: bool
     ) -> tuple[
         FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray
     ]: ...

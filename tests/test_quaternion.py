@@ -19,7 +19,6 @@ from footfall.math import (
     from_rotation_vector,
     mapping_matrix,
     multiply,
-    quaternion,
     quaternion_acceleration,
     quaternion_velocity,
     relative,
@@ -195,17 +194,10 @@ def test_bad_input_raises_named_errors() -> None:
 
 @pytest.mark.parametrize("index", range(5))
 def test_written_out_products_equal_the_matrices(index: int) -> None:
-    """The float kernels of the control tick against Z (3.17) and E (3.40) as matrices."""
-    a, b = RANDOM_QUATERNIONS[index], RNG.normal(size=4)
-    w = RNG.normal(size=3)
-    floats = (quaternion._floats4(a), quaternion._floats4(b))
-    np.testing.assert_allclose(quaternion._product(*floats), mapping_matrix(a) @ b, atol=1e-15)
-    np.testing.assert_allclose(
-        quaternion._transposed_product(*floats), mapping_matrix(a).T @ b, atol=1e-15
-    )
-    np.testing.assert_allclose(
-        quaternion._e_product(floats[0], (w[0], w[1], w[2])), e_matrix(a) @ w, atol=1e-15
-    )
-    np.testing.assert_allclose(
-        quaternion._e_transposed_product(*floats), e_matrix(a).T @ b, atol=1e-15
-    )
+    """The core's written-out products against Z (3.17) and E (3.40) as matrices."""
+    a, b, c = RANDOM_QUATERNIONS[index], RNG.normal(size=4), RNG.normal(size=4)
+    np.testing.assert_allclose(multiply(a, b), mapping_matrix(a) @ b, atol=1e-15)
+    np.testing.assert_allclose(relative(a, b), mapping_matrix(a).T @ b, atol=1e-15)
+    # (3.42) with ζ̇ = b, ζ̈ = c: 4 (E(ζ)ᵀ ζ̈ + E(ζ̇)ᵀ ζ̇)
+    expected = 4.0 * (e_matrix(a).T @ c + e_matrix(b).T @ b)
+    np.testing.assert_allclose(angular_acceleration(a, b, c), expected, atol=1e-14)

@@ -9,6 +9,9 @@ acceleration untouched far from them:
 - velocity limit (3.10): q̈ = λ_v (q̇ − q̇_lim),
 - bounds (3.11)–(3.12) and the feasible acceleration (3.13).
 
+The bounds are computed in :mod:`footfall._core`, where the whole-body QP bounds its joint
+accelerations with them.
+
 Why it is safe: with s = q̇ − λ₁(q − q_max), an acceleration at or below the upper
 position ACA gives ṡ ≤ λ₂ s, so s ≤ 0 is invariant, and s ≤ 0 with q ≤ q_max keeps
 q ≤ q_max. Every state at rest inside the limits has s ≤ 0.
@@ -34,6 +37,7 @@ from typing import NamedTuple
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError, InvalidInputError, ShapeMismatchError
@@ -68,6 +72,11 @@ class AttractorPoles:
         """k_p = −λ₁λ₂ [1/s²] and k_d = λ₁ + λ₂ [1/s] of (3.9), by pole placement (Sec. 3.2)."""
         k_p, k_d = pole_placement_gains(self.position)
         return float(k_p), float(k_d)
+
+    @cached_property
+    def gains(self) -> FloatArray:
+        """[k_p, k_d, λ_vel]: the gains of (3.9)–(3.10) as :mod:`footfall._core` takes them."""
+        return np.array([*self.position_gains, self.velocity])
 
 
 @dataclass(frozen=True)
@@ -131,6 +140,13 @@ class MotionLimits:
         """Number of limited coordinates n."""
         return int(self.position_lower.size)
 
+    @cached_property
+    def rows(self) -> FloatArray:
+        """[q_min; q_max; q̇_min; q̇_max], shape (4, n), as :mod:`footfall._core` takes them."""
+        return np.vstack(
+            (self.position_lower, self.position_upper, self.velocity_lower, self.velocity_upper)
+        )
+
 
 _DEFAULT_POLES = AttractorPoles()
 
@@ -165,15 +181,7 @@ def acceleration_bounds(
     n = limits.size
     q = as_array(position, "position", shape=(n,))
     qd = as_array(velocity, "velocity", shape=(n,))
-    k_p, k_d = poles.position_gains
-    position_lower = k_p * (q - limits.position_lower) + k_d * qd  # (3.9)
-    position_upper = k_p * (q - limits.position_upper) + k_d * qd
-    velocity_lower = poles.velocity * (qd - limits.velocity_lower)  # (3.10)
-    velocity_upper = poles.velocity * (qd - limits.velocity_upper)
-    # (3.11)–(3.12), velocity bounds clipped into the position bounds.
-    lower = np.minimum(np.maximum(velocity_lower, position_lower), position_upper)
-    upper = np.minimum(np.maximum(velocity_upper, position_lower), position_upper)
-    return AccelerationBounds(lower, upper)
+    return AccelerationBounds(*_core.acceleration_bounds(q, qd, limits.rows, poles.gains))
 
 
 def feasible_acceleration(

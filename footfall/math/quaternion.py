@@ -12,11 +12,10 @@ velocity is Rᵀ ω.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, NotRotationMatrixError, NotUnitQuaternionError
@@ -103,76 +102,18 @@ def _mapping_matrix(q: FloatArray) -> FloatArray:
     )
 
 
-# The kernels below work on 4- and 3-tuples of floats: a control tick evaluates a few dozen
-# of these products, and written out they cost a fraction of numpy's per-call overhead.
-Vector4 = tuple[float, float, float, float]
-Vector3 = tuple[float, float, float]
-
-
-def _product(a: Vector4, b: Vector4) -> Vector4:
-    """Z(a) b of (3.17), written out."""
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
-    return (
-        a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
-        a1 * b0 + a0 * b1 - a3 * b2 + a2 * b3,
-        a2 * b0 + a3 * b1 + a0 * b2 - a1 * b3,
-        a3 * b0 - a2 * b1 + a1 * b2 + a0 * b3,
-    )
-
-
-def _transposed_product(a: Vector4, b: Vector4) -> Vector4:
-    """Z(a)ᵀ b of (3.17), written out."""
-    a0, a1, a2, a3 = a
-    b0, b1, b2, b3 = b
-    return (
-        a0 * b0 + a1 * b1 + a2 * b2 + a3 * b3,
-        -a1 * b0 + a0 * b1 + a3 * b2 - a2 * b3,
-        -a2 * b0 - a3 * b1 + a0 * b2 + a1 * b3,
-        -a3 * b0 + a2 * b1 - a1 * b2 + a0 * b3,
-    )
-
-
-def _e_product(q: Vector4, w: Vector3) -> Vector4:
-    """E(q) w of (3.40), written out."""
-    q0, q1, q2, q3 = q
-    w0, w1, w2 = w
-    return (
-        0.5 * (-q1 * w0 - q2 * w1 - q3 * w2),
-        0.5 * (q0 * w0 + q3 * w1 - q2 * w2),
-        0.5 * (-q3 * w0 + q0 * w1 + q1 * w2),
-        0.5 * (q2 * w0 - q1 * w1 + q0 * w2),
-    )
-
-
-def _e_transposed_product(q: Vector4, x: Vector4) -> Vector3:
-    """E(q)ᵀ x of (3.40), written out."""
-    q0, q1, q2, q3 = q
-    x0, x1, x2, x3 = x
-    return (
-        0.5 * (-q1 * x0 + q0 * x1 - q3 * x2 + q2 * x3),
-        0.5 * (-q2 * x0 + q3 * x1 + q0 * x2 - q1 * x3),
-        0.5 * (-q3 * x0 - q2 * x1 + q1 * x2 + q0 * x3),
-    )
-
-
-def _floats4(array: FloatArray) -> Vector4:
-    a, b, c, d = array.tolist()
-    return (a, b, c, d)
-
-
 def multiply(zeta_a: npt.ArrayLike, zeta_b: npt.ArrayLike) -> FloatArray:
     """Return the product Z(ζ_a) ζ_b = ζ_a ⊗ ζ_b, the rotation R(ζ_a) R(ζ_b) (3.19)."""
     a = as_quaternion(zeta_a, "zeta_a", unit=False)
     b = as_quaternion(zeta_b, "zeta_b", unit=False)
-    return np.array(_product(_floats4(a), _floats4(b)))
+    return _core.quaternion_product(a, b)
 
 
 def relative(zeta_a: npt.ArrayLike, zeta_b: npt.ArrayLike) -> FloatArray:
     """Return ᵃζ_b = Z(⁰ζ_a)ᵀ ⁰ζ_b (3.19), the rotation of b seen from a."""
     a = as_quaternion(zeta_a, "zeta_a", unit=False)
     b = as_quaternion(zeta_b, "zeta_b", unit=False)
-    return np.array(_transposed_product(_floats4(a), _floats4(b)))
+    return _core.quaternion_transposed_product(a, b)
 
 
 def conjugate(zeta: npt.ArrayLike) -> FloatArray:
@@ -216,24 +157,7 @@ def from_rotation_matrix(rotation: npt.ArrayLike, *, check: bool = True) -> Floa
     R = as_array(rotation, "rotation", shape=(3, 3))
     if check and (np.abs(R.T @ R - _EYE3).max() > UNIT_NORM_TOLERANCE or np.linalg.det(R) < 0.0):
         raise NotRotationMatrixError(f"rotation must be orthonormal with det 1, got\n{R}")
-    # On Python floats: a control tick converts two or three matrices, and the branches
-    # below cost less than numpy's per-call overhead on 3×3 arrays.
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = R.tolist()
-    trace = r00 + r11 + r22
-    if trace >= max(r00, r11, r22):
-        eta = 0.5 * math.sqrt(max(1.0 + trace, 0.0))  # (3.22)
-        s = -0.25 / eta
-        return np.array([eta, s * (r12 - r21), s * (r20 - r02), s * (r01 - r10)])  # (3.23)
-    if r00 >= r11 and r00 >= r22:
-        e = 0.5 * math.sqrt(max(1.0 + r00 - r11 - r22, 0.0))
-        q = [(r21 - r12) / (4.0 * e), e, (r10 + r01) / (4.0 * e), (r20 + r02) / (4.0 * e)]
-    elif r11 >= r22:
-        e = 0.5 * math.sqrt(max(1.0 + r11 - r22 - r00, 0.0))
-        q = [(r02 - r20) / (4.0 * e), (r10 + r01) / (4.0 * e), e, (r21 + r12) / (4.0 * e)]
-    else:
-        e = 0.5 * math.sqrt(max(1.0 + r22 - r00 - r11, 0.0))
-        q = [(r10 - r01) / (4.0 * e), (r20 + r02) / (4.0 * e), (r21 + r12) / (4.0 * e), e]
-    return np.array(q) if q[0] >= 0.0 else -np.array(q)
+    return _core.quaternion_from_rotation(R)
 
 
 def arc_length(zeta_i: npt.ArrayLike, zeta_j: npt.ArrayLike) -> float:
@@ -293,13 +217,7 @@ def angular_acceleration(
     q = as_quaternion(zeta, unit=False)
     zd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
     zdd = as_quaternion(zeta_ddot, "zeta_ddot", unit=False)
-    return _angular_acceleration(_floats4(q), _floats4(zd), _floats4(zdd))
-
-
-def _angular_acceleration(q: Vector4, zd: Vector4, zdd: Vector4) -> FloatArray:
-    """(3.42) for floats."""
-    a, b = _e_transposed_product(q, zdd), _e_transposed_product(zd, zd)
-    return np.array((4.0 * (a[0] + b[0]), 4.0 * (a[1] + b[1]), 4.0 * (a[2] + b[2])))
+    return _core.angular_acceleration(q, zd, zdd)
 
 
 def quaternion_acceleration(

@@ -5,37 +5,25 @@ The regulation law (3.31) drives ζ to a fixed ζ_ref,c along the sphere: a radi
 tangent direction towards ζ_ref,c, and a damping term opposes ζ̇. Tracking applies the same
 law to the relative quaternion ζ_rel = Z_ref,cᵀ ζ (3.35), whose reference is the identity,
 and maps the result back through (3.37)–(3.38). The output is turned into an angular
-acceleration by (3.42), ready for an orientation task of a whole-body controller.
+acceleration by (3.42), ready for an orientation task of a whole-body controller. The laws
+are computed in :mod:`footfall._core`, where the whole-body controller's frame tasks run
+them too.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidGainError
 from footfall.math.pole_placement import pole_placement_gains
-from footfall.math.quaternion import (
-    Vector4,
-    _angular_acceleration,
-    _e_product,
-    _floats4,
-    _product,
-    _transposed_product,
-    as_quaternion,
-)
+from footfall.math.quaternion import as_quaternion
 from footfall.math.quaternion_spline import QuaternionPoint
-
-_IDENTITY: Vector4 = (1.0, 0.0, 0.0, 0.0)
-
-
-def _negated(a: Vector4) -> Vector4:
-    return (-a[0], -a[1], -a[2], -a[3])
 
 
 @dataclass(frozen=True)
@@ -105,22 +93,7 @@ def regulation_acceleration(
     q = as_quaternion(zeta)
     qd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
     q_ref = as_quaternion(zeta_ref_c, "zeta_ref_c")
-    return np.array(_regulation(_floats4(q), _floats4(qd), _floats4(q_ref), gains))
-
-
-def _regulation(q: Vector4, qd: Vector4, q_ref: Vector4, gains: QuaternionGains) -> Vector4:
-    """(3.31) on floats."""
-    cos_arc = q_ref[0] * q[0] + q_ref[1] * q[1] + q_ref[2] * q[2] + q_ref[3] * q[3]
-    arc = math.acos(min(max(cos_arc, -1.0), 1.0))
-    # l/sin l, by its Taylor series where the quotient loses precision.
-    arc_over_sin = arc / math.sin(arc) if arc > 1e-4 else 1.0 + arc * arc / 6.0
-    radial = -(qd[0] * qd[0] + qd[1] * qd[1] + qd[2] * qd[2] + qd[3] * qd[3])
-    k_p, k_d = gains.stiffness * arc_over_sin, gains.damping
-    # −ζ̇ᵀζ̇ ζ + k_p (l/sin l) (I − ζζᵀ) ζ_ref,c − k_d ζ̇, (I − ζζᵀ) ζ_ref,c = ζ_ref,c − cos l ζ
-    r0, r1, r2, r3 = (
-        radial * q[i] + k_p * (q_ref[i] - cos_arc * q[i]) - k_d * qd[i] for i in range(4)
-    )
-    return (r0, r1, r2, r3)
+    return _core.regulation_acceleration(q, qd, q_ref, gains.stiffness, gains.damping)
 
 
 def tracking_acceleration(
@@ -137,7 +110,8 @@ def tracking_acceleration(
     """
     q = as_quaternion(zeta)
     qd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
-    return np.array(_tracking(_floats4(q), _floats4(qd), _checked(reference), gains))
+    z, z_dot, z_ddot = _checked(reference)
+    return _core.tracking_acceleration(q, qd, z, z_dot, z_ddot, gains.stiffness, gains.damping)
 
 
 def _checked(reference: QuaternionPoint) -> QuaternionPoint:
@@ -146,22 +120,6 @@ def _checked(reference: QuaternionPoint) -> QuaternionPoint:
         as_quaternion(reference.zeta_dot, "reference.zeta_dot", unit=False),
         as_quaternion(reference.zeta_ddot, "reference.zeta_ddot", unit=False),
     )
-
-
-def _tracking(
-    q: Vector4, qd: Vector4, reference: QuaternionPoint, gains: QuaternionGains
-) -> Vector4:
-    """(3.32)–(3.38) on floats, with Z(a)ᵀ b and Z(a) b written out."""
-    z, z_dot, z_ddot = (_floats4(x) for x in reference)
-    if z[0] * q[0] + z[1] * q[1] + z[2] * q[2] + z[3] * q[3] < 0.0:  # (3.32)–(3.33)
-        z, z_dot, z_ddot = (_negated(x) for x in (z, z_dot, z_ddot))
-    zeta_rel = _transposed_product(z, q)  # (3.35)
-    a, b = _transposed_product(z_dot, q), _transposed_product(z, qd)
-    zeta_rel_dot = (a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3])  # (3.36)
-    desired = _regulation(zeta_rel, zeta_rel_dot, _IDENTITY, gains)  # (3.34)
-    c, d = _transposed_product(z_ddot, q), _transposed_product(z_dot, qd)
-    e0, e1, e2, e3 = (desired[i] - c[i] - 2.0 * d[i] for i in range(4))
-    return _product(z, (e0, e1, e2, e3))  # (3.38)
 
 
 def angular_acceleration_command(
@@ -185,7 +143,9 @@ def angular_acceleration_command(
     gains
         Controller gains.
     """
-    q = _floats4(as_quaternion(zeta))
-    w0, w1, w2 = as_array(omega, "omega", shape=(3,)).tolist()
-    qd = _e_product(q, (w0, w1, w2))  # (3.41)
-    return _angular_acceleration(q, qd, _tracking(q, qd, _checked(reference), gains))
+    q = as_quaternion(zeta)
+    w = as_array(omega, "omega", shape=(3,))
+    z, z_dot, z_ddot = _checked(reference)
+    return _core.angular_acceleration_command(
+        q, w, z, z_dot, z_ddot, gains.stiffness, gains.damping
+    )

@@ -36,7 +36,7 @@ import numpy as np
 from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, RobotDescriptionError
-from footfall.math import AttractorPoles, MotionLimits, acceleration_bounds
+from footfall.math import AttractorPoles, MotionLimits
 from footfall.robot.description import RobotDescription
 from footfall.robot.model import RobotModel
 from footfall.wbc.contacts import ContactMaps, SoleContact
@@ -228,6 +228,8 @@ class WholeBodyController:
             g.force_regularization,
             limits,
             g.max_contact_force,
+            self.limits.rows,
+            g.joint_limit_poles.gains,
         )
 
     def _begin(self, active: Sequence[str], com_force: FloatArray | None) -> list[str]:
@@ -248,12 +250,8 @@ class WholeBodyController:
         return names
 
     def _problem(self) -> QpProblem:
-        """Return the tick's QP (after :meth:`_begin`), joint limits by (3.11)–(3.12)."""
-        robot = self.robot
-        bounds = acceleration_bounds(
-            robot.q[7:], robot.v[6:], self.limits, self.gains.joint_limit_poles
-        )
-        return QpProblem(*self._qp.problem(bounds.lower, bounds.upper))
+        """Return the tick's QP (after :meth:`_begin`), joint limits by (3.9)–(3.12)."""
+        return QpProblem(*self._qp.problem(True))
 
     def build(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcProblem:
         """Return this tick's rows and QP for the contacts named ``active`` (by frame).

@@ -17,6 +17,33 @@ using namespace nb::literals;
 
 namespace footfall {
 
+namespace {
+
+FrameTarget frame_target(const Ref<Matrix>& linear, const Ref<Matrix>& orientation) {
+  if (linear.rows() != 3 || linear.cols() != 3 || orientation.rows() != 3 ||
+      orientation.cols() != 4)
+    throw InvalidInput("a frame target is 3 × 3 (position, velocity, acceleration) and 3 × 4");
+  return {linear.row(0).transpose(), linear.row(1).transpose(), linear.row(2).transpose(),
+          {orientation.row(0).transpose(), orientation.row(1).transpose(),
+           orientation.row(2).transpose()}};
+}
+
+FrameGains frame_gains(const Eigen::Vector4d& gains) {
+  return {gains[0], gains[1], {gains[2], gains[3]}};
+}
+
+// Limits as rows [q_min; q_max; q̇_min; q̇_max] (4 × n).
+MotionLimits motion_limits(const Ref<Matrix>& limits) {
+  if (limits.rows() != 4) throw InvalidInput("limits are 4 rows: q_min, q_max, q̇_min, q̇_max");
+  return {limits.row(0).transpose(), limits.row(1).transpose(), limits.row(2).transpose(),
+          limits.row(3).transpose()};
+}
+
+// Attractor gains [k_p, k_d, λ_v].
+AttractorGains attractor(const Eigen::Vector3d& gains) { return {gains[0], gains[1], gains[2]}; }
+
+}  // namespace
+
 void bind_whole_body(nb::module_& m) {
   nb::class_<JointSpec>(m, "JointSpec")
       .def(
@@ -85,40 +112,114 @@ void bind_whole_body(nb::module_& m) {
           },
           "q"_a, "v"_a, "frames"_a);
 
+  // Quaternion tracking (quaternion.hpp), quaternions as [η, ε] arrays.
+  m.def("quaternion_from_rotation", &quaternion_from_rotation, "rotation"_a);
+  m.def("quaternion_product", &quaternion_product, "a"_a, "b"_a);
+  m.def("quaternion_transposed_product", &quaternion_transposed_product, "a"_a, "b"_a);
+  m.def("angular_acceleration", &angular_acceleration, "zeta"_a, "zeta_dot"_a, "zeta_ddot"_a);
+  m.def(
+      "regulation_acceleration",
+      [](const Vector4& zeta, const Vector4& zeta_dot, const Vector4& zeta_ref_c,
+         double stiffness, double damping) {
+        return regulation_acceleration(zeta, zeta_dot, zeta_ref_c, {stiffness, damping});
+      },
+      "zeta"_a, "zeta_dot"_a, "zeta_ref_c"_a, "stiffness"_a, "damping"_a);
+  m.def(
+      "tracking_acceleration",
+      [](const Vector4& zeta, const Vector4& zeta_dot, const Vector4& zeta_ref,
+         const Vector4& zeta_ref_dot, const Vector4& zeta_ref_ddot, double stiffness,
+         double damping) {
+        return tracking_acceleration(zeta, zeta_dot, {zeta_ref, zeta_ref_dot, zeta_ref_ddot},
+                                     {stiffness, damping});
+      },
+      "zeta"_a, "zeta_dot"_a, "zeta_ref"_a, "zeta_ref_dot"_a, "zeta_ref_ddot"_a, "stiffness"_a,
+      "damping"_a);
+  m.def(
+      "angular_acceleration_command",
+      [](const Vector4& zeta, const Vector3& omega, const Vector4& zeta_ref,
+         const Vector4& zeta_ref_dot, const Vector4& zeta_ref_ddot, double stiffness,
+         double damping) {
+        return angular_acceleration_command(
+            zeta, omega, {zeta_ref, zeta_ref_dot, zeta_ref_ddot}, {stiffness, damping});
+      },
+      "zeta"_a, "omega"_a, "zeta_ref"_a, "zeta_ref_dot"_a, "zeta_ref_ddot"_a, "stiffness"_a,
+      "damping"_a);
+  // A frame task's reference: [position; velocity; acceleration] (3 × 3, rows) and the
+  // orientation [ζ; ζ̇; ζ̈] (3 × 4, rows); gains [k_p, k_d, k_ζ,p, k_ζ,d].
+  m.def(
+      "frame_task_acceleration",
+      [](const Matrix3& rotation, const Vector3& position,
+         const Eigen::Matrix<double, 6, 1>& velocity, Eigen::Index first, Eigen::Index count,
+         const Ref<Matrix>& linear, const Ref<Matrix>& orientation, const Eigen::Vector4d& gains) {
+        return frame_task_acceleration(rotation, position, velocity, first, count,
+                                       frame_target(linear, orientation), frame_gains(gains));
+      },
+      "rotation"_a, "position"_a, "velocity"_a, "first"_a, "count"_a, "linear"_a,
+      "orientation"_a, "gains"_a);
+
+  m.def(
+      "acceleration_bounds",
+      [](const Ref<Vector>& position, const Ref<Vector>& velocity, const Ref<Matrix>& limits,
+         const Eigen::Vector3d& gains) {
+        AccelerationBounds bounds =
+            acceleration_bounds(position, velocity, motion_limits(limits), attractor(gains));
+        return nb::make_tuple(std::move(bounds.lower), std::move(bounds.upper));
+      },
+      "position"_a, "velocity"_a, "limits"_a, "gains"_a);
+  m.def("posture_acceleration", &posture_acceleration, "position"_a, "velocity"_a,
+        "reference"_a, "k_p"_a, "k_d"_a);
+  m.def("com_wrench_target", &com_wrench_target, "force"_a, "centroidal"_a, "velocity"_a,
+        "gain"_a);
+
   nb::class_<WholeBodyQp>(m, "WholeBodyQp")
       .def(
           "__init__",
           [](WholeBodyQp* self, RigidBodyDynamics& model, const std::vector<Eigen::Index>& frames,
              const std::vector<Matrix>& bases, const std::vector<double>& weights,
              double torque_regularization, double force_regularization,
-             const Vector& torque_limits, double max_contact_force) {
+             const Vector& torque_limits, double max_contact_force, const Ref<Matrix>& joint_limits,
+             const Eigen::Vector3d& attractor_gains) {
             if (bases.size() != frames.size() || weights.size() != frames.size())
               throw InvalidInput("one frame, wrench basis and weight per contact");
             std::vector<ContactSpec> contacts;
             for (std::size_t i = 0; i < frames.size(); ++i)
               contacts.push_back({frames[i], bases[i], weights[i]});
             new (self) WholeBodyQp(model, std::move(contacts), torque_regularization,
-                                   force_regularization, torque_limits, max_contact_force);
+                                   force_regularization, torque_limits, max_contact_force,
+                                   motion_limits(joint_limits), attractor(attractor_gains));
           },
           "model"_a, "frames"_a, "bases"_a, "weights"_a, "torque_regularization"_a,
-          "force_regularization"_a, "torque_limits"_a, "max_contact_force"_a,
+          "force_regularization"_a, "torque_limits"_a, "max_contact_force"_a, "joint_limits"_a,
+          "attractor_gains"_a,
           nb::keep_alive<1, 2>())  // it reads the model's results
       .def("begin", &WholeBodyQp::begin, "active"_a, "com_force"_a.none())
       .def("add_rows", &WholeBodyQp::add_rows, "D"_a, "d"_a, "weights"_a)
       .def("add_frame_rows", &WholeBodyQp::add_frame_rows, "frame"_a, "first"_a, "count"_a,
            "desired"_a, "weights"_a, "per_input_change"_a)
+      .def(
+          "add_frame_task",
+          [](WholeBodyQp& qp, Eigen::Index frame, Eigen::Index first, Eigen::Index count,
+             const Ref<Matrix>& linear, const Ref<Matrix>& orientation,
+             const Eigen::Vector4d& gains, const Ref<Vector>& weights) {
+            qp.add_frame_task(frame, first, count, frame_target(linear, orientation),
+                              frame_gains(gains), weights);
+          },
+          "frame"_a, "first"_a, "count"_a, "linear"_a, "orientation"_a, "gains"_a, "weights"_a)
       .def("add_wrench_rows", &WholeBodyQp::add_wrench_rows, "desired"_a, "weights"_a)
+      .def("add_wrench_task", &WholeBodyQp::add_wrench_task, "force"_a, "gain"_a, "weights"_a)
+      .def("add_posture_task", &WholeBodyQp::add_posture_task, "reference"_a, "k_p"_a, "k_d"_a,
+           "weights"_a)
       .def("add_joint_rows", &WholeBodyQp::add_joint_rows, "desired"_a, "weights"_a,
            "per_input_change"_a)
       .def(
           "problem",
-          [](const WholeBodyQp& qp, const Ref<Vector>& joint_lower, const Ref<Vector>& joint_upper) {
-            QpMatrices p = qp.problem(joint_lower, joint_upper);
+          [](const WholeBodyQp& qp, bool joint_limits) {
+            QpMatrices p = qp.problem(joint_limits);
             return nb::make_tuple(std::move(p.H), std::move(p.f), std::move(p.lower),
                                   std::move(p.upper), std::move(p.A), std::move(p.a_lower),
                                   std::move(p.a_upper));
           },
-          "joint_lower"_a, "joint_upper"_a)
+          "joint_limits"_a)
       .def_prop_ro("n_act", &WholeBodyQp::n_act)
       .def_prop_ro("n_u", &WholeBodyQp::n_u)
       .def_prop_ro("row_blocks", &WholeBodyQp::row_blocks)

@@ -81,6 +81,7 @@ RigidBodyDynamics::RigidBodyDynamics(const std::vector<JointSpec>& joints,
   com_jacobian_.setZero(3, nv);
   centroidal_.setZero(6, nv);
   nonlinear_.setZero(nv);
+  configuration_.setZero(model.nq);
   velocity_.setZero(nv);
   com_.setZero();
   com_velocity_.setZero();
@@ -102,6 +103,7 @@ void RigidBodyDynamics::update(const Ref<Vector>& q, const Ref<Vector>& v) {
   pinocchio::Data& data = pinocchio_->data;
   if (q.size() != model.nq || v.size() != model.nv)
     throw InvalidInput("q or v of the wrong size for this model");
+  configuration_ = q;
   velocity_ = v;
   pinocchio::computeAllTerms(model, data, q, v);
   pinocchio::computeMinverse(model, data, q);

@@ -55,6 +55,8 @@ class RigidBodyDynamics {
   // computeMinverse, frame placements. M and M⁻¹ are symmetrised.
   void update(const Ref<Vector>& q, const Ref<Vector>& v);
 
+  const Vector& configuration() const { return configuration_; }  // q of the last update
+  const Vector& velocity() const { return velocity_; }            // v of the last update
   const Matrix& mass_matrix() const { return mass_matrix_; }
   const Matrix& inverse_mass_matrix() const { return inverse_mass_matrix_; }
   const Vector& nonlinear_effects() const { return nonlinear_; }
@@ -81,7 +83,7 @@ class RigidBodyDynamics {
   Vector nonlinear_;
   Vector3 com_, com_velocity_;
   Eigen::Matrix<double, 6, 1> centroidal_drift_;
-  Vector velocity_;
+  Vector configuration_, velocity_;
   std::vector<Matrix> jacobians_;
   std::vector<Eigen::Matrix<double, 6, 1>> drifts_;
   std::vector<char> jacobian_current_, drift_current_;

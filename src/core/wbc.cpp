@@ -62,6 +62,41 @@ TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift
   return rows;
 }
 
+Vector frame_task_acceleration(const Matrix3& rotation, const Vector3& position,
+                               const Eigen::Matrix<double, 6, 1>& velocity, Eigen::Index first,
+                               Eigen::Index count, const FrameTarget& target,
+                               const FrameGains& gains) {
+  const bool linear = first == 0, angular = first + count == 6;
+  if (!((first == 0 || first == 3) && (count == 3 || count == 6) && first + count <= 6))
+    throw InvalidInput("a frame task controls the pose, the position or the orientation");
+  Vector desired(count);
+  if (linear)  // (4.16): ẍ_ref + k_p (x − x_ref) + k_d (ẋ − ẋ_ref)
+    for (int i = 0; i < 3; ++i)
+      desired[i] = target.acceleration[i] + gains.k_p * (position[i] - target.position[i]) +
+                   gains.k_d * (velocity[i] - target.velocity[i]);
+  if (angular)  // (4.17), (4.25)
+    desired.tail<3>() = angular_acceleration_command(quaternion_from_rotation(rotation),
+                                                     velocity.tail<3>(), target.orientation,
+                                                     gains.quaternion);
+  return desired;
+}
+
+Vector posture_acceleration(const Ref<Vector>& position, const Ref<Vector>& velocity,
+                            const Ref<Vector>& reference, double k_p, double k_d) {
+  if (velocity.size() != position.size() || reference.size() != position.size())
+    throw InvalidInput("one position, velocity and reference per joint");
+  return k_p * (position - reference) + k_d * velocity;
+}
+
+Eigen::Matrix<double, 6, 1> com_wrench_target(const Vector3& force, const Ref<Matrix>& centroidal,
+                                              const Ref<Vector>& velocity, double gain) {
+  if (centroidal.rows() != 6 || centroidal.cols() != velocity.size())
+    throw InvalidInput("A_g must be 6 × nv");
+  Eigen::Matrix<double, 6, 1> target;
+  target << force, -gain * (centroidal.bottomRows<3>() * velocity);
+  return target;
+}
+
 Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
                    const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization) {
   const Eigen::Index n = regularization.size();

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "quaternion.hpp"
 #include "types.hpp"
 
 namespace footfall {
@@ -52,6 +53,35 @@ TaskRows acceleration_rows(const Ref<Matrix>& jacobian, const Ref<Vector>& drift
                            const Ref<Vector>& desired, const Ref<Matrix>& Q,
                            const Ref<Vector>& multibody_acceleration, const Ref<Vector>& weights,
                            bool per_input_change);
+
+// A frame task's reference at one instant (world): position [m], velocity [m/s] and
+// acceleration [m/s²] of its origin (zeros where the reference has none), and orientation.
+struct FrameTarget {
+  Vector3 position, velocity, acceleration;
+  QuaternionReference orientation;
+};
+
+// The PD gains k_p [1/s²], k_d [1/s] (both negative) of (4.16) and the quaternion gains.
+struct FrameGains {
+  double k_p, k_d;
+  QuaternionGains quaternion;
+};
+
+// (4.16), (4.17)/(4.25): rows [first, first + count) of a frame's desired hybrid
+// acceleration [m/s², rad/s²] (linear first), for its placement (R, p) and hybrid velocity;
+// the rows are the pose (0, 6), the position (0, 3) or the orientation (3, 3).
+Vector frame_task_acceleration(const Matrix3& rotation, const Vector3& position,
+                               const Eigen::Matrix<double, 6, 1>& velocity, Eigen::Index first,
+                               Eigen::Index count, const FrameTarget& target,
+                               const FrameGains& gains);
+
+// (4.26): q̈_act,des = k_p (q_act − q_act,ref) + k_d q̇_act (k_p, k_d negative).
+Vector posture_acceleration(const Ref<Vector>& position, const Ref<Vector>& velocity,
+                            const Ref<Vector>& reference, double k_p, double k_d);
+
+// (4.10)–(4.11): [F_ext,des; τ_com,des] with τ_com,des = −k_h,l L, L = A_g,angular v.
+Eigen::Matrix<double, 6, 1> com_wrench_target(const Vector3& force, const Ref<Matrix>& centroidal,
+                                              const Ref<Vector>& velocity, double gain);
 
 struct Objective {
   Matrix H;

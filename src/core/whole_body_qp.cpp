@@ -9,17 +9,22 @@ namespace footfall {
 
 WholeBodyQp::WholeBodyQp(RigidBodyDynamics& model, std::vector<ContactSpec> contacts,
                          double torque_regularization, double force_regularization,
-                         const Vector& torque_limits, double max_contact_force)
+                         const Vector& torque_limits, double max_contact_force,
+                         MotionLimits joint_limits, const AttractorGains& attractor_gains)
     : model_(model),
       contacts_(std::move(contacts)),
       torque_regularization_(torque_regularization),
       force_regularization_(force_regularization),
       max_contact_force_(max_contact_force),
       torque_limits_(torque_limits),
+      joint_limits_(std::move(joint_limits)),
+      attractor_gains_(attractor_gains),
       n_act_(model.nv() - 6) {
   if (!(torque_regularization > 0.0 && force_regularization > 0.0))
     throw InvalidInput("regularization weights must be positive (4.28)");
   if (torque_limits.size() != n_act_) throw InvalidInput("one torque limit per joint");
+  if (joint_limits_.position_lower.size() != n_act_)
+    throw InvalidInput("one position and velocity limit per joint");
   for (const ContactSpec& contact : contacts_)
     if (contact.frame < 0 || contact.frame >= model.nframes() || contact.basis.rows() != 6)
       throw InvalidInput("a contact needs a frame of the model and a 6-row wrench basis");
@@ -70,6 +75,16 @@ void WholeBodyQp::add_frame_rows(Eigen::Index frame, Eigen::Index first, Eigen::
                                   per_input_change);
 }
 
+void WholeBodyQp::add_frame_task(Eigen::Index frame, Eigen::Index first, Eigen::Index count,
+                                 const FrameTarget& target, const FrameGains& gains,
+                                 const Ref<Vector>& weights) {
+  const Eigen::Matrix<double, 6, 1> velocity = model_.frame_jacobian(frame) * model_.velocity();
+  const Vector desired =
+      frame_task_acceleration(model_.frame_rotation(frame), model_.frame_translation(frame),
+                              velocity, first, count, target, gains);
+  add_frame_rows(frame, first, count, desired, weights, true);
+}
+
 void WholeBodyQp::add_wrench_rows(const Ref<Vector>& desired, const Ref<Vector>& weights) {
   if (desired.size() != 6 || weights.size() != 6)
     throw InvalidInput("CoM wrench rows need 6 targets and 6 weights");
@@ -78,6 +93,18 @@ void WholeBodyQp::add_wrench_rows(const Ref<Vector>& desired, const Ref<Vector>&
   rows.D.rightCols(maps_.com_wrench.cols()) = maps_.com_wrench;
   rows.d = desired;
   rows.weights = weights;
+}
+
+void WholeBodyQp::add_wrench_task(const Vector3& force, double gain, const Ref<Vector>& weights) {
+  add_wrench_rows(com_wrench_target(force, model_.centroidal_matrix(), model_.velocity(), gain),
+                  weights);
+}
+
+void WholeBodyQp::add_posture_task(const Ref<Vector>& reference, double k_p, double k_d,
+                                   const Ref<Vector>& weights) {
+  add_joint_rows(posture_acceleration(model_.configuration().tail(n_act_),
+                                      model_.velocity().tail(n_act_), reference, k_p, k_d),
+                 weights, false);
 }
 
 void WholeBodyQp::add_joint_rows(const Ref<Vector>& desired, const Ref<Vector>& weights,
@@ -95,8 +122,7 @@ const TaskRows& WholeBodyQp::rows(std::size_t block) const {
   return rows_[block];
 }
 
-QpMatrices WholeBodyQp::problem(const Ref<Vector>& joint_lower,
-                                const Ref<Vector>& joint_upper) const {
+QpMatrices WholeBodyQp::problem(bool joint_limits) const {
   if (count_ == 0) throw InvalidInput("a QP needs at least one task");
   const Eigen::Index n = n_u(), n_rho = n - n_act_;
   Vector regularization(n);  // (4.28)
@@ -117,14 +143,15 @@ QpMatrices WholeBodyQp::problem(const Ref<Vector>& joint_lower,
                 Matrix(0, n), Vector(0), Vector(0)};
   qp.lower << -torque_limits_, Vector::Zero(n_rho);
   qp.upper << torque_limits_, Vector::Constant(n_rho, max_contact_force_);
-  if (joint_lower.size() == 0 && joint_upper.size() == 0) return qp;
-  if (joint_lower.size() != n_act_ || joint_upper.size() != n_act_)
-    throw InvalidInput("joint acceleration bounds need one value per joint");
+  if (!joint_limits) return qp;
   // (3.11)–(3.12) on q̈_act = q̈_MB,act + Q_act u.
+  const AccelerationBounds bounds =
+      acceleration_bounds(model_.configuration().tail(n_act_), model_.velocity().tail(n_act_),
+                          joint_limits_, attractor_gains_);
   const auto offset = dynamics_.multibody_acceleration.tail(n_act_);
   qp.A = dynamics_.Q.bottomRows(n_act_);
-  qp.a_lower = joint_lower - offset;
-  qp.a_upper = joint_upper - offset;
+  qp.a_lower = bounds.lower - offset;
+  qp.a_upper = bounds.upper - offset;
   return qp;
 }
 

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "constraint_attractor.hpp"
 #include "rigid_body.hpp"
 #include "wbc.hpp"
 
@@ -35,10 +36,11 @@ struct QpMatrices {
 class WholeBodyQp {
  public:
   // The regularization weights (4.28) of torques and forces, τ_max per joint (infinite: no
-  // bound) and ρ_max.
+  // bound), ρ_max, and the joints' limits with their attractors' gains (Sec. 3.3).
   WholeBodyQp(RigidBodyDynamics& model, std::vector<ContactSpec> contacts,
               double torque_regularization, double force_regularization,
-              const Vector& torque_limits, double max_contact_force);
+              const Vector& torque_limits, double max_contact_force, MotionLimits joint_limits,
+              const AttractorGains& attractor_gains);
 
   // Start a tick (after the model's update) with the contacts ``active`` (indices into the
   // constructor's list): their maps, the input dynamics with an optional known CoM force,
@@ -51,15 +53,25 @@ class WholeBodyQp {
   void add_frame_rows(Eigen::Index frame, Eigen::Index first, Eigen::Index count,
                       const Ref<Vector>& desired, const Ref<Vector>& weights,
                       bool per_input_change);
+  // The frame task (4.14)–(4.25): its rows towards ``target`` from the frame's placement and
+  // velocity (frame_task_acceleration), weights per unit of input change.
+  void add_frame_task(Eigen::Index frame, Eigen::Index first, Eigen::Index count,
+                      const FrameTarget& target, const FrameGains& gains,
+                      const Ref<Vector>& weights);
   // (4.11): the CoM wrench [F; τ] of the contact forces, D = [0, ^comA_ρ].
   void add_wrench_rows(const Ref<Vector>& desired, const Ref<Vector>& weights);
+  // The CoM wrench task (4.9)–(4.13): F_ext,des and the angular momentum's damping k_h,l.
+  void add_wrench_task(const Vector3& force, double gain, const Ref<Vector>& weights);
   // (4.27): q̈_act,des = S_post q̈, D = the joint rows of Q.
   void add_joint_rows(const Ref<Vector>& desired, const Ref<Vector>& weights,
                       bool per_input_change);
+  // The posture task (4.26)–(4.27), weights per squared joint acceleration.
+  void add_posture_task(const Ref<Vector>& reference, double k_p, double k_d,
+                        const Ref<Vector>& weights);
 
-  // (4.30)–(4.31), with the joint accelerations q̈_act = q̈_MB,act + Q_act u bounded by
-  // [joint_lower, joint_upper] (empty vectors: no such rows).
-  QpMatrices problem(const Ref<Vector>& joint_lower, const Ref<Vector>& joint_upper) const;
+  // (4.30)–(4.31); with ``joint_limits``, the joint accelerations q̈_act = q̈_MB,act + Q_act u
+  // bounded by the attractors of the joints' limits (3.9)–(3.12) at the model's state.
+  QpMatrices problem(bool joint_limits) const;
 
   Eigen::Index n_act() const { return n_act_; }
   Eigen::Index n_u() const { return n_act_ + maps_.com_wrench.cols(); }
@@ -75,6 +87,8 @@ class WholeBodyQp {
   std::vector<ContactSpec> contacts_;
   double torque_regularization_, force_regularization_, max_contact_force_;
   Vector torque_limits_;
+  MotionLimits joint_limits_;
+  AttractorGains attractor_gains_;
   Eigen::Index n_act_;
   ContactMaps maps_;
   InputDynamics dynamics_;

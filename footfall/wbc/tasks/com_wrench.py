@@ -66,20 +66,20 @@ class ComWrenchTask(Task):
         return TaskRows(self.name, D, self._desired(context.robot, force), self.weights)
 
     def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
-        """Add the rows of :meth:`rows` to the compiled QP, which holds ^comA_ρ."""
+        """Add the rows of :meth:`rows` to the compiled QP, which holds ^comA_ρ and A_g."""
         force = self.external_force
         if force is None or qp.n_u == qp.n_act:
             return False
-        qp.add_wrench_rows(self._desired(context.robot, force), self.weights)
+        qp.add_wrench_task(
+            as_array(force, "external_force", (3,)), self.angular_momentum_gain, self.weights
+        )
         return True
 
     def _desired(self, robot: RobotModel, force: npt.ArrayLike) -> FloatArray:
         """Return [F_ext,des; τ_com,des] [N, N m] of (4.11), (4.10)."""
-        angular_momentum = robot.centroidal_matrix[3:] @ robot.v
-        com_torque: FloatArray = -self.angular_momentum_gain * angular_momentum  # (4.10)
-        return np.concatenate(
-            (
-                as_array(force, "external_force", (3,)),
-                as_array(com_torque, "com_torque", (3,)),
-            )
+        return _core.com_wrench_target(
+            as_array(force, "external_force", (3,)),
+            robot.centroidal_matrix,
+            robot.v,
+            self.angular_momentum_gain,
         )

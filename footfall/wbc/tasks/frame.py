@@ -27,13 +27,7 @@ import numpy.typing as npt
 from footfall import _core
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
-from footfall.math import (
-    QuaternionGains,
-    QuaternionPoint,
-    angular_acceleration_command,
-    from_rotation_matrix,
-    pole_placement_gains,
-)
+from footfall.math import QuaternionGains, QuaternionPoint, pole_placement_gains
 from footfall.robot.model import RobotModel
 from footfall.wbc.tasks.base import (
     Task,
@@ -109,8 +103,9 @@ class FrameTask(Task):
         self.frame = frame
         self.weight = weight
         self.axes = axes
-        self._pd = pole_placement_gains(poles)  # negative gains, (4.16)
-        self._quaternion = QuaternionGains.from_poles(*poles)
+        k_p, k_d = pole_placement_gains(poles)  # negative gains, (4.16)
+        quaternion = QuaternionGains.from_poles(*poles)
+        self._gains = np.array([k_p, k_d, quaternion.stiffness, quaternion.damping])
         self.reference: FrameReference | None = None
 
     def rows(self, context: TaskContext) -> TaskRows | None:
@@ -129,49 +124,65 @@ class FrameTask(Task):
         return acceleration_rows(self.name, J, drift, desired, context.dynamics, self.weight)
 
     def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
-        """Add the rows of :meth:`rows` to the compiled QP, formed there from the frame."""
-        desired = self._desired(context.robot)
-        if desired is None:
+        """Add the rows of :meth:`rows` to the compiled QP, which forms them from the frame."""
+        target = self._target()
+        if target is None:
             return False
         axes, robot = self.axes.value, context.robot
-        count = desired.size
-        weights = task_weights(self.weight, count)
-        qp.add_frame_rows(robot.frame_id(self.frame), axes.start, count, desired, weights, True)
+        count = axes.stop - axes.start
+        qp.add_frame_task(
+            robot.frame_id(self.frame),
+            axes.start,
+            count,
+            *target,
+            self._gains,
+            task_weights(self.weight, count),
+        )
         return True
 
     def _desired(self, robot: RobotModel) -> FloatArray | None:
         """Return the desired acceleration of the rows controlled; None without a reference."""
+        target = self._target()
+        if target is None:
+            return None
+        axes = self.axes.value
+        placement = robot.frame_placement(self.frame)
+        velocity = robot.frame_jacobian(self.frame) @ robot.v
+        return _core.frame_task_acceleration(
+            placement.rotation,
+            placement.translation,
+            velocity,
+            axes.start,
+            axes.stop - axes.start,
+            *target,
+            self._gains,
+        )  # (4.16), (4.17), (4.25)
+
+    def _target(self) -> tuple[FloatArray, FloatArray] | None:
+        """Return the reference as the core takes it, or None without one.
+
+        [position; velocity; acceleration] (3 × 3, zero rows where the reference has none)
+        and the orientation [ζ; ζ̇; ζ̈] (3 × 4, zeros for a position task).
+
+        Raises
+        ------
+        InvalidInputError
+            The reference lacks the position or orientation the task controls.
+        """
         reference = self.reference
         if reference is None:
             return None
-        axes = self.axes.value
-        J = robot.frame_jacobian(self.frame)[axes]
-        placement = robot.frame_placement(self.frame)
-        velocity = J @ robot.v
-        parts = []
+        linear, orientation = np.zeros((3, 3)), np.zeros((3, 4))
         if self.axes is not FrameAxes.ORIENTATION:
-            parts.append(self._linear(placement.translation, velocity[:3], reference))
+            if reference.position is None:
+                raise InvalidInputError(f"{self.name}: the reference has no position")
+            linear[0] = reference.position
+            if reference.velocity is not None:
+                linear[1] = reference.velocity
+            if reference.acceleration is not None:
+                linear[2] = reference.acceleration
         if self.axes is not FrameAxes.POSITION:
             if reference.orientation is None:
                 raise InvalidInputError(f"{self.name}: the reference has no orientation")
-            zeta = from_rotation_matrix(placement.rotation, check=False)
-            parts.append(
-                angular_acceleration_command(
-                    zeta, velocity[-3:], reference.orientation, self._quaternion
-                )
-            )  # (4.17), (4.25)
-        return parts[0] if len(parts) == 1 else np.concatenate(parts)
-
-    def _linear(
-        self, position: FloatArray, velocity: FloatArray, reference: FrameReference
-    ) -> FloatArray:
-        """Return ẍ_des of (4.16) [m/s²]."""
-        if reference.position is None:
-            raise InvalidInputError(f"{self.name}: the reference has no position")
-        k_p, k_d = self._pd
-        acceleration = k_p * (position - reference.position)
-        if reference.acceleration is not None:
-            acceleration = reference.acceleration + acceleration
-        if reference.velocity is None:
-            return acceleration + k_d * velocity
-        return acceleration + k_d * (velocity - reference.velocity)
+            orientation[:] = reference.orientation
+        return linear, orientation

@@ -55,7 +55,8 @@ class PostureTask(Task):
         self.reference = as_array(reference, "posture reference", (None,)).copy()
         self.weights = task_weights(weights, self.reference.size)
         self.weights.flags.writeable = False  # shared with every tick's rows
-        self._pd = pole_placement_gains(poles)  # (4.26)
+        k_p, k_d = pole_placement_gains(poles)  # (4.26)
+        self._pd = float(k_p), float(k_d)
 
     def rows(self, context: TaskContext) -> TaskRows:
         """Return the rows of (4.27); the posture task is always active."""
@@ -65,11 +66,11 @@ class PostureTask(Task):
 
     def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
         """Add the rows of :meth:`rows` to the compiled QP, which holds Q."""
-        qp.add_joint_rows(self._desired(context.robot), self.weights, False)
+        k_p, k_d = self._pd
+        qp.add_posture_task(self.reference, k_p, k_d, self.weights)
         return True
 
     def _desired(self, robot: RobotModel) -> FloatArray:
         """Return q̈_act,des [rad/s²] of (4.26)."""
         k_p, k_d = self._pd
-        acceleration: FloatArray = k_p * (robot.q[7:] - self.reference) + k_d * robot.v[6:]
-        return acceleration
+        return _core.posture_acceleration(robot.q[7:], robot.v[6:], self.reference, k_p, k_d)
