@@ -135,3 +135,19 @@ def test_bad_input_raises_named_errors() -> None:
         quintic_blend(0.1, 0.0, 0.0, 1.0)
     with pytest.raises(InvalidInputError, match="one shape"):
         quintic_blend(0.1, 1.0, [0.0, 0.0], [1.0, 1.0, 1.0])
+
+
+@pytest.mark.parametrize("value_shape", [(), (2,)])
+def test_a_sample_at_one_time_is_the_three_evaluations(value_shape: tuple[int, ...]) -> None:
+    rng = np.random.default_rng(4)
+    conditions = [
+        BoundaryCondition(t, d, rng.normal(size=value_shape))
+        for t, d in [(0.2, 0), (0.2, 1), (0.2, 2), (0.9, 0), (0.9, 1), (0.9, 2)]
+    ]
+    polynomial = Polynomial.from_boundary_conditions(conditions)
+    for t in (0.2, 0.55, 0.9, 1.3):
+        point = polynomial.sample(t)
+        for d in range(3):
+            expected = polynomial.evaluate(np.array(t), d)
+            np.testing.assert_allclose(point[d], expected, rtol=1e-12, atol=1e-12)
+            assert point[d].shape == value_shape

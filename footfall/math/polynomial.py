@@ -48,6 +48,10 @@ class TrajectoryPoint(NamedTuple):
     acceleration: FloatArray
 
 
+_VALUE_AND_RATES = np.arange(3, dtype=np.int32)
+"""The derivative orders of :meth:`Polynomial.sample`."""
+
+
 def _time_matrix(tau: FloatArray, derivatives: npt.NDArray[np.int_], order: int) -> FloatArray:
     """Rows t⁽ᵈⁱ⁾(τᵢ)ᵀ of (3.3) for 1-D τ and d of equal length; d > n gives a zero row."""
     rows: FloatArray = _core.time_matrix(
@@ -177,8 +181,22 @@ class Polynomial:
         return result / self.time_scale**derivative
 
     def sample(self, t: npt.ArrayLike) -> TrajectoryPoint:
-        """Return value, first and second derivative at ``t``."""
-        return TrajectoryPoint(self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
+        """Return value, first and second derivative at ``t``.
+
+        At one time (a controller's tick) the three rows of (3.2) come from one call of the
+        compiled time matrix.
+        """
+        if not isinstance(t, float | int):
+            return TrajectoryPoint(self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
+        tau = (float(t) - self.time_offset) / self.time_scale
+        rows = _time_matrix(np.full(3, tau), _VALUE_AND_RATES, self.order)
+        values = rows @ self.coefficients.reshape(self.order + 1, -1)
+        shape = self.coefficients.shape[1:]
+        return TrajectoryPoint(
+            values[0].reshape(shape),
+            (values[1] / self.time_scale).reshape(shape),
+            (values[2] / self.time_scale**2).reshape(shape),
+        )
 
 
 def quintic_blend_weights(t: float, duration: float) -> tuple[float, float, float]:

@@ -13,13 +13,13 @@ Three steps:
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 from scipy.interpolate import make_interp_spline
 
+from footfall import _core
 from footfall._checks import as_array, as_increasing_times, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import DegenerateQuaternionError, InvalidInputError, ShapeMismatchError
@@ -98,18 +98,13 @@ def project_to_unit_sphere(
 
 
 def _project(q_nu: FloatArray, qd_nu: FloatArray, qdd_nu: FloatArray) -> QuaternionPoint:
-    """:func:`project_to_unit_sphere` for checked shape-(4,) arrays."""
-    norm = math.sqrt(float(q_nu @ q_nu))
-    if norm < _MIN_NORM:
+    """:func:`project_to_unit_sphere` for checked shape-(4,) arrays, in :mod:`footfall._core`."""
+    point = _core.project_to_unit_sphere(q_nu, qd_nu, qdd_nu, _MIN_NORM)
+    if point is None:
         raise DegenerateQuaternionError(
             f"non-unit quaternion {q_nu} is too close to zero to project onto the unit sphere"
         )
-    zeta = q_nu / norm  # (3.26)
-    radial = float(zeta @ qd_nu)
-    zeta_dot = (qd_nu - radial * zeta) / norm  # (3.28)
-    tangent = (qdd_nu - float(zeta @ qdd_nu) * zeta) / norm
-    zeta_ddot = -float(zeta_dot @ zeta_dot) * zeta + tangent - (2.0 * radial / norm) * zeta_dot
-    return QuaternionPoint(zeta, zeta_dot, zeta_ddot)
+    return QuaternionPoint(*point)
 
 
 class QuaternionSpline:

@@ -303,10 +303,9 @@ class SwingTrajectory:
         tz = min(max(time, self.start_time), self.end_time)
         moving = self.horizontal_start <= time <= self.horizontal_end
         swinging = self.start_time <= time <= self.end_time
-        xy = [
-            self.horizontal.evaluate(th, d) if d == 0 or moving else np.zeros(2) for d in range(3)
-        ]
-        z = [float(self.vertical.evaluate(tz, d)) if d == 0 or swinging else 0.0 for d in range(3)]
+        horizontal, vertical = self.horizontal.sample(th), self.vertical.sample(tz)
+        xy = [horizontal[d] if d == 0 or moving else np.zeros(2) for d in range(3)]
+        z = [float(vertical[d]) if d == 0 or swinging else 0.0 for d in range(3)]
         if time > self.end_time and self.touchdown_speed > 0.0:  # on down to the ground
             z = [z[0] - self.touchdown_speed * (time - self.end_time), -self.touchdown_speed, 0.0]
         position, velocity, acceleration = (np.array([*xy[d], z[d]]) for d in range(3))

@@ -114,6 +114,15 @@ void bind_whole_body(nb::module_& m) {
 
   // Quaternion tracking (quaternion.hpp), quaternions as [η, ε] arrays.
   m.def("quaternion_from_rotation", &quaternion_from_rotation, "rotation"_a);
+  m.def(
+      "project_to_unit_sphere",
+      [](const Vector4& zeta_nu, const Vector4& zeta_nu_dot, const Vector4& zeta_nu_ddot,
+         double min_norm) -> std::optional<nb::tuple> {
+        const auto point = project_to_unit_sphere(zeta_nu, zeta_nu_dot, zeta_nu_ddot, min_norm);
+        if (!point) return std::nullopt;
+        return nb::make_tuple(point->zeta, point->zeta_dot, point->zeta_ddot);
+      },
+      "zeta_nu"_a, "zeta_nu_dot"_a, "zeta_nu_ddot"_a, "min_norm"_a);
   m.def("quaternion_product", &quaternion_product, "a"_a, "b"_a);
   m.def("quaternion_transposed_product", &quaternion_transposed_product, "a"_a, "b"_a);
   m.def("angular_acceleration", &angular_acceleration, "zeta"_a, "zeta_dot"_a, "zeta_ddot"_a);

@@ -49,6 +49,21 @@ Vector3 angular_acceleration(const Vector4& zeta, const Vector4& zeta_dot,
   return {4.0 * (a[0] + b[0]), 4.0 * (a[1] + b[1]), 4.0 * (a[2] + b[2])};
 }
 
+std::optional<QuaternionReference> project_to_unit_sphere(const Vector4& zeta_nu,
+                                                          const Vector4& zeta_nu_dot,
+                                                          const Vector4& zeta_nu_ddot,
+                                                          double min_norm) {
+  const double norm = std::sqrt(dot(zeta_nu, zeta_nu));
+  if (!(norm >= min_norm)) return std::nullopt;
+  const Vector4 zeta = zeta_nu / norm;  // (3.26)
+  const double radial = dot(zeta, zeta_nu_dot);
+  const Vector4 zeta_dot = (zeta_nu_dot - radial * zeta) / norm;  // (3.28)
+  const Vector4 tangent = (zeta_nu_ddot - dot(zeta, zeta_nu_ddot) * zeta) / norm;
+  const Vector4 zeta_ddot =
+      -dot(zeta_dot, zeta_dot) * zeta + tangent - (2.0 * radial / norm) * zeta_dot;
+  return QuaternionReference{zeta, zeta_dot, zeta_ddot};
+}
+
 Vector4 quaternion_from_rotation(const Matrix3& R) {
   const double r00 = R(0, 0), r01 = R(0, 1), r02 = R(0, 2), r10 = R(1, 0), r11 = R(1, 1),
                r12 = R(1, 2), r20 = R(2, 0), r21 = R(2, 1), r22 = R(2, 2);

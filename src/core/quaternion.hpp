@@ -3,6 +3,8 @@
 // and the whole-body QP's frame tasks run them in C++ (whole_body_qp.hpp).
 #pragma once
 
+#include <optional>
+
 #include "types.hpp"
 
 namespace footfall {
@@ -26,6 +28,14 @@ Vector4 quaternion_transposed_product(const Vector4& a, const Vector4& b);
 // ω̇ = 4 (Eᵀ(ζ) ζ̈ + Eᵀ(ζ̇) ζ̇) (3.42) [rad/s²], world frame.
 Vector3 angular_acceleration(const Vector4& zeta, const Vector4& zeta_dot,
                              const Vector4& zeta_ddot);
+
+// A non-unit quaternion and its derivatives projected onto the unit sphere (3.26), (3.28)
+// and ζ̈ with the tangential term (3.30) lacks (footfall.math.quaternion_spline); nullopt
+// when ‖ζ_NU‖ is below ``min_norm``.
+std::optional<QuaternionReference> project_to_unit_sphere(const Vector4& zeta_nu,
+                                                          const Vector4& zeta_nu_dot,
+                                                          const Vector4& zeta_nu_ddot,
+                                                          double min_norm);
 
 // The unit quaternion with η ≥ 0 of a rotation matrix: (3.22)–(3.23) where η is large,
 // Shepperd's branches where it is small.
