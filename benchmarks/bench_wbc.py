@@ -56,16 +56,21 @@ from footfall.wbc import (
     hold_standing,
     standard_controller,
 )
-from footfall.wbc.solvers import DaqpSolver
+from footfall.wbc.solvers import DaqpSolver, SolveStatus
 
 TICKS = 300
 
 
 def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray]:
+    """Return the standing tick's parts [ms], tick by tick: update, assembly, QP, tick.
+
+    The controller's own path (``solve``): the QP part is the backend's solve time, the
+    assembly (contact maps, input dynamics, rows, QP matrices) the rest of ``solve``.
+    """
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
     wbc = standard_controller(robot, solver=backend)
-    controller, solver = wbc.controller, wbc.controller.solver
+    controller = wbc.controller
     robot.update(*sim.state())
     contacts = hold_standing(wbc)
     parts: dict[str, list[float]] = {"update": [], "assembly": [], "qp": [], "tick": []}
@@ -74,18 +79,15 @@ def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray
         t0 = time.perf_counter()
         robot.update(q, v)
         t1 = time.perf_counter()
-        problem = controller.build(contacts).problem
+        result = controller.solve(contacts)
         t2 = time.perf_counter()
-        solution = solver.solve(problem)
-        t3 = time.perf_counter()
         parts["update"].append(t1 - t0)
-        parts["assembly"].append(t2 - t1)
-        parts["qp"].append(t3 - t2)
-        parts["tick"].append(t3 - t0)
-        if solution.u is None:  # counted; the simulation waits for the next solve
+        parts["assembly"].append(t2 - t1 - result.solve_time)
+        parts["qp"].append(result.solve_time)
+        parts["tick"].append(t2 - t0)
+        if result.status is not SolveStatus.OPTIMAL:  # counted; the fallback torques are sent
             parts.setdefault("failed", []).append(1.0)
-            continue
-        sim.step(solution.u[: robot.nv - 6])
+        sim.step(result.torques)
     return {name: 1e3 * np.array(values) for name, values in parts.items()}
 
 
@@ -278,6 +280,10 @@ def python_task_cost(description: RobotDescription) -> tuple[float, float]:
 PEERS = Path(__file__).parent / "peers"
 
 
+PEER_ROUNDS = 5
+"""Rounds of theirs-then-ours standing ticks, so that the machine's drifts hit both alike."""
+
+
 def peer_tick(library: str, robot: str) -> dict[str, object] | None:
     """Run a peer's tick script in its own venv; None (said why) when it cannot run."""
     python = PEERS / f".venv-{library}" / "bin" / "python"
@@ -311,7 +317,6 @@ def main() -> None:
         + "  QP failures"
     )
     print(f"{'':15s} " + " ".join(f"{'median / p99 ms':>17s}" for _ in range(4)))
-    ours: dict[str, float] = {}
     for description in (TALOS, G1):
         for backend in ("daqp", "proxqp"):
             parts = measure(description, backend)
@@ -320,8 +325,6 @@ def main() -> None:
                 f"{np.median(v):7.3f} / {np.percentile(v, 99):6.3f}" for v in parts.values()
             )
             print(f"{description.name:6s} {backend:8s} {cells}  {failed:4d}")
-            if backend == "daqp":
-                ours[description.name] = float(np.median(parts["tick"]))
     print("\nStanding tick with the torso task's rows written in Python (NumPy) instead:")
     for description in (TALOS, G1):
         built_in, python = python_task_cost(description)
@@ -370,16 +373,26 @@ def main() -> None:
             f"  {description.name:6s} {np.median(ticks):7.3f} ms median, "
             f"{np.percentile(ticks, 99):7.3f} ms p99 over {ticks.size} ticks"
         )
-    print("\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md):")
-    for name, tick in ours.items():
+    print(
+        "\nPeers on the same robot, standing on both feet (benchmarks/peers/README.md), "
+        f"{PEER_ROUNDS} rounds of theirs then ours; ratio = ours / theirs, per round:"
+    )
+    for description in (TALOS, G1):
+        name = description.name
         for library in ("tsid", "placo"):
-            peer = peer_tick(library, name)
-            if peer is None:
+            ours_ms, theirs_ms = [], []
+            for _ in range(PEER_ROUNDS):
+                peer = peer_tick(library, name)
+                if peer is None:
+                    break
+                ours_ms.append(float(np.median(measure(description, "daqp")["tick"])))
+                theirs_ms.append(float(peer["tick_ms_median"]))  # type: ignore[arg-type]
+            if not ours_ms:
                 continue
-            theirs = float(peer["tick_ms_median"])  # type: ignore[arg-type]
+            ratios = [a / b for a, b in zip(ours_ms, theirs_ms, strict=True)]
             print(
-                f"  {name:6s} {library:6s} {theirs:7.3f} ms median; footfall (DAQP) "
-                f"{tick:7.3f} ms = {tick / theirs:5.2f} × theirs"
+                f"  {name:6s} {library:6s} {_runs(theirs_ms)} ms median; footfall (DAQP) "
+                f"{_runs(ours_ms)} ms; ratio {_runs(ratios, '.2f')}"
             )
 
 

@@ -5,11 +5,14 @@ import pinocchio as pin
 import pytest
 
 from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
-from footfall.math import damped_pseudo_inverse
+from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
 from footfall.wbc import (
+    FrameReference,
     SolveStatus,
     StandardWbc,
+    Task,
+    TaskContext,
     TaskRows,
     WbcGains,
     WbcResult,
@@ -294,3 +297,44 @@ def test_without_torque_limits_the_qp_asks_what_the_task_needs(robot: RobotModel
         ratios.append(float(np.max(np.abs(result.torques) / robot.torque_limits)))
     assert ratios[0] == pytest.approx(1.0)
     assert ratios[1] > 1.5
+
+
+class _RowsOnly:
+    """A built-in task seen only through :meth:`Task.rows`, as a task written in Python is."""
+
+    def __init__(self, task: Task) -> None:
+        self.task = task
+        self.name = task.name
+
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        return self.task.rows(context)
+
+    add_rows = Task.add_rows
+
+
+def test_the_compiled_rows_equal_the_rows_formed_in_python(robot: RobotModel) -> None:
+    """Each built-in task's compiled rows against its rows() copied into the QP."""
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    compiled = standard_controller(robot)
+    python = standard_controller(robot)
+    for wbc in (compiled, python):
+        stand(wbc, 12.0)
+        left = wbc.feet[LEFT]
+        placement = robot.frame_placement(LEFT)
+        left.reference = FrameReference(
+            placement.translation + np.array([0.01, 0.0, 0.02]),
+            np.array([0.1, 0.0, 0.0]),
+            np.array([0.0, 0.0, 1.0]),
+            QuaternionPoint(from_rotation_matrix(placement.rotation), np.zeros(4), np.zeros(4)),
+        )
+    python.controller.tasks = [_RowsOnly(task) for task in python.controller.tasks]  # type: ignore[misc]
+    for stance in ((RIGHT,), BOTH):
+        a, b = compiled.controller.build(stance), python.controller.build(stance)
+        assert [t.name for t in a.tasks] == [t.name for t in b.tasks]
+        for x, y in zip(a.tasks, b.tasks, strict=True):
+            np.testing.assert_allclose(x.D, y.D, rtol=1e-12, atol=1e-12, err_msg=x.name)
+            np.testing.assert_allclose(x.d, y.d, rtol=1e-12, atol=1e-9, err_msg=x.name)
+            np.testing.assert_allclose(x.weights, y.weights, rtol=1e-12, err_msg=x.name)
+        np.testing.assert_allclose(a.problem.H, b.problem.H, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(a.problem.a_upper, b.problem.a_upper, rtol=1e-12)
