@@ -22,7 +22,9 @@ execute_process(
 if(NOT CMEEL_RESULT EQUAL 0)
   message(FATAL_ERROR "python -m cmeel cmake failed: ${CMEEL_ERROR}")
 endif()
-list(PREPEND CMAKE_PREFIX_PATH "${CMEEL_PREFIX}")
+# One prefix per cmeel.prefix on Python's path, ':'-separated.
+string(REPLACE ":" ";" CMEEL_PREFIXES "${CMEEL_PREFIX}")
+list(PREPEND CMAKE_PREFIX_PATH ${CMEEL_PREFIXES})
 find_package(Eigen3 3.4 CONFIG REQUIRED)
 
 execute_process(
@@ -72,8 +74,12 @@ target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)
 # instruction set, and its data structures' layout follows Eigen's alignment for it. The
 # definitions are those Pinocchio's CMake package gives its users (its joint variant needs
 # Boost.MPL lists of 30 types); its package is not used, since it would link the library.
+find_path(PINOCCHIO_INCLUDE_DIR pinocchio/algorithm/aba.hpp PATHS ${CMEEL_PREFIXES}
+          PATH_SUFFIXES include NO_DEFAULT_PATH REQUIRED)
+find_path(BOOST_INCLUDE_DIR boost/variant.hpp PATHS ${CMEEL_PREFIXES} PATH_SUFFIXES include
+          NO_DEFAULT_PATH REQUIRED)
 set_source_files_properties(src/core/rigid_body.cpp PROPERTIES
-  INCLUDE_DIRECTORIES "${CMEEL_PREFIX}/include"
+  INCLUDE_DIRECTORIES "${PINOCCHIO_INCLUDE_DIR};${BOOST_INCLUDE_DIR}"
   COMPILE_DEFINITIONS "BOOST_MPL_LIMIT_LIST_SIZE=30;BOOST_MPL_LIMIT_VECTOR_SIZE=30;BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS;BOOST_FUSION_INVOKE_MAX_ARITY=12")
 target_compile_definitions(_core PRIVATE FOOTFALL_DAQP_VERSION="${DAQP_VERSION}")
 target_compile_options(_core PRIVATE -O3 "-march=${FOOTFALL_CORE_ARCH}")

@@ -4,9 +4,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from footfall.errors import InvalidInputError
+from footfall.errors import InvalidInputError, NonFiniteValueError, NotUnitQuaternionError
 from footfall.math import IDENTITY, QuaternionPoint, from_rotation_matrix
-from footfall.robot import G1, TALOS, RobotModel
+from footfall.robot import G1, TALOS, RobotModel, sole_frame_name
 from footfall.wbc import (
     ComWrenchTask,
     FrameAxes,
@@ -17,8 +17,10 @@ from footfall.wbc import (
     TaskContext,
     TaskRows,
     contact_maps,
+    hold_standing,
     input_dynamics,
     sole_contacts,
+    standard_controller,
 )
 from footfall.wbc.controller import WbcGains
 
@@ -193,3 +195,23 @@ def test_a_contact_asks_its_sole_to_stay_at_rest(robot: RobotModel) -> None:
         a_des = desired_acceleration(robot, contact.frame, FrameAxes.POSE, rows, ctx)
         np.testing.assert_allclose(a_des, 0.0, atol=1e-9)
         assert rows.name == contact.name == contact.frame
+
+
+def test_a_frame_reference_that_is_no_pose_is_refused_by_name(robot: RobotModel) -> None:
+    at_rest(robot)
+    wbc = standard_controller(robot)
+    hold_standing(wbc)
+    wbc.torso.reference = FrameReference(
+        orientation=QuaternionPoint(np.array([1.0, 0.1, 0.0, 0.0]), np.zeros(4), np.zeros(4))
+    )
+    with pytest.raises(NotUnitQuaternionError, match=r"torso reference\.zeta"):
+        wbc.controller.solve(tuple(wbc.controller.contacts))
+    hold_standing(wbc)
+    left = sole_frame_name(robot.description, "left")
+    placement = robot.frame_placement(left)
+    orientation = QuaternionPoint(
+        from_rotation_matrix(placement.rotation), np.zeros(4), np.zeros(4)
+    )
+    wbc.feet[left].reference = FrameReference(np.array([0.0, np.nan, 0.0]), orientation=orientation)
+    with pytest.raises(NonFiniteValueError, match="reference position"):
+        wbc.controller.solve((sole_frame_name(robot.description, "right"),))

@@ -47,6 +47,20 @@ class QuaternionPoint(NamedTuple):
     zeta_dot: FloatArray
     zeta_ddot: FloatArray
 
+    def checked(self, name: str = "reference") -> QuaternionPoint:
+        """Return the point as float arrays, ζ of unit norm and all finite.
+
+        Raises
+        ------
+        ShapeMismatchError, NonFiniteValueError, NotUnitQuaternionError
+            Not three finite quaternions, or ζ not of unit norm.
+        """
+        return QuaternionPoint(
+            as_quaternion(self.zeta, f"{name}.zeta"),
+            as_quaternion(self.zeta_dot, f"{name}.zeta_dot", unit=False),
+            as_quaternion(self.zeta_ddot, f"{name}.zeta_ddot", unit=False),
+        )
+
 
 def shortest_path_waypoints(waypoints: npt.ArrayLike) -> FloatArray:
     """Return the waypoints with each flipped to the antipode closer to its predecessor.

@@ -110,16 +110,8 @@ def tracking_acceleration(
     """
     q = as_quaternion(zeta)
     qd = as_quaternion(zeta_dot, "zeta_dot", unit=False)
-    z, z_dot, z_ddot = _checked(reference)
+    z, z_dot, z_ddot = reference.checked()
     return _core.tracking_acceleration(q, qd, z, z_dot, z_ddot, gains.stiffness, gains.damping)
-
-
-def _checked(reference: QuaternionPoint) -> QuaternionPoint:
-    return QuaternionPoint(
-        as_quaternion(reference.zeta, "reference.zeta"),
-        as_quaternion(reference.zeta_dot, "reference.zeta_dot", unit=False),
-        as_quaternion(reference.zeta_ddot, "reference.zeta_ddot", unit=False),
-    )
 
 
 def angular_acceleration_command(
@@ -145,7 +137,7 @@ def angular_acceleration_command(
     """
     q = as_quaternion(zeta)
     w = as_array(omega, "omega", shape=(3,))
-    z, z_dot, z_ddot = _checked(reference)
+    z, z_dot, z_ddot = reference.checked()
     return _core.angular_acceleration_command(
         q, w, z, z_dot, z_ddot, gains.stiffness, gains.damping
     )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from footfall._build import require_current_core
 from footfall.robot.description import (
     G1,
     ROBOTS,
@@ -18,6 +19,8 @@ from footfall.robot.inertia import InertiaRepair, inertia_problems, repair_inert
 from footfall.robot.model import RobotModel, sole_frame_name
 from footfall.robot.summary import RobotSummary, robot_summaries, summarize
 from footfall.robot.urdf import DynamicsUrdf, dynamics_urdf
+
+require_current_core()  # the model's algorithms run there
 
 __all__ = [
     "G1",

@@ -24,8 +24,6 @@ from footfall.robot.description import FootDescription, RobotDescription, robot_
 from footfall.robot.inertia import InertiaRepair
 from footfall.robot.urdf import dynamics_urdf
 
-HYBRID = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
 
 def _frozen(array: FloatArray) -> FloatArray:
     """Return ``array`` (a fresh result of the core) read-only: shared by all its readers."""
@@ -77,7 +75,14 @@ def compiled_dynamics(model: pin.Model) -> _core.RigidBodyDynamics:
         )
         for frame in list(model.frames)[1:]  # frame 0, the universe, comes with every model
     ]
-    return _core.RigidBodyDynamics(joints, frames, np.array(model.armature, dtype=np.float64))
+    dynamics = _core.RigidBodyDynamics(joints, frames, np.array(model.armature, dtype=np.float64))
+    sizes = (dynamics.nq, dynamics.nv, dynamics.nframes)
+    if sizes != (model.nq, model.nv, model.nframes):
+        raise InvalidInputError(
+            f"the compiled model has nq, nv, nframes = {sizes}, the model "
+            f"{(model.nq, model.nv, model.nframes)}"
+        )
+    return dynamics
 
 
 def sole_frame_name(description: RobotDescription, side: str) -> str:
@@ -86,7 +91,7 @@ def sole_frame_name(description: RobotDescription, side: str) -> str:
 
 
 class RobotModel:
-    """Pinocchio model and data of one robot, with sole frames added.
+    """Pinocchio model of one robot, with sole frames added, and its compiled twin.
 
     Parameters
     ----------

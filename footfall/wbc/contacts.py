@@ -15,7 +15,9 @@ the CoM: moment rows plus (p − x_com) × u.
 
 A sole in contact also holds still: its rows ask for zero sole acceleration (4.21) at a
 high weight (footnote 4 of chapter 4), so a contact is a task too (:meth:`SoleContact.rows`),
-active while the contact is.
+active while the contact is. The controller's compiled QP forms the same rows and maps from
+each contact's frame, basis and weight (:mod:`footfall._core`); the functions here give
+them to look at and to test.
 """
 
 from __future__ import annotations

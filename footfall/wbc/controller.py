@@ -27,8 +27,9 @@ solution), and the result's status says why.
 from __future__ import annotations
 
 import difflib
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, fields, replace
+from types import MappingProxyType
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -183,10 +184,13 @@ class WholeBodyController:
     solver
         A registry name (:func:`~footfall.wbc.solvers.get_solver`) or a backend.
 
+    The contacts, gains and limits go into the compiled QP once, here: they are read-only
+    afterwards. The task list and the solver may be changed between ticks.
+
     Raises
     ------
     InvalidInputError
-        Two contacts on one frame.
+        Two contacts on one frame, or a task that is no :class:`~footfall.wbc.Task`.
     SolverNotFoundError
         An unknown solver name.
     """
@@ -201,24 +205,27 @@ class WholeBodyController:
     ) -> None:
         self.robot = robot
         self.tasks = list(tasks)
-        self.contacts = {contact.frame: contact for contact in contacts}
-        if len(self.contacts) != len(contacts):
+        strangers = [task for task in self.tasks if not isinstance(task, Task)]
+        if strangers:
+            raise InvalidInputError(
+                f"tasks must be footfall.wbc.Task instances (rows and add_rows), got {strangers}"
+            )
+        by_frame = {contact.frame: contact for contact in contacts}
+        if len(by_frame) != len(contacts):
             raise InvalidInputError("two contacts on one frame")
-        self.gains = gains or WbcGains()
+        self._contacts = MappingProxyType(by_frame)
+        self._gains = g = gains or WbcGains()
         self.solver = get_solver(solver) if isinstance(solver, str) else solver
         m = robot.model
-        self.limits = MotionLimits.symmetric_velocity(
+        self._limits = MotionLimits.symmetric_velocity(
             m.lowerPositionLimit[7:], m.upperPositionLimit[7:], m.velocityLimit[6:]
         )
-        self._last_torques = np.zeros(robot.nv - 6)
         n_act = robot.nv - 6
-        limits = np.array(
-            robot.torque_limits if self.gains.torque_limits else np.full(n_act, np.inf)
-        )
-        limits.flags.writeable = False  # the compiled QP holds a copy of its own
-        self.torque_limits: FloatArray = limits  # τ_max [N m] of the QP
-        self._contact_indices = {name: i for i, name in enumerate(self.contacts)}
-        g = self.gains
+        self._last_torques = np.zeros(n_act)
+        limits = np.array(robot.torque_limits if g.torque_limits else np.full(n_act, np.inf))
+        limits.flags.writeable = False
+        self._torque_limits: FloatArray = limits
+        self._contact_indices = {name: i for i, name in enumerate(by_frame)}
         self._qp = _core.WholeBodyQp(
             robot.compiled,
             [robot.frame_id(contact.frame) for contact in contacts],
@@ -228,9 +235,29 @@ class WholeBodyController:
             g.force_regularization,
             limits,
             g.max_contact_force,
-            self.limits.rows,
+            self._limits.rows,
             g.joint_limit_poles.gains,
         )
+
+    @property
+    def contacts(self) -> Mapping[str, SoleContact]:
+        """Every contact that may become active, by frame name (read-only)."""
+        return self._contacts
+
+    @property
+    def gains(self) -> WbcGains:
+        """The gains the QP was built with."""
+        return self._gains
+
+    @property
+    def limits(self) -> MotionLimits:
+        """The joints' position and velocity limits (the model's), bounded by attractors."""
+        return self._limits
+
+    @property
+    def torque_limits(self) -> FloatArray:
+        """τ_max [N m] of the QP (infinite with ``gains.torque_limits`` false), read-only."""
+        return self._torque_limits
 
     def _begin(self, active: Sequence[str], com_force: FloatArray | None) -> list[str]:
         """Start the tick's QP in the core and add every row; return the row blocks' names."""
@@ -247,6 +274,11 @@ class WholeBodyController:
         for task in self.tasks:
             if task.add_rows(context, qp):
                 names.append(task.name)
+                if qp.row_blocks != len(names):
+                    raise InvalidInputError(
+                        f"task {task.name!r}: add_rows must add one block of rows when it "
+                        f"returns True (the QP has {qp.row_blocks} blocks for {len(names)})"
+                    )
         return names
 
     def _problem(self) -> QpProblem:
@@ -290,7 +322,7 @@ class WholeBodyController:
             free = problem._replace(A=np.zeros((0, n)), a_lower=np.zeros(0), a_upper=np.zeros(0))
             solution = self.solver.solve(free)
         if solution.u is None:
-            limit = self.torque_limits
+            limit = self._torque_limits
             return WbcResult(
                 np.clip(self._last_torques, -limit, limit),
                 np.zeros(n_rho),

@@ -3,8 +3,11 @@
 A task gives, each tick, its rows in the form d_des = D u with diagonal weights W
 (:class:`TaskRows`), from the robot's current state, the input dynamics (4.5)–(4.7) and
 the contact maps (4.1)–(4.4) (:class:`TaskContext`), and its own reference; ``None`` when
-it has nothing to ask this tick. The controller only stacks the rows. A new task kind is
-one class with a ``rows`` method, in a file of its own (:mod:`footfall.wbc.tasks`).
+it has nothing to ask this tick. The controller only stacks the rows, in the compiled QP of
+the tick (:meth:`Task.add_rows`). A new task kind is one class with a ``rows`` method, in a
+file of its own (:mod:`footfall.wbc.tasks`); the built-in kinds also override ``add_rows``
+to hand the core their frame and desired acceleration instead of formed rows (a subclass
+of one of them that changes ``rows`` must change ``add_rows`` too).
 
 The acceleration tasks all follow one pattern: a task acceleration a = J q̈ + J̇v with
 q̈ = q̈_MB + Q u (4.7) gives

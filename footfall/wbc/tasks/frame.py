@@ -25,6 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from footfall import _core
+from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.math import QuaternionGains, QuaternionPoint, pole_placement_gains
@@ -168,6 +169,8 @@ class FrameTask(Task):
         ------
         InvalidInputError
             The reference lacks the position or orientation the task controls.
+        ShapeMismatchError, NonFiniteValueError, NotUnitQuaternionError
+            A part of the reference that is no finite 3-vector or quaternion point.
         """
         reference = self.reference
         if reference is None:
@@ -176,13 +179,17 @@ class FrameTask(Task):
         if self.axes is not FrameAxes.ORIENTATION:
             if reference.position is None:
                 raise InvalidInputError(f"{self.name}: the reference has no position")
-            linear[0] = reference.position
-            if reference.velocity is not None:
-                linear[1] = reference.velocity
-            if reference.acceleration is not None:
-                linear[2] = reference.acceleration
+            for row, (part, value) in enumerate(
+                (
+                    ("position", reference.position),
+                    ("velocity", reference.velocity),
+                    ("acceleration", reference.acceleration),
+                )
+            ):
+                if value is not None:
+                    linear[row] = as_array(value, f"{self.name} reference {part}", (3,))
         if self.axes is not FrameAxes.POSITION:
             if reference.orientation is None:
                 raise InvalidInputError(f"{self.name}: the reference has no orientation")
-            orientation[:] = reference.orientation
+            orientation[:] = reference.orientation.checked(f"{self.name} reference")
         return linear, orientation
