@@ -275,22 +275,25 @@ def _row(
     """Return one tick's log row (see the module docstring)."""
     result = tick.result
     stance = {side.value for side in tick.stance}
+    # The model's results are read-only and new at each update, q and v copies, the torques
+    # the solver's own: the row may hold them without copying.
+    q, v = truth.q, truth.v
     row = dict(tick.command.centroidal.diagnostics)
     row.update(
         {
             "time": np.array(t),
-            "com": truth.com.copy(),
-            "com_velocity": truth.com_velocity.copy(),
+            "com": truth.com,
+            "com_velocity": truth.com_velocity,
             "applied_force": measured,
             "perturbation": perturbation,
             "torque_ratio": np.array(np.max(np.abs(result.torques) / truth.torque_limits)),
             "tick_s": np.array(elapsed),
             "qp_ok": np.array(float(result.status is SolveStatus.OPTIMAL)),
-            "joint_positions": truth.q[7:].copy(),
-            "joint_velocities": truth.v[6:].copy(),
-            "joint_torques": result.torques.copy(),
-            "base_configuration": truth.q[:7].copy(),
-            "base_velocity": truth.v[:6].copy(),
+            "joint_positions": q[7:],
+            "joint_velocities": v[6:],
+            "joint_torques": result.torques,
+            "base_configuration": q[:7],
+            "base_velocity": v[:6],
             "qp_contact_force": result.contact_force,
         }
     )

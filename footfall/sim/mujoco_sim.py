@@ -19,12 +19,14 @@ from footfall.sim.mujoco_world import build_mujoco_model
 from footfall.sim.signals import TorqueResponse
 from footfall.sim.world import NOMINAL, WorldDifference
 
-_DIVERGENCE_WARNINGS = (
-    mujoco.mjtWarning.mjWARN_BADQPOS,
-    mujoco.mjtWarning.mjWARN_BADQVEL,
-    mujoco.mjtWarning.mjWARN_BADQACC,
+_DIVERGENCE_WARNINGS = np.array(
+    [
+        int(mujoco.mjtWarning.mjWARN_BADQPOS),
+        int(mujoco.mjtWarning.mjWARN_BADQVEL),
+        int(mujoco.mjtWarning.mjWARN_BADQACC),
+    ]
 )
-"""MuJoCo's warnings that it reset an unstable simulation."""
+"""MuJoCo's warnings that it reset an unstable simulation (indices into its counts)."""
 
 
 class MujocoRobot:
@@ -160,10 +162,10 @@ class MujocoRobot:
         """
         applied = joint_torques if self.motors is None else self.motors(joint_torques)
         self.data.ctrl[:] = self.bridge.torques_to_controls(applied)
-        before = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        before = self.data.warning.number[_DIVERGENCE_WARNINGS].tolist()
         time = self.data.time
         mujoco.mj_step(self.model, self.data)
-        after = [self.data.warning[w].number for w in _DIVERGENCE_WARNINGS]
+        after = self.data.warning.number[_DIVERGENCE_WARNINGS].tolist()
         if after != before:
             raise SimulationDivergedError(
                 f"MuJoCo's state became non-finite or huge at t = {time:.3f} s (it reset it)"
