@@ -4,6 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
+from footfall import _core
 from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
 from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
@@ -338,3 +339,29 @@ def test_the_compiled_rows_equal_the_rows_formed_in_python(robot: RobotModel) ->
             np.testing.assert_allclose(x.weights, y.weights, rtol=1e-12, err_msg=x.name)
         np.testing.assert_allclose(a.problem.H, b.problem.H, rtol=1e-12, atol=1e-12)
         np.testing.assert_allclose(a.problem.a_upper, b.problem.a_upper, rtol=1e-12)
+
+
+class _TwoBlocks(Task):
+    """A task whose add_rows adds two blocks but reports one."""
+
+    name = "two_blocks"
+
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        return None
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        n = qp.n_u
+        for _ in range(2):
+            qp.add_rows(np.eye(1, n), np.zeros(1), np.ones(1))
+        return True
+
+
+def test_tasks_that_break_the_protocol_are_refused_by_name(robot: RobotModel) -> None:
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    wbc = standard_controller(robot)
+    with pytest.raises(InvalidInputError, match="Task instances"):
+        type(wbc.controller)(robot, [object()], list(wbc.controller.contacts.values()))  # type: ignore[list-item]
+    wbc.controller.tasks.append(_TwoBlocks())
+    stand(wbc)
+    with pytest.raises(InvalidInputError, match="'two_blocks': add_rows must add one block"):
+        wbc.controller.solve(BOTH)
