@@ -274,11 +274,11 @@ class WholeBodyController:
         for task in self.tasks:
             if task.add_rows(context, qp):
                 names.append(task.name)
-                if qp.row_blocks != len(names):
-                    raise InvalidInputError(
-                        f"task {task.name!r}: add_rows must add one block of rows when it "
-                        f"returns True (the QP has {qp.row_blocks} blocks for {len(names)})"
-                    )
+            if qp.row_blocks != len(names):
+                raise InvalidInputError(
+                    f"task {task.name!r}: add_rows must add one block of rows when it returns "
+                    f"True, none when False (the QP has {qp.row_blocks} blocks for {len(names)})"
+                )
         return names
 
     def _problem(self) -> QpProblem:

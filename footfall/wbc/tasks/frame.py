@@ -116,6 +116,8 @@ class FrameTask(Task):
         ------
         InvalidInputError
             The reference lacks the position or orientation the task controls.
+        ShapeMismatchError, NonFiniteValueError, NotUnitQuaternionError
+            A part of the reference that is no finite 3-vector or quaternion point.
         """
         desired = self._desired(context.robot)
         if desired is None:
