@@ -259,8 +259,14 @@ class WholeBodyController:
         """τ_max [N m] of the QP (infinite with ``gains.torque_limits`` false), read-only."""
         return self._torque_limits
 
-    def _begin(self, active: Sequence[str], com_force: FloatArray | None) -> list[str]:
-        """Start the tick's QP in the core and add every row; return the row blocks' names."""
+    def _begin(
+        self, active: Sequence[str], com_force: FloatArray | None
+    ) -> tuple[list[str], TaskContext]:
+        """Start the tick's QP in the core and add every row.
+
+        Return the row blocks' names and the tasks' context (which holds the dynamics and
+        maps once a task or :meth:`build` has read them).
+        """
         try:
             indices = [self._contact_indices[name] for name in active]
         except KeyError as error:
@@ -279,7 +285,7 @@ class WholeBodyController:
                     f"task {task.name!r}: add_rows must add one block of rows when it returns "
                     f"True, none when False (the QP has {qp.row_blocks} blocks for {len(names)})"
                 )
-        return names
+        return names, context
 
     def _problem(self) -> QpProblem:
         """Return the tick's QP (after :meth:`_begin`), joint limits by (3.9)–(3.12)."""
@@ -298,13 +304,10 @@ class WholeBodyController:
         InvalidInputError
             ``active`` names a frame without a contact.
         """
-        names = self._begin(active, com_force)
+        names, context = self._begin(active, com_force)
         problem = self._problem()
-        qp = self._qp
-        rows = [TaskRows(name, *qp.rows(block)) for block, name in enumerate(names)]
-        Q, multibody_acceleration = qp.dynamics()
-        dynamics = InputDynamics(Q, multibody_acceleration, qp.n_act)
-        return WbcProblem(rows, problem, ContactMaps(*qp.maps()), dynamics)
+        rows = [TaskRows(name, *self._qp.rows(block)) for block, name in enumerate(names)]
+        return WbcProblem(rows, problem, context.maps, context.dynamics)
 
     def solve(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcResult:
         """Return the torques for the robot's current state and the ``active`` contacts.

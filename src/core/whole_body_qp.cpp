@@ -1,7 +1,6 @@
 // One tick's weighted QP from the compiled model (whole_body_qp.hpp).
 #include "whole_body_qp.hpp"
 
-#include <limits>
 #include <string>
 #include <utility>
 

@@ -165,14 +165,8 @@ class FrameTask(Task):
         """Return the reference as the core takes it, or None without one.
 
         [position; velocity; acceleration] (3 × 3, zero rows where the reference has none)
-        and the orientation [ζ; ζ̇; ζ̈] (3 × 4, zeros for a position task).
-
-        Raises
-        ------
-        InvalidInputError
-            The reference lacks the position or orientation the task controls.
-        ShapeMismatchError, NonFiniteValueError, NotUnitQuaternionError
-            A part of the reference that is no finite 3-vector or quaternion point.
+        and the orientation [ζ; ζ̇; ζ̈] (3 × 4, zeros for a position task). Raises as
+        :meth:`rows`.
         """
         reference = self.reference
         if reference is None:
