@@ -65,12 +65,12 @@ def as_array(
     if allow_infinite:
         if np.isnan(array).any():
             raise NonFiniteValueError(f"{name} contains NaN: {array}")
-    elif not _all_finite(array):
+    elif not all_finite(array):
         raise NonFiniteValueError(f"{name} must be finite, got {array}")
     return array
 
 
-def _all_finite(array: FloatArray) -> bool:
+def all_finite(array: FloatArray) -> bool:
     """Return whether every entry is finite.
 
     Σ x² is finite exactly when every x is, unless it overflows (|x| ≳ 1e154, where numpy

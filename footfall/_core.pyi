@@ -8,6 +8,7 @@ import numpy.typing as npt
 from footfall._typing import FloatArray
 
 daqp_version: str
+UNIT_NORM_TOLERANCE: float
 
 def contact_maps(
     rotations: Sequence[FloatArray],
@@ -113,6 +114,9 @@ def quaternion_from_rotation(rotation: FloatArray) -> FloatArray: ...
 def project_to_unit_sphere(
     zeta_nu: FloatArray, zeta_nu_dot: FloatArray, zeta_nu_ddot: FloatArray, min_norm: float
 ) -> tuple[FloatArray, FloatArray, FloatArray] | None: ...
+def quaternion_blend(
+    start: FloatArray, end: FloatArray, t: float, duration: float, min_norm: float
+) -> tuple[FloatArray, FloatArray, FloatArray] | None: ...
 def quaternion_product(a: FloatArray, b: FloatArray) -> FloatArray: ...
 def quaternion_transposed_product(a: FloatArray, b: FloatArray) -> FloatArray: ...
 def angular_acceleration(
@@ -145,9 +149,9 @@ def frame_task_acceleration(
     velocity: FloatArray,
     first: int,
     count: int,
-    linear: FloatArray,
-    orientation: FloatArray,
+    reference: object,
     gains: FloatArray,
+    task: str,
 ) -> FloatArray: ...
 def acceleration_bounds(
     position: FloatArray, velocity: FloatArray, limits: FloatArray, gains: FloatArray
@@ -189,10 +193,10 @@ class WholeBodyQp:
         frame: int,
         first: int,
         count: int,
-        linear: FloatArray,
-        orientation: FloatArray,
+        reference: object,
         gains: FloatArray,
         weights: FloatArray,
+        task: str,
     ) -> None: ...
     def add_wrench_rows(self, desired: FloatArray, weights: FloatArray) -> None: ...
     def add_joint_rows(
@@ -207,6 +211,9 @@ class WholeBodyQp:
     ) -> tuple[
         FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray, FloatArray
     ]: ...
+    def solve_daqp(
+        self, workspace: DaqpWorkspace, joint_limits: bool
+    ) -> tuple[int, FloatArray, int, float]: ...
     @property
     def n_act(self) -> int: ...
     @property
@@ -298,6 +305,12 @@ class WalkerTick(CompiledTicks):
 
 def time_vector(t: float, order: int, derivative: int) -> FloatArray: ...
 def time_matrix(t: FloatArray, derivatives: npt.NDArray[np.int32], order: int) -> FloatArray: ...
+def polynomial_values(
+    coefficients: FloatArray, offset: float, scale: float, t: FloatArray, derivative: int
+) -> FloatArray: ...
+def polynomial_sample(
+    coefficients: FloatArray, offset: float, scale: float, t: float
+) -> FloatArray: ...
 def ballistic_state(
     position: FloatArray, velocity: FloatArray, t: float, gravity: FloatArray
 ) -> tuple[FloatArray, FloatArray]: ...

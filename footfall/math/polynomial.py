@@ -48,10 +48,6 @@ class TrajectoryPoint(NamedTuple):
     acceleration: FloatArray
 
 
-_VALUE_AND_RATES = np.arange(3, dtype=np.int32)
-"""The derivative orders of :meth:`Polynomial.sample`."""
-
-
 def _time_matrix(tau: FloatArray, derivatives: npt.NDArray[np.int_], order: int) -> FloatArray:
     """Rows t⁽ᵈⁱ⁾(τᵢ)ᵀ of (3.3) for 1-D τ and d of equal length; d > n gives a zero row."""
     rows: FloatArray = _core.time_matrix(
@@ -173,30 +169,45 @@ class Polynomial:
         -------
         FloatArray
             Shape S + value shape, in [value unit]/[s]ᵈ.
+
+        Raises
+        ------
+        InvalidInputError
+            A negative derivative order.
         """
-        tau = (np.asarray(t, dtype=np.float64) - self.time_offset) / self.time_scale
-        basis = time_vector(tau, self.order, derivative)
-        columns = self.coefficients.reshape(self.order + 1, -1)
-        result = (basis @ columns).reshape(basis.shape[:-1] + self.coefficients.shape[1:])
-        return result / self.time_scale**derivative
+        if derivative < 0:
+            raise InvalidInputError(f"derivative order must be >= 0, got {derivative}")
+        times = np.asarray(t, dtype=np.float64)
+        values = _core.polynomial_values(
+            self._columns(), self.time_offset, self.time_scale, times.reshape(-1), derivative
+        )
+        return values.reshape(times.shape + self.coefficients.shape[1:])
 
     def sample(self, t: npt.ArrayLike) -> TrajectoryPoint:
         """Return value, first and second derivative at ``t``.
 
-        At one time (a controller's tick) the three rows of (3.2) come from one call of the
-        compiled time matrix.
+        At one time (a controller's tick) one compiled call gives all three
+        (:meth:`sample_rows`).
         """
         if not isinstance(t, float | int):
             return TrajectoryPoint(self.evaluate(t, 0), self.evaluate(t, 1), self.evaluate(t, 2))
-        tau = (float(t) - self.time_offset) / self.time_scale
-        rows = _time_matrix(np.full(3, tau), _VALUE_AND_RATES, self.order)
-        values = rows @ self.coefficients.reshape(self.order + 1, -1)
+        rows = self.sample_rows(t)
         shape = self.coefficients.shape[1:]
-        return TrajectoryPoint(
-            values[0].reshape(shape),
-            (values[1] / self.time_scale).reshape(shape),
-            (values[2] / self.time_scale**2).reshape(shape),
+        return TrajectoryPoint(*(row.reshape(shape) for row in rows))
+
+    def sample_rows(self, t: float) -> FloatArray:
+        """Return f, ḟ, f̈ at one time ``t`` [s] as rows, shape (3, k), k values per row.
+
+        A vector-valued polynomial's rows are its values; a scalar one has k = 1.
+        """
+        rows: FloatArray = _core.polynomial_sample(
+            self._columns(), self.time_offset, self.time_scale, float(t)
         )
+        return rows
+
+    def _columns(self) -> FloatArray:
+        """Return the coefficients as (n + 1) × k, one column per entry of the value."""
+        return self.coefficients.reshape(self.coefficients.shape[0], -1)
 
 
 def quintic_blend_weights(t: float, duration: float) -> tuple[float, float, float]:

@@ -20,8 +20,9 @@ from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, NotRotationMatrixError, NotUnitQuaternionError
 
-UNIT_NORM_TOLERANCE = 1e-6
-"""Largest |‖ζ‖ − 1| accepted where (3.15) is required."""
+UNIT_NORM_TOLERANCE: float = _core.UNIT_NORM_TOLERANCE
+"""Largest |‖ζ‖ − 1| accepted where (3.15) is required (1e-6; the core checks references
+with the same bound)."""
 
 IDENTITY: FloatArray = np.array([1.0, 0.0, 0.0, 0.0])
 """The identity rotation [1, 0, 0, 0]."""

@@ -23,7 +23,6 @@ from footfall import _core
 from footfall._checks import as_array, as_increasing_times, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import DegenerateQuaternionError, InvalidInputError, ShapeMismatchError
-from footfall.math.polynomial import quintic_blend_weights
 from footfall.math.quaternion import as_quaternion
 
 # Below this norm the direction of a non-unit quaternion, and so the projection, is lost.
@@ -176,11 +175,15 @@ class QuaternionSpline:
     def evaluate(self, t: float) -> QuaternionPoint:
         """Return ζ_ref, ζ̇_ref, ζ̈_ref at time ``t`` [s]."""
         tc = min(max(as_scalar(t, "t"), self._t_start), self._t_end)
-        if self._euclidean is None:
+        if self._euclidean is None:  # the blend and its projection in one compiled call
             start, end = self._waypoints
-            w, w_dot, w_ddot = quintic_blend_weights(
-                tc - self._t_start, self._t_end - self._t_start
+            point = _core.quaternion_blend(
+                start, end, tc - self._t_start, self._t_end - self._t_start, _MIN_NORM
             )
-            step = end - start
-            return _project(start + w * step, w_dot * step, w_ddot * step)
+            if point is None:
+                raise DegenerateQuaternionError(
+                    f"the blend from {start} to {end} passes too close to zero to project "
+                    "onto the unit sphere"
+                )
+            return QuaternionPoint(*point)
         return _project(self._euclidean(tc), self._euclidean(tc, nu=1), self._euclidean(tc, nu=2))

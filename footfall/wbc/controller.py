@@ -287,10 +287,6 @@ class WholeBodyController:
                 )
         return names, context
 
-    def _problem(self) -> QpProblem:
-        """Return the tick's QP (after :meth:`_begin`), joint limits by (3.9)–(3.12)."""
-        return QpProblem(*self._qp.problem(True))
-
     def build(self, active: Sequence[str], com_force: FloatArray | None = None) -> WbcProblem:
         """Return this tick's rows and QP for the contacts named ``active`` (by frame).
 
@@ -305,7 +301,7 @@ class WholeBodyController:
             ``active`` names a frame without a contact.
         """
         names, context = self._begin(active, com_force)
-        problem = self._problem()
+        problem = QpProblem(*self._qp.problem(True))  # joint limits by (3.9)–(3.12)
         rows = [TaskRows(name, *self._qp.rows(block)) for block, name in enumerate(names)]
         return WbcProblem(rows, problem, context.maps, context.dynamics)
 
@@ -316,28 +312,26 @@ class WholeBodyController:
         :meth:`build`.
         """
         self._begin(active, com_force)
-        problem = self._problem()
-        n_act, n_rho = self._qp.n_act, self._qp.n_u - self._qp.n_act
-        solution = self.solver.solve(problem)
-        relaxed = solution.u is None and problem.A.shape[0] > 0
+        qp = self._qp
+        n_act, n_rho = qp.n_act, qp.n_u - qp.n_act
+        solution = self.solver.solve_compiled(qp, True)  # joint limits by (3.9)–(3.12)
+        relaxed = solution.u is None and n_act > 0  # the joint-limit rows are the only rows
         if relaxed:
-            n = problem.H.shape[0]
-            free = problem._replace(A=np.zeros((0, n)), a_lower=np.zeros(0), a_upper=np.zeros(0))
-            solution = self.solver.solve(free)
+            solution = self.solver.solve_compiled(qp, False)
         if solution.u is None:
             limit = self._torque_limits
             return WbcResult(
                 np.clip(self._last_torques, -limit, limit),
                 np.zeros(n_rho),
                 {},
-                self._qp.dynamics()[1],
+                qp.dynamics()[1],
                 solution.solve_time,
                 solution.status,
                 f"fallback: {solution.message}",
             )
         u = solution.u
         self._last_torques = u[:n_act].copy()
-        accelerations, wrenches = self._qp.outcome(u)
+        accelerations, wrenches = qp.outcome(u)
         return WbcResult(
             u[:n_act],
             u[n_act:],

@@ -299,17 +299,20 @@ class SwingTrajectory:
     def reference(self, t: float) -> SwingReference:
         """Return the sole reference at time ``t`` [s] (4.15)."""
         time = as_scalar(t, "t")
-        th = min(max(time, self.horizontal_start), self.horizontal_end)
         tz = min(max(time, self.start_time), self.end_time)
-        moving = self.horizontal_start <= time <= self.horizontal_end
-        swinging = self.start_time <= time <= self.end_time
-        horizontal, vertical = self.horizontal.sample(th), self.vertical.sample(tz)
-        xy = [horizontal[d] if d == 0 or moving else np.zeros(2) for d in range(3)]
-        z = [float(vertical[d]) if d == 0 or swinging else 0.0 for d in range(3)]
+        linear = np.empty((3, 3))  # rows: position, velocity, acceleration
+        linear[:, :2] = self.horizontal.sample_rows(
+            min(max(time, self.horizontal_start), self.horizontal_end)
+        )
+        linear[:, 2] = self.vertical.sample_rows(tz)[:, 0]
+        if not self.horizontal_start <= time <= self.horizontal_end:
+            linear[1:, :2] = 0.0  # resting before or after the horizontal motion
+        if not self.start_time <= time <= self.end_time:
+            linear[1:, 2] = 0.0
         if time > self.end_time and self.touchdown_speed > 0.0:  # on down to the ground
-            z = [z[0] - self.touchdown_speed * (time - self.end_time), -self.touchdown_speed, 0.0]
-        position, velocity, acceleration = (np.array([*xy[d], z[d]]) for d in range(3))
-        return SwingReference(position, velocity, acceleration, self.orientation.evaluate(tz))
+            v_td = self.touchdown_speed
+            linear[:, 2] = (linear[0, 2] - v_td * (time - self.end_time), -v_td, 0.0)
+        return SwingReference(linear[0], linear[1], linear[2], self.orientation.evaluate(tz))
 
 
 def _horizontal(t0: float, start: Sequence[FloatArray], t1: float, end: FloatArray) -> Polynomial:

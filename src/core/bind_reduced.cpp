@@ -174,6 +174,19 @@ void bind_reduced(nb::module_& m) {
       },
       "t"_a, "derivatives"_a, "order"_a);
   m.def(
+      "polynomial_values",
+      [](const Ref<Matrix>& coefficients, double offset, double scale, const Ref<Vector>& t,
+         int derivative) {
+        return numpy(polynomial_values(coefficients, offset, scale, t, derivative));
+      },
+      "coefficients"_a, "offset"_a, "scale"_a, "t"_a, "derivative"_a);
+  m.def(
+      "polynomial_sample",
+      [](const Ref<Matrix>& coefficients, double offset, double scale, double t) {
+        return numpy(polynomial_sample(coefficients, offset, scale, t));
+      },
+      "coefficients"_a, "offset"_a, "scale"_a, "t"_a);
+  m.def(
       "ballistic_state",
       [](const Vector3& position, const Vector3& velocity, double t, const Vector3& gravity) {
         CartesianState s = ballistic_state(position, velocity, t, gravity);

@@ -8,8 +8,13 @@
 #include <nanobind/stl/vector.h>
 
 #include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
 
+#include "daqp_qp.hpp"
 #include "rigid_body.hpp"
+#include "walking.hpp"
 #include "whole_body_qp.hpp"
 
 namespace nb = nanobind;
@@ -19,13 +24,60 @@ namespace footfall {
 
 namespace {
 
-FrameTarget frame_target(const Ref<Matrix>& linear, const Ref<Matrix>& orientation) {
-  if (linear.rows() != 3 || linear.cols() != 3 || orientation.rows() != 3 ||
-      orientation.cols() != 4)
-    throw InvalidInput("a frame target is 3 × 3 (position, velocity, acceleration) and 3 × 4");
-  return {linear.row(0).transpose(), linear.row(1).transpose(), linear.row(2).transpose(),
-          {orientation.row(0).transpose(), orientation.row(1).transpose(),
-           orientation.row(2).transpose()}};
+// One part of a frame reference as an N-vector, finite. A float array of that shape is read
+// as it is; anything else goes through footfall._checks.as_array, which converts it or raises
+// the error that says what is wrong.
+template <int N>
+Eigen::Matrix<double, N, 1> reference_part(nb::handle value, const std::string& name) {
+  Eigen::Matrix<double, N, 1> part;
+  if (!nb::try_cast(value, part, false)) {
+    nb::object checked =
+        nb::module_::import_("footfall._checks").attr("as_array")(value, name, nb::make_tuple(N));
+    part = nb::cast<Eigen::Matrix<double, N, 1>>(checked);
+  }
+  if (!part.allFinite()) {
+    std::ostringstream message;
+    message << name << " must be finite, got [" << part.transpose() << "]";
+    throw NonFinite(message.str());
+  }
+  return part;
+}
+
+// The footfall.wbc.FrameReference ``reference`` of the frame task ``task`` on rows
+// [first, first + count) of its frame's hybrid acceleration (linear rows 0–2, angular 3–5):
+// the position with its velocity and acceleration (None: zero) where the task has linear
+// rows, the orientation (a QuaternionPoint, ζ of unit norm (3.15)) where it has angular
+// ones, zeros for the rest.
+FrameTarget reference_target(nb::handle reference, Eigen::Index first, Eigen::Index count,
+                             const std::string& task) {
+  FrameTarget target{Vector3::Zero(), Vector3::Zero(), Vector3::Zero(),
+                     {Vector4::Zero(), Vector4::Zero(), Vector4::Zero()}};
+  const std::string name = task + " reference";
+  if (first < 3) {
+    const nb::object position = reference.attr("position");
+    if (position.is_none()) throw InvalidInput(task + ": the reference has no position");
+    target.position = reference_part<3>(position, name + " position");
+    const nb::object velocity = reference.attr("velocity");
+    if (!velocity.is_none()) target.velocity = reference_part<3>(velocity, name + " velocity");
+    const nb::object acceleration = reference.attr("acceleration");
+    if (!acceleration.is_none())
+      target.acceleration = reference_part<3>(acceleration, name + " acceleration");
+  }
+  if (first + count > 3) {
+    const nb::object orientation = reference.attr("orientation");
+    if (orientation.is_none()) throw InvalidInput(task + ": the reference has no orientation");
+    QuaternionReference& zeta = target.orientation;
+    zeta.zeta = reference_part<4>(orientation.attr("zeta"), name + ".zeta");
+    zeta.zeta_dot = reference_part<4>(orientation.attr("zeta_dot"), name + ".zeta_dot");
+    zeta.zeta_ddot = reference_part<4>(orientation.attr("zeta_ddot"), name + ".zeta_ddot");
+    if (std::abs(zeta.zeta.squaredNorm() - 1.0) > 2.0 * kUnitNormTolerance) {
+      std::ostringstream message;
+      message << name << ".zeta must be a unit quaternion (3.15), got norm "
+              << std::setprecision(9) << std::fixed << zeta.zeta.norm();
+      throw NotUnitQuaternion(message.str());
+    }
+  }
+  return target;
 }
 
 FrameGains frame_gains(const Eigen::Vector4d& gains) {
@@ -123,6 +175,21 @@ void bind_whole_body(nb::module_& m) {
         return nb::make_tuple(point->zeta, point->zeta_dot, point->zeta_ddot);
       },
       "zeta_nu"_a, "zeta_nu_dot"_a, "zeta_nu_ddot"_a, "min_norm"_a);
+  // A quaternion spline through two waypoints (footfall.math.QuaternionSpline): the quintic
+  // blend (5.34)–(5.36) from ζ₀ to ζ₁ at ``t`` [s] after its start, projected onto the unit
+  // sphere (3.26)–(3.30); None where the blend's norm is below ``min_norm``.
+  m.def(
+      "quaternion_blend",
+      [](const Vector4& start, const Vector4& end, double t, double duration,
+         double min_norm) -> std::optional<nb::tuple> {
+        const BlendWeights w = quintic_blend_weights(t, duration);
+        const Vector4 step = end - start;
+        const auto point =
+            project_to_unit_sphere(start + w.w * step, w.w_dot * step, w.w_ddot * step, min_norm);
+        if (!point) return std::nullopt;
+        return nb::make_tuple(point->zeta, point->zeta_dot, point->zeta_ddot);
+      },
+      "start"_a, "end"_a, "t"_a, "duration"_a, "min_norm"_a);
   m.def("quaternion_product", &quaternion_product, "a"_a, "b"_a);
   m.def("quaternion_transposed_product", &quaternion_transposed_product, "a"_a, "b"_a);
   m.def("angular_acceleration", &angular_acceleration, "zeta"_a, "zeta_dot"_a, "zeta_ddot"_a);
@@ -153,18 +220,19 @@ void bind_whole_body(nb::module_& m) {
       },
       "zeta"_a, "omega"_a, "zeta_ref"_a, "zeta_ref_dot"_a, "zeta_ref_ddot"_a, "stiffness"_a,
       "damping"_a);
-  // A frame task's reference: [position; velocity; acceleration] (3 × 3, rows) and the
-  // orientation [ζ; ζ̇; ζ̈] (3 × 4, rows); gains [k_p, k_d, k_ζ,p, k_ζ,d].
+  // A frame task's reference (a FrameReference, read by reference_target) and its gains
+  // [k_p, k_d, k_ζ,p, k_ζ,d]; ``task`` names the task in errors.
   m.def(
       "frame_task_acceleration",
       [](const Matrix3& rotation, const Vector3& position,
          const Eigen::Matrix<double, 6, 1>& velocity, Eigen::Index first, Eigen::Index count,
-         const Ref<Matrix>& linear, const Ref<Matrix>& orientation, const Eigen::Vector4d& gains) {
+         nb::handle reference, const Eigen::Vector4d& gains, const std::string& task) {
         return frame_task_acceleration(rotation, position, velocity, first, count,
-                                       frame_target(linear, orientation), frame_gains(gains));
+                                       reference_target(reference, first, count, task),
+                                       frame_gains(gains));
       },
-      "rotation"_a, "position"_a, "velocity"_a, "first"_a, "count"_a, "linear"_a,
-      "orientation"_a, "gains"_a);
+      "rotation"_a, "position"_a, "velocity"_a, "first"_a, "count"_a, "reference"_a,
+      "gains"_a, "task"_a);
 
   m.def(
       "acceleration_bounds",
@@ -208,12 +276,12 @@ void bind_whole_body(nb::module_& m) {
       .def(
           "add_frame_task",
           [](WholeBodyQp& qp, Eigen::Index frame, Eigen::Index first, Eigen::Index count,
-             const Ref<Matrix>& linear, const Ref<Matrix>& orientation,
-             const Eigen::Vector4d& gains, const Ref<Vector>& weights) {
-            qp.add_frame_task(frame, first, count, frame_target(linear, orientation),
+             nb::handle reference, const Eigen::Vector4d& gains, const Ref<Vector>& weights,
+             const std::string& task) {
+            qp.add_frame_task(frame, first, count, reference_target(reference, first, count, task),
                               frame_gains(gains), weights);
           },
-          "frame"_a, "first"_a, "count"_a, "linear"_a, "orientation"_a, "gains"_a, "weights"_a)
+          "frame"_a, "first"_a, "count"_a, "reference"_a, "gains"_a, "weights"_a, "task"_a)
       .def("add_wrench_rows", &WholeBodyQp::add_wrench_rows, "desired"_a, "weights"_a)
       .def("add_wrench_task", &WholeBodyQp::add_wrench_task, "force"_a, "gain"_a, "weights"_a)
       .def("add_posture_task", &WholeBodyQp::add_posture_task, "reference"_a, "k_p"_a, "k_d"_a,
@@ -229,6 +297,18 @@ void bind_whole_body(nb::module_& m) {
                                   std::move(p.a_upper));
           },
           "joint_limits"_a)
+      // The same QP solved by a DAQP workspace where it is built: H, A and their bounds stay
+      // in C++ (DaqpWorkspace.solve's result).
+      .def(
+          "solve_daqp",
+          [](const WholeBodyQp& qp, DaqpWorkspace& workspace, bool joint_limits) {
+            const QpMatrices p = qp.problem(joint_limits);
+            QpOutcome outcome = workspace.solve(p.H, p.f, p.lower, p.upper, p.A, p.a_lower,
+                                                p.a_upper);
+            return nb::make_tuple(outcome.exitflag, std::move(outcome.u), outcome.iterations,
+                                  outcome.seconds);
+          },
+          "workspace"_a, "joint_limits"_a)
       .def_prop_ro("n_act", &WholeBodyQp::n_act)
       .def_prop_ro("n_u", &WholeBodyQp::n_u)
       .def_prop_ro("row_blocks", &WholeBodyQp::row_blocks)

@@ -73,11 +73,18 @@ nb::tuple rows_tuple(TaskRows&& rows) {
 NB_MODULE(_core, m) {
   m.doc() = "The compiled per-tick formulas of footfall's controllers.";
   m.attr("daqp_version") = FOOTFALL_DAQP_VERSION;  // of the C solver compiled in
+  m.attr("UNIT_NORM_TOLERANCE") = kUnitNormTolerance;
   // A formula's bad input is footfall's own error (imported when raised: footfall imports
   // this module).
   nb::register_exception_translator([](const std::exception_ptr& error, void*) {
     try {
       std::rethrow_exception(error);
+    } catch (const NonFinite& invalid) {
+      nb::object type = nb::module_::import_("footfall.errors").attr("NonFiniteValueError");
+      PyErr_SetString(type.ptr(), invalid.what());
+    } catch (const NotUnitQuaternion& invalid) {
+      nb::object type = nb::module_::import_("footfall.errors").attr("NotUnitQuaternionError");
+      PyErr_SetString(type.ptr(), invalid.what());
     } catch (const InvalidInput& invalid) {
       nb::object type = nb::module_::import_("footfall.errors").attr("InvalidInputError");
       PyErr_SetString(type.ptr(), invalid.what());

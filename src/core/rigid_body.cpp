@@ -142,12 +142,11 @@ const Matrix& RigidBodyDynamics::frame_jacobian(Eigen::Index frame) {
   const auto i = static_cast<std::size_t>(frame);
   if (!jacobian_current_[i]) {
     // Only the columns of the joints that support the frame are written: zero the rest.
-    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian =
-        Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nv());
+    Matrix& jacobian = jacobians_[i];
+    jacobian.setZero(6, nv());
     pinocchio::getFrameJacobian(pinocchio_->model, pinocchio_->data,
                                 static_cast<pinocchio::FrameIndex>(frame),
                                 pinocchio::LOCAL_WORLD_ALIGNED, jacobian);
-    jacobians_[i] = jacobian;
     jacobian_current_[i] = 1;
   }
   return jacobians_[i];

@@ -8,25 +8,6 @@
 
 namespace footfall {
 
-Vector time_vector(double t, int order, int derivative) {
-  if (order < 0 || derivative < 0) throw InvalidInput("order and derivative must be >= 0");
-  Vector row = Vector::Zero(order + 1);
-  for (int k = derivative; k <= order; ++k) {
-    double falling = 1.0;  // k!/(k−d)!
-    for (int j = k - derivative + 1; j <= k; ++j) falling *= j;
-    row[k] = falling * std::pow(t, static_cast<double>(k - derivative));
-  }
-  return row;
-}
-
-Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives, int order) {
-  if (t.size() != derivatives.size()) throw InvalidInput("one derivative order per instant");
-  Matrix rows(t.size(), order + 1);
-  for (Eigen::Index i = 0; i < t.size(); ++i)
-    rows.row(i) = time_vector(t[i], order, derivatives[i]).transpose();
-  return rows;
-}
-
 CartesianState ballistic_state(const Vector3& position, const Vector3& velocity, double t,
                                const Vector3& gravity) {
   return {position + velocity * t + (0.5 * (t * t)) * gravity, velocity + t * gravity};

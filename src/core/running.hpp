@@ -12,14 +12,9 @@
 #include <vector>
 
 #include "point_mass.hpp"
+#include "polynomial.hpp"
 
 namespace footfall {
-
-// t⁽ᵈ⁾(t): entry k is k!/(k−d)! t^(k−d) for k ≥ d, else 0 (3.1)–(3.2); order n + 1 entries.
-Vector time_vector(double t, int order, int derivative);
-
-// Row i is t⁽ᵈⁱ⁾(tᵢ)ᵀ: the time vectors of several instants and derivatives (3.3).
-Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives, int order);
 
 struct CartesianState {
   Vector3 position, velocity;

@@ -21,6 +21,20 @@ struct InvalidInput : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
+// A value that must be finite is not; Python sees footfall.errors.NonFiniteValueError.
+struct NonFinite : InvalidInput {
+  using InvalidInput::InvalidInput;
+};
+
+// A quaternion that must be of unit norm (3.15) is not; Python sees
+// footfall.errors.NotUnitQuaternionError.
+struct NotUnitQuaternion : InvalidInput {
+  using InvalidInput::InvalidInput;
+};
+
+// The largest |‖ζ‖ − 1| accepted where (3.15) is required (footfall.math.UNIT_NORM_TOLERANCE).
+inline constexpr double kUnitNormTolerance = 1e-6;
+
 // A gait that cannot be planned; Python sees footfall.errors.InfeasibleGaitError.
 struct InfeasibleGait : std::runtime_error {
   using std::runtime_error::runtime_error;

@@ -10,11 +10,12 @@ from __future__ import annotations
 
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 
-import numpy as np
-
+from footfall import _core
+from footfall._checks import all_finite
 from footfall._typing import FloatArray
 from footfall.wbc.qp import QpProblem
 
@@ -80,13 +81,26 @@ class QpSolver(ABC):
 
     def solve(self, problem: QpProblem) -> QpSolution:
         """Solve the problem; never raises for a numerical failure (see ``status``)."""
+        return self._timed(lambda: self._solve(problem))
+
+    def solve_compiled(self, qp: _core.WholeBodyQp, joint_limits: bool) -> QpSolution:
+        """Solve the QP that the compiled builder ``qp`` holds, its rows added, as :meth:`solve`.
+
+        ``joint_limits``: with the attractor rows of ``WholeBodyQp.problem``. By default the
+        problem is copied out of the core and solved by :meth:`solve`; a backend compiled
+        into the core solves it there.
+        """
+        return self.solve(QpProblem(*qp.problem(joint_limits)))
+
+    def _timed(self, solve: Callable[[], FloatArray | tuple[SolveStatus, str]]) -> QpSolution:
+        """Return the solution of ``solve()`` (see :meth:`_solve`), timed and checked."""
         start = time.perf_counter()
         try:
-            outcome = self._solve(problem)
+            outcome = solve()
         except (ValueError, ArithmeticError, RuntimeError) as error:  # backend-level failure
             outcome = SolveStatus.ERROR, f"solver error: {error}"
         elapsed = time.perf_counter() - start
-        if not isinstance(outcome, tuple) and not np.all(np.isfinite(outcome)):
+        if not isinstance(outcome, tuple) and not all_finite(outcome):
             outcome = SolveStatus.NON_FINITE, "solver returned non-finite values"
         if isinstance(outcome, tuple):
             self.reset()  # the next solve starts cold

@@ -13,7 +13,7 @@ from __future__ import annotations
 from footfall import _core
 from footfall._typing import FloatArray
 from footfall.wbc.qp import QpProblem
-from footfall.wbc.solvers.base import QpSolver, SolveStatus
+from footfall.wbc.solvers.base import QpSolution, QpSolver, SolveStatus
 
 
 class DaqpSolver(QpSolver):
@@ -28,10 +28,19 @@ class DaqpSolver(QpSolver):
         """Drop the workspace."""
         self._workspace.reset()
 
+    def solve_compiled(self, qp: _core.WholeBodyQp, joint_limits: bool) -> QpSolution:
+        """Solve the compiled builder's QP in the core, with the same workspace as :meth:`solve`."""
+        return self._timed(lambda: _outcome(qp.solve_daqp(self._workspace, joint_limits)))
+
     def _solve(self, p: QpProblem) -> FloatArray | tuple[SolveStatus, str]:
-        exitflag, u, _, _ = self._workspace.solve(
-            p.H, p.f, p.lower, p.upper, p.A, p.a_lower, p.a_upper
+        return _outcome(
+            self._workspace.solve(p.H, p.f, p.lower, p.upper, p.A, p.a_lower, p.a_upper)
         )
-        if exitflag < 1:
-            return SolveStatus.FAILED, f"DAQP exit flag {exitflag}"
-        return u
+
+
+def _outcome(result: tuple[int, FloatArray, int, float]) -> FloatArray | tuple[SolveStatus, str]:
+    """Return u of a workspace's solve, or its failure (DAQP's exit flag < 1)."""
+    exitflag, u, _, _ = result
+    if exitflag < 1:
+        return SolveStatus.FAILED, f"DAQP exit flag {exitflag}"
+    return u

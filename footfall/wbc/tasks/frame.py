@@ -25,9 +25,7 @@ import numpy as np
 import numpy.typing as npt
 
 from footfall import _core
-from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError
 from footfall.math import QuaternionGains, QuaternionPoint, pole_placement_gains
 from footfall.robot.model import RobotModel
 from footfall.wbc.tasks.base import (
@@ -127,26 +125,30 @@ class FrameTask(Task):
         return acceleration_rows(self.name, J, drift, desired, context.dynamics, self.weight)
 
     def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
-        """Add the rows of :meth:`rows` to the compiled QP, which forms them from the frame."""
-        target = self._target()
-        if target is None:
+        """Add the rows of :meth:`rows` to the compiled QP, which forms them from the frame.
+
+        The core reads and checks the reference (raises as :meth:`rows`).
+        """
+        reference = self.reference
+        if reference is None:
             return False
-        axes, robot = self.axes.value, context.robot
+        axes = self.axes.value
         count = axes.stop - axes.start
         qp.add_frame_task(
-            robot.frame_id(self.frame),
+            context.robot.frame_id(self.frame),
             axes.start,
             count,
-            *target,
+            reference,
             self._gains,
             task_weights(self.weight, count),
+            self.name,
         )
         return True
 
     def _desired(self, robot: RobotModel) -> FloatArray | None:
         """Return the desired acceleration of the rows controlled; None without a reference."""
-        target = self._target()
-        if target is None:
+        reference = self.reference
+        if reference is None:
             return None
         axes = self.axes.value
         placement = robot.frame_placement(self.frame)
@@ -157,35 +159,7 @@ class FrameTask(Task):
             velocity,
             axes.start,
             axes.stop - axes.start,
-            *target,
+            reference,
             self._gains,
+            self.name,
         )  # (4.16), (4.17), (4.25)
-
-    def _target(self) -> tuple[FloatArray, FloatArray] | None:
-        """Return the reference as the core takes it, or None without one.
-
-        [position; velocity; acceleration] (3 × 3, zero rows where the reference has none)
-        and the orientation [ζ; ζ̇; ζ̈] (3 × 4, zeros for a position task). Raises as
-        :meth:`rows`.
-        """
-        reference = self.reference
-        if reference is None:
-            return None
-        linear, orientation = np.zeros((3, 3)), np.zeros((3, 4))
-        if self.axes is not FrameAxes.ORIENTATION:
-            if reference.position is None:
-                raise InvalidInputError(f"{self.name}: the reference has no position")
-            for row, (part, value) in enumerate(
-                (
-                    ("position", reference.position),
-                    ("velocity", reference.velocity),
-                    ("acceleration", reference.acceleration),
-                )
-            ):
-                if value is not None:
-                    linear[row] = as_array(value, f"{self.name} reference {part}", (3,))
-        if self.axes is not FrameAxes.POSITION:
-            if reference.orientation is None:
-                raise InvalidInputError(f"{self.name}: the reference has no orientation")
-            orientation[:] = reference.orientation.checked(f"{self.name} reference")
-        return linear, orientation
