@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from footfall.footsteps.footstep import (
+    SIDES,
     ContactSequence,
     FiniteFootGait,
     Footstep,
@@ -30,6 +31,7 @@ from footfall.footsteps.terrain import (
 )
 
 __all__ = [
+    "SIDES",
     "ContactSequence",
     "CraterTerrain",
     "FiniteFootGait",

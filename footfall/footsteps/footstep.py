@@ -40,6 +40,11 @@ class Side(str, Enum):
         return 1.0 if self is Side.LEFT else -1.0
 
 
+SIDES: tuple[Side, ...] = (Side.LEFT, Side.RIGHT)
+"""Both feet in :class:`Side`'s order: a tuple, which a control tick iterates several times
+faster than the enum itself."""
+
+
 def side_named(name: str) -> Side:
     """Return the foot of a name, "left" or "right".
 

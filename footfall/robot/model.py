@@ -17,7 +17,6 @@ import numpy.typing as npt
 import pinocchio as pin
 
 from footfall import _core
-from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError, RobotModelError
 from footfall.robot.description import FootDescription, RobotDescription, robot_file
@@ -129,12 +128,10 @@ class RobotModel:
         self.reference_configuration = self._reference_configuration()
         self.torque_limits: FloatArray = np.array(self.model.effortLimit[6:], dtype=np.float64)
         self.joint_names: tuple[str, ...] = tuple(self.model.names[2:])
-        self._q = self.reference_configuration.copy()
-        self._v = np.zeros(self.model.nv)
         self._results: dict[str, FloatArray] = {}
         self._jacobians: dict[str, FloatArray] = {}
         self._drifts: dict[str, FloatArray] = {}
-        self.update(self._q, self._v)
+        self.update(self.reference_configuration, np.zeros(self.model.nv))
 
     def _add_sole(self, name: str, foot: FootDescription) -> None:
         if not self.model.existFrame(foot.parent_frame):
@@ -248,9 +245,7 @@ class RobotModel:
         ShapeMismatchError, NonFiniteValueError
             Bad q or v.
         """
-        self._q = as_array(q, "q", (self.nq,)).copy()
-        self._v = as_array(v, "v", (self.nv,)).copy()
-        self._dynamics.update(self._q, self._v)
+        self._dynamics.update(q, v)  # which checks them as footfall._checks.as_array would
         # Read from the core on first use, then shared by every reader of this tick.
         self._results.clear()
         self._jacobians.clear()
@@ -270,13 +265,15 @@ class RobotModel:
 
     @property
     def q(self) -> FloatArray:
-        """The configuration of the last update."""
-        return self._q.copy()
+        """The configuration of the last update (a copy)."""
+        configuration: FloatArray = self._dynamics.configuration()
+        return configuration
 
     @property
     def v(self) -> FloatArray:
-        """The velocity of the last update."""
-        return self._v.copy()
+        """The velocity of the last update (a copy)."""
+        velocity: FloatArray = self._dynamics.velocity()
+        return velocity
 
     @property
     def mass_matrix(self) -> FloatArray:

@@ -39,7 +39,7 @@ from footfall._checks import as_array
 from footfall._typing import FloatArray
 from footfall.centroidal import ComState
 from footfall.errors import InvalidInputError
-from footfall.footsteps import Side, Terrain
+from footfall.footsteps import SIDES, Side, Terrain
 from footfall.math import QuaternionPoint, QuaternionSpline, from_rotation_matrix, multiply
 from footfall.robot import RobotModel
 from footfall.robot.model import sole_frame_name
@@ -147,6 +147,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
         self.clearance = clearance
         description = robot.description
         self._soles = {side: sole_frame_name(description, side.value) for side in Side}
+        self._stance_soles: dict[tuple[Side, ...], tuple[str, ...]] = {}
         self._sole_corners = np.array(description.sole.corners())
         self._frame_tasks: dict[str, FrameTask] = {
             **self.wbc.feet,
@@ -193,7 +194,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
             is no :class:`~footfall.footsteps.Side`.
         """
         robot = self.robot
-        com = ComState(robot.com, robot.com_velocity)
+        com = ComState.unchecked(robot.com, robot.com_velocity)  # the model's own arrays
         applied = (
             self._commanded_force
             if measured_contact_force is None
@@ -207,7 +208,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 feet[side] = FootMeasurement(sole.translation, heading(sole.rotation), force)
         command = self.reduced.update(t, com, applied, feet)
         references: dict[str, FrameReference] = {}
-        for side in Side:
+        for side in SIDES:
             goal = command.swing.get(side)
             if goal is None or side in command.stance:
                 self._swings.pop(side, None)
@@ -228,18 +229,24 @@ class WholeBodyEmbedding(Generic[Reduced]):
         for frame, task in self._frame_tasks.items():
             task.reference = references.get(frame)
         self.wbc.com_wrench.external_force = command.external_force
-        strangers = [side for side in command.stance if side not in self._soles]
-        if strangers:
-            raise InvalidInputError(
-                f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
-            )
         result = self.wbc.controller.solve(
-            tuple(self._soles[side] for side in command.stance),
-            missing_weight(command.force_estimate),
+            self._active(command.stance), missing_weight(command.force_estimate)
         )
         if result.status is SolveStatus.OPTIMAL:  # after a failure the last one stands
             self._commanded_force = result.contact_force
         return BodyTick(command, command.stance, references, result)
+
+    def _active(self, stance: tuple[Side, ...]) -> tuple[str, ...]:
+        """Return the sole frames of the feet in ``stance`` (each stance's once, then kept)."""
+        active = self._stance_soles.get(stance)
+        if active is None:
+            strangers = [side for side in stance if side not in self._soles]
+            if strangers:
+                raise InvalidInputError(
+                    f"unknown feet {strangers} in the stance; the feet are {list(Side)}"
+                )
+            active = self._stance_soles[stance] = tuple(self._soles[side] for side in stance)
+        return active
 
     def _swing(
         self, t: float, side: Side, goal: SwingGoal, heading_yaw: float | None

@@ -24,9 +24,9 @@ import numpy as np
 import numpy.typing as npt
 
 from footfall._typing import FloatArray
-from footfall.centroidal import ComState
+from footfall.centroidal import CentroidalCommand, ComState
 from footfall.errors import InvalidInputError
-from footfall.footsteps import Footstep, Gait, Side, Terrain
+from footfall.footsteps import SIDES, Footstep, Gait, Side, Terrain
 from footfall.robot import RobotModel
 from footfall.walking import WalkingController, WalkingParameters
 from footfall.wbc import QpSolver, WbcGains
@@ -73,7 +73,17 @@ class WalkingAdapter:
         self.footsteps: tuple[Footstep, ...] = walking.planned
         first, second = self.footsteps[:2]
         self.initial_heading: float | None = mean_yaw(first.yaw, second.yaw)
-        self._heading: tuple[int, float] | None = None  # the last swing's, by footstep
+        # (support, placed count), footholds → stance, swing goals, torso yaw: see update
+        self._feet: (
+            tuple[
+                tuple[tuple[int, ...], int],
+                FloatArray,
+                tuple[Side, ...],
+                dict[Side, SwingGoal],
+                float | None,
+            ]
+            | None
+        ) = None
 
     def update(
         self,
@@ -84,11 +94,30 @@ class WalkingAdapter:
     ) -> BodyCommand:
         """Return the walking command at time ``t`` [s] (see the module docstring)."""
         command = self.walking.update(t, com, applied_force)
+        key = (command.support, self.walking.placed_count)
+        if self._feet is None or self._feet[0] != key or self._feet[1] is not command.footholds:
+            # The stance and the swings change with the support, a placed footstep or a moved
+            # foothold (a new array of footholds): formed then, shared by the ticks between.
+            self._feet = (key, command.footholds, *self._stance_and_swings(command))
+        _, _, stance, swing, heading = self._feet
+        return BodyCommand(
+            command.external_force,
+            stance,
+            command,
+            swing,
+            heading=heading,
+            force_estimate=command.force_estimate,
+        )
+
+    def _stance_and_swings(
+        self, command: CentroidalCommand
+    ) -> tuple[tuple[Side, ...], dict[Side, SwingGoal], float | None]:
+        """Return the feet in support, the swing goals of the others and the torso's yaw."""
         in_support = {self.footsteps[i].side for i in command.support}
         placed = self.walking.placed_count
         swing: dict[Side, SwingGoal] = {}
         heading = None
-        for side in Side:
+        for side in SIDES:
             if side in in_support:
                 continue
             index = next(
@@ -106,30 +135,12 @@ class WalkingAdapter:
                 report_frozen=index == placed,
                 max_acceleration=self.swing_acceleration,
             )
-            heading = self._swing_heading(index)
-        stance = tuple(side for side in Side if side in in_support)
-        return BodyCommand(
-            command.external_force,
-            stance,
-            command,
-            swing,
-            heading=heading,
-            force_estimate=command.force_estimate,
-        )
+            heading = mean_yaw(self.footsteps[index - 1].yaw, footstep.yaw)  # with the one before
+        return tuple(side for side in SIDES if side in in_support), swing, heading
 
     def swing_target_frozen(self, side: Side, position: FloatArray) -> None:
         """Fix the next foothold where its swing foot will land."""
         self.walking.fix_next_foothold(position)
-
-    def _swing_heading(self, index: int) -> float:
-        """Return the torso yaw [rad] for the swing to footstep ``index``.
-
-        The mean of its yaw and the standing foot's, the footstep before it.
-        """
-        if self._heading is None or self._heading[0] != index:
-            yaw = mean_yaw(self.footsteps[index - 1].yaw, self.footsteps[index].yaw)
-            self._heading = (index, yaw)
-        return self._heading[1]
 
 
 def walking_embedding(

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "daqp_qp.hpp"
+#include "numpy.hpp"
 #include "rigid_body.hpp"
 #include "walking.hpp"
 #include "whole_body_qp.hpp"
@@ -24,23 +25,10 @@ namespace footfall {
 
 namespace {
 
-// One part of a frame reference as an N-vector, finite. A float array of that shape is read
-// as it is; anything else goes through footfall._checks.as_array, which converts it or raises
-// the error that says what is wrong.
+// One part of a frame reference as an N-vector (finite_vector).
 template <int N>
 Eigen::Matrix<double, N, 1> reference_part(nb::handle value, const std::string& name) {
-  Eigen::Matrix<double, N, 1> part;
-  if (!nb::try_cast(value, part, false)) {
-    nb::object checked =
-        nb::module_::import_("footfall._checks").attr("as_array")(value, name, nb::make_tuple(N));
-    part = nb::cast<Eigen::Matrix<double, N, 1>>(checked);
-  }
-  if (!part.allFinite()) {
-    std::ostringstream message;
-    message << name << " must be finite, got [" << part.transpose() << "]";
-    throw NonFinite(message.str());
-  }
-  return part;
+  return finite_vector<Eigen::Matrix<double, N, 1>>(value, name, N);
 }
 
 // The footfall.wbc.FrameReference ``reference`` of the frame task ``task`` on rows
@@ -125,28 +113,45 @@ void bind_whole_body(nb::module_& m) {
       .def_prop_ro("nq", &RigidBodyDynamics::nq)
       .def_prop_ro("nv", &RigidBodyDynamics::nv)
       .def_prop_ro("nframes", &RigidBodyDynamics::nframes)
-      .def("update", &RigidBodyDynamics::update, "q"_a, "v"_a)
-      .def("mass_matrix", [](const RigidBodyDynamics& d) { return Matrix(d.mass_matrix()); })
+      .def(
+          "update",
+          [](RigidBodyDynamics& d, nb::handle q, nb::handle v) {
+            d.update(finite_vector<Vector>(q, "q", d.nq()), finite_vector<Vector>(v, "v", d.nv()));
+          },
+          "q"_a, "v"_a)
+      .def("configuration", [](const RigidBodyDynamics& d) { return numpy(d.configuration()); })
+      .def("velocity", [](const RigidBodyDynamics& d) { return numpy(d.velocity()); })
+      .def("mass_matrix", [](const RigidBodyDynamics& d) { return numpy(d.mass_matrix()); })
       .def("inverse_mass_matrix",
-           [](const RigidBodyDynamics& d) { return Matrix(d.inverse_mass_matrix()); })
+           [](const RigidBodyDynamics& d) { return numpy(d.inverse_mass_matrix()); })
       .def("nonlinear_effects",
-           [](const RigidBodyDynamics& d) { return Vector(d.nonlinear_effects()); })
-      .def("com", [](const RigidBodyDynamics& d) { return Vector3(d.com()); })
-      .def("com_velocity", [](const RigidBodyDynamics& d) { return Vector3(d.com_velocity()); })
-      .def("com_jacobian", [](const RigidBodyDynamics& d) { return Matrix(d.com_jacobian()); })
+           [](const RigidBodyDynamics& d) { return numpy(d.nonlinear_effects()); })
+      .def("com", [](const RigidBodyDynamics& d) { return numpy(d.com()); })
+      .def("com_velocity", [](const RigidBodyDynamics& d) { return numpy(d.com_velocity()); })
+      .def("com_jacobian", [](const RigidBodyDynamics& d) { return numpy(d.com_jacobian()); })
       .def("centroidal_matrix",
-           [](const RigidBodyDynamics& d) { return Matrix(d.centroidal_matrix()); })
+           [](const RigidBodyDynamics& d) { return numpy(d.centroidal_matrix()); })
       .def("centroidal_drift",
-           [](const RigidBodyDynamics& d) { return Vector(d.centroidal_drift()); })
-      .def("frame_rotation", &RigidBodyDynamics::frame_rotation, "frame"_a)
-      .def("frame_translation", &RigidBodyDynamics::frame_translation, "frame"_a)
+           [](const RigidBodyDynamics& d) { return numpy(d.centroidal_drift()); })
+      .def(
+          "frame_rotation",
+          [](const RigidBodyDynamics& d, Eigen::Index frame) {
+            return numpy(d.frame_rotation(frame));
+          },
+          "frame"_a)
+      .def(
+          "frame_translation",
+          [](const RigidBodyDynamics& d, Eigen::Index frame) {
+            return numpy(d.frame_translation(frame));
+          },
+          "frame"_a)
       .def(
           "frame_jacobian",
-          [](RigidBodyDynamics& d, Eigen::Index frame) { return Matrix(d.frame_jacobian(frame)); },
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy(d.frame_jacobian(frame)); },
           "frame"_a)
       .def(
           "frame_drift",
-          [](RigidBodyDynamics& d, Eigen::Index frame) { return Vector(d.frame_drift(frame)); },
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy(d.frame_drift(frame)); },
           "frame"_a)
       // The floor of a tick's model update (benchmarks/bench_wbc.py): the update and the
       // frames' Jacobians and drifts, timed in C++ [s].
@@ -172,7 +177,7 @@ void bind_whole_body(nb::module_& m) {
          double min_norm) -> std::optional<nb::tuple> {
         const auto point = project_to_unit_sphere(zeta_nu, zeta_nu_dot, zeta_nu_ddot, min_norm);
         if (!point) return std::nullopt;
-        return nb::make_tuple(point->zeta, point->zeta_dot, point->zeta_ddot);
+        return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
       },
       "zeta_nu"_a, "zeta_nu_dot"_a, "zeta_nu_ddot"_a, "min_norm"_a);
   // A quaternion spline through two waypoints (footfall.math.QuaternionSpline): the quintic
@@ -187,7 +192,7 @@ void bind_whole_body(nb::module_& m) {
         const auto point =
             project_to_unit_sphere(start + w.w * step, w.w_dot * step, w.w_ddot * step, min_norm);
         if (!point) return std::nullopt;
-        return nb::make_tuple(point->zeta, point->zeta_dot, point->zeta_ddot);
+        return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
       },
       "start"_a, "end"_a, "t"_a, "duration"_a, "min_norm"_a);
   m.def("quaternion_product", &quaternion_product, "a"_a, "b"_a);
@@ -283,7 +288,12 @@ void bind_whole_body(nb::module_& m) {
           },
           "frame"_a, "first"_a, "count"_a, "reference"_a, "gains"_a, "weights"_a, "task"_a)
       .def("add_wrench_rows", &WholeBodyQp::add_wrench_rows, "desired"_a, "weights"_a)
-      .def("add_wrench_task", &WholeBodyQp::add_wrench_task, "force"_a, "gain"_a, "weights"_a)
+      .def(
+          "add_wrench_task",
+          [](WholeBodyQp& qp, nb::handle force, double gain, const Ref<Vector>& weights) {
+            qp.add_wrench_task(finite_vector<Vector3>(force, "external_force", 3), gain, weights);
+          },
+          "force"_a, "gain"_a, "weights"_a)
       .def("add_posture_task", &WholeBodyQp::add_posture_task, "reference"_a, "k_p"_a, "k_d"_a,
            "weights"_a)
       .def("add_joint_rows", &WholeBodyQp::add_joint_rows, "desired"_a, "weights"_a,
@@ -292,9 +302,10 @@ void bind_whole_body(nb::module_& m) {
           "problem",
           [](const WholeBodyQp& qp, bool joint_limits) {
             QpMatrices p = qp.problem(joint_limits);
-            return nb::make_tuple(std::move(p.H), std::move(p.f), std::move(p.lower),
-                                  std::move(p.upper), std::move(p.A), std::move(p.a_lower),
-                                  std::move(p.a_upper));
+            return nb::make_tuple(numpy(std::move(p.H)), numpy(std::move(p.f)),
+                                  numpy(std::move(p.lower)), numpy(std::move(p.upper)),
+                                  numpy(std::move(p.A)), numpy(std::move(p.a_lower)),
+                                  numpy(std::move(p.a_upper)));
           },
           "joint_limits"_a)
       // The same QP solved by a DAQP workspace where it is built: H, A and their bounds stay
@@ -305,8 +316,8 @@ void bind_whole_body(nb::module_& m) {
             const QpMatrices p = qp.problem(joint_limits);
             QpOutcome outcome = workspace.solve(p.H, p.f, p.lower, p.upper, p.A, p.a_lower,
                                                 p.a_upper);
-            return nb::make_tuple(outcome.exitflag, std::move(outcome.u), outcome.iterations,
-                                  outcome.seconds);
+            return nb::make_tuple(outcome.exitflag, numpy(std::move(outcome.u)),
+                                  outcome.iterations, outcome.seconds);
           },
           "workspace"_a, "joint_limits"_a)
       .def_prop_ro("n_act", &WholeBodyQp::n_act)
@@ -316,19 +327,21 @@ void bind_whole_body(nb::module_& m) {
           "rows",
           [](const WholeBodyQp& qp, std::size_t block) {
             const TaskRows& rows = qp.rows(block);
-            return nb::make_tuple(Matrix(rows.D), Vector(rows.d), Vector(rows.weights));
+            return nb::make_tuple(numpy(rows.D), numpy(rows.d), numpy(rows.weights));
           },
           "block"_a)
       .def("maps",
            [](const WholeBodyQp& qp) {
              const ContactMaps& maps = qp.maps();
-             return nb::make_tuple(Matrix(maps.generalized), Matrix(maps.com_wrench),
-                                   nb::tuple(nb::cast(maps.sole_wrenches)));
+             nb::list soles;
+             for (const Matrix& sole : maps.sole_wrenches) soles.append(numpy(sole));
+             return nb::make_tuple(numpy(maps.generalized), numpy(maps.com_wrench),
+                                   nb::tuple(soles));
            })
       .def("dynamics",
            [](const WholeBodyQp& qp) {
              const InputDynamics& dynamics = qp.dynamics();
-             return nb::make_tuple(Matrix(dynamics.Q), Vector(dynamics.multibody_acceleration));
+             return nb::make_tuple(numpy(dynamics.Q), numpy(dynamics.multibody_acceleration));
            })
       // q̈ = q̈_MB + Q u (4.7) and each active contact's wrench B_w ρ_contact, for a solution u.
       .def(
@@ -338,13 +351,13 @@ void bind_whole_body(nb::module_& m) {
             const InputDynamics& dynamics = qp.dynamics();
             Vector accelerations = dynamics.multibody_acceleration;
             accelerations.noalias() += dynamics.Q * u;
-            std::vector<Vector> wrenches;
+            nb::list wrenches;
             Eigen::Index start = qp.n_act();
             for (const Matrix& basis : qp.maps().sole_wrenches) {
-              wrenches.emplace_back(basis * u.segment(start, basis.cols()));
+              wrenches.append(numpy(Vector(basis * u.segment(start, basis.cols()))));
               start += basis.cols();
             }
-            return nb::make_tuple(std::move(accelerations), std::move(wrenches));
+            return nb::make_tuple(numpy(std::move(accelerations)), wrenches);
           },
           "u"_a);
 }

@@ -10,6 +10,7 @@
 #include <typeinfo>
 
 #include "daqp_qp.hpp"
+#include "numpy.hpp"
 #include "wbc.hpp"
 
 namespace nb = nanobind;
@@ -65,7 +66,8 @@ void require(bool condition, const char* message) {
 }
 
 nb::tuple rows_tuple(TaskRows&& rows) {
-  return nb::make_tuple(std::move(rows.D), std::move(rows.d), std::move(rows.weights));
+  return nb::make_tuple(numpy(std::move(rows.D)), numpy(std::move(rows.d)),
+                        numpy(std::move(rows.weights)));
 }
 
 }  // namespace
@@ -129,7 +131,8 @@ NB_MODULE(_core, m) {
                 "input dynamics of inconsistent shapes");
         InputDynamics dynamics =
             input_dynamics(inverse_mass_matrix, nonlinear, generalized, com_jacobian, com_force);
-        return nb::make_tuple(std::move(dynamics.Q), std::move(dynamics.multibody_acceleration));
+        return nb::make_tuple(numpy(std::move(dynamics.Q)),
+                              numpy(std::move(dynamics.multibody_acceleration)));
       },
       "inverse_mass_matrix"_a, "nonlinear"_a, "generalized"_a, "com_jacobian"_a,
       "com_force"_a.none());
@@ -173,7 +176,7 @@ NB_MODULE(_core, m) {
           require(D[i].cols() == n && d[i].size() == D[i].rows() && w[i].size() == D[i].rows(),
                   "task rows of inconsistent shapes");
         Objective objective = assemble(D, d, w, regularization);
-        return nb::make_tuple(std::move(objective.H), std::move(objective.f));
+        return nb::make_tuple(numpy(std::move(objective.H)), numpy(std::move(objective.f)));
       },
       "maps"_a, "targets"_a, "weights"_a, "regularization"_a);
 
@@ -189,7 +192,7 @@ NB_MODULE(_core, m) {
                         (A.cols() == n || m == 0) && a_lower.size() == m && a_upper.size() == m,
                     "a QP of inconsistent shapes");
             QpOutcome outcome = self.solve(H, f, lower, upper, A, a_lower, a_upper);
-            return nb::make_tuple(outcome.exitflag, std::move(outcome.u), outcome.iterations,
+            return nb::make_tuple(outcome.exitflag, numpy(std::move(outcome.u)), outcome.iterations,
                                   outcome.seconds);
           },
           "H"_a, "f"_a, "lower"_a, "upper"_a, "A"_a, "a_lower"_a, "a_upper"_a)

@@ -70,9 +70,7 @@ class ComWrenchTask(Task):
         force = self.external_force
         if force is None or qp.n_u == qp.n_act:
             return False
-        qp.add_wrench_task(
-            as_array(force, "external_force", (3,)), self.angular_momentum_gain, self.weights
-        )
+        qp.add_wrench_task(force, self.angular_momentum_gain, self.weights)  # checked there
         return True
 
     def _desired(self, robot: RobotModel, force: npt.ArrayLike) -> FloatArray:
