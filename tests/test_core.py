@@ -14,6 +14,7 @@ import pytest
 
 from footfall import _core
 from footfall._build import require_current_core, stale_sources
+from footfall.errors import InvalidInputError
 from footfall.robot import TALOS, RobotModel
 from footfall.wbc import (
     SolveStatus,
@@ -66,6 +67,14 @@ def test_assemble_takes_arrays_of_any_layout_and_type() -> None:
     np.testing.assert_allclose(H3, np.eye(9) + np.diag(regularization))
     with pytest.raises(TypeError, match="numeric arrays"):
         _core.assemble(maps, targets, [list(w) for w in weights], regularization)  # type: ignore[misc]
+
+
+def test_negative_task_weights_are_refused() -> None:
+    """H is formed from √W_i D_i: a negative weight would make it indefinite, and is refused."""
+    maps, targets, weights = random_tasks(1)
+    weights[1][0] = -1.0
+    with pytest.raises(InvalidInputError, match="task weights must be >= 0"):
+        _core.assemble(maps, targets, weights, np.ones(9))
 
 
 def test_inconsistent_shapes_are_refused() -> None:

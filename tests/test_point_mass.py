@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from footfall.centroidal import CentroidalCommand, ComState
-from footfall.errors import InvalidInputError, NonFiniteValueError
+from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
 from footfall.footsteps import FlatTerrain, PointFootGait, straight_walk
 from footfall.sim import Push, simulate_point_mass
 from footfall.walking import StepAdjustment, WalkingController, WalkingParameters
@@ -64,9 +64,14 @@ def test_bad_controller_input_raises_named_errors() -> None:
     controller = WalkingController(FOOTSTEPS, GAIT, parameters)
     with pytest.raises(NonFiniteValueError):
         controller.update(0.0, ComState(np.array([0.0, np.nan, 0.8]), np.zeros(3)))
-    controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))
+    still = ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3))
+    with pytest.raises(NonFiniteValueError, match="applied_external_force must be finite"):
+        controller.update(0.05, still, [0.0, np.nan, 0.0])
+    with pytest.raises(ShapeMismatchError, match=r"applied_external_force must have shape \(3,\)"):
+        controller.update(0.05, still, np.zeros(2))
+    controller.update(0.1, still, [0, 0, 700])  # any numbers: a list of ints is taken
     with pytest.raises(InvalidInputError, match="increase"):
-        controller.update(0.1, ComState(np.array([0.0, 0.0, 0.8]), np.zeros(3)))
+        controller.update(0.1, still)
 
 
 def test_a_fixed_foothold_is_kept_until_placed_then_adjustment_resumes() -> None:

@@ -339,10 +339,8 @@ class WalkingController:
         last = self._tick.last_time
         if last is not None and not time > last:
             raise InvalidInputError(f"update times must increase, got {time} after {last}")
-        applied = (
-            self._tick.last_force
-            if applied_external_force is None
-            else as_array(applied_external_force, "applied_external_force", (3,))
+        applied = (  # the core checks it
+            self._tick.last_force if applied_external_force is None else applied_external_force
         )
         self._place_footsteps(time)
         sequence, v_start, v_end = self._sequence()

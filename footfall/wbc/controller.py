@@ -156,7 +156,10 @@ class WbcResult:
     @property
     def contact_force(self) -> FloatArray:
         """Return the sum of the contact forces [N] (world), shape (3,); zero after a failure."""
-        return sum((w[:3] for w in self.wrenches.values()), np.zeros(3))
+        total = np.zeros(3)
+        for wrench in self.wrenches.values():
+            total += wrench[:3]
+        return total
 
 
 class WbcProblem(NamedTuple):

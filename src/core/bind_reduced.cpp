@@ -123,9 +123,12 @@ void bind_reduced(nb::module_& m) {
       .def(
           "tick",
           [](WalkerTick& self, double t, const Vector3& x, const Vector3& velocity,
-             const Vector3& applied) {
+             nb::handle applied) {
             Eigen::Matrix<double, walker_diagnostic_rows, 3, Eigen::RowMajor> diagnostics;
-            const Vector3 force = self.tick(t, x, velocity, applied, diagnostics.data());
+            const Vector3 force =
+                self.tick(t, x, velocity,
+                          finite_vector<Vector3>(applied, "applied_external_force", 3),
+                          diagnostics.data());
             return nb::make_tuple(numpy(force), numpy(diagnostics));
           },
           "t"_a, "x"_a, "velocity"_a, "applied"_a)

@@ -88,6 +88,11 @@ class FrameTask(Task):
     ----------
     reference
         Set each tick; None: inactive.
+
+    Raises
+    ------
+    ShapeMismatchError, NonFiniteValueError
+        A weight vector of another length than the rows, or NaN (also when set later).
     """
 
     def __init__(
@@ -100,12 +105,29 @@ class FrameTask(Task):
     ) -> None:
         self.name = frame if name is None else name
         self.frame = frame
+        self._axes = axes
         self.weight = weight
-        self.axes = axes
         k_p, k_d = pole_placement_gains(poles)  # negative gains, (4.16)
         quaternion = QuaternionGains.from_poles(*poles)
         self._gains = np.array([k_p, k_d, quaternion.stiffness, quaternion.damping])
         self.reference: FrameReference | None = None
+
+    @property
+    def axes(self) -> FrameAxes:
+        """The rows it controls."""
+        return self._axes
+
+    @property
+    def weight(self) -> FloatArray:
+        """The weight of each row it controls (read-only); set a scalar or one per row."""
+        return self._weights
+
+    @weight.setter
+    def weight(self, weight: npt.ArrayLike) -> None:
+        axes = self._axes.value
+        weights = task_weights(weight, axes.stop - axes.start).copy()
+        weights.flags.writeable = False  # checked once, read by every tick
+        self._weights = weights
 
     def rows(self, context: TaskContext) -> TaskRows | None:
         """Return the rows (4.21)/(4.24) towards the reference, or None without one.
@@ -140,7 +162,7 @@ class FrameTask(Task):
             count,
             reference,
             self._gains,
-            task_weights(self.weight, count),
+            self._weights,
             self.name,
         )
         return True
