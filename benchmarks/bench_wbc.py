@@ -2,7 +2,8 @@
 
 Prints, for each robot, the median and 99th percentile [ms] of one control tick: the model
 update (Pinocchio: M, h, Jacobians, drifts, CoM, centroidal matrix), the task assembly
-(contact maps, input dynamics, tasks, QP matrices) and the QP solve, for DAQP and ProxQP.
+(contact maps, input dynamics, tasks; for ProxQP also H and f, which DAQP forms where it is
+compiled, in its part) and the QP solve, for DAQP and ProxQP.
 The state is the robot standing in MuJoCo, the tick the one the balance scenarios run.
 Then the standing tick with the torso task's rows written in Python (a user's task, beside
 the compiled rows of the built-in ones), and the whole walking tick (model update, DCM control,
@@ -64,8 +65,9 @@ TICKS = 300
 def measure(description: RobotDescription, backend: str) -> dict[str, np.ndarray]:
     """Return the standing tick's parts [ms], tick by tick: update, assembly, QP, tick.
 
-    The controller's own path (``solve``): the QP part is the backend's solve time, the
-    assembly (contact maps, input dynamics, rows, QP matrices) the rest of ``solve``.
+    The controller's own path (``solve``): the QP part is the backend's solve time (DAQP's
+    includes forming H and f in the core), the assembly (contact maps, input dynamics, rows)
+    the rest of ``solve``.
     """
     robot = RobotModel(description)
     sim = MujocoRobot(description, robot)
@@ -96,16 +98,21 @@ WALK_RUNS = 3
 
 
 class RecordingDaqp(DaqpSolver):
-    """The DAQP backend, keeping the last problem it solved (for the floor's replay)."""
+    """The DAQP backend, keeping where its last problem is (for the floor's replay)."""
 
     def __init__(self) -> None:
         super().__init__()
-        self.problems: list[QpProblem] = []
+        self._last: tuple[_core.WholeBodyQp, bool] | None = None
 
-    def solve(self, problem: QpProblem) -> QpSolution:
-        self.problems.append(problem)
-        del self.problems[:-1]  # the last is all a tick's floor needs
-        return super().solve(problem)
+    def solve_compiled(self, qp: _core.WholeBodyQp, joint_limits: bool) -> QpSolution:
+        self._last = qp, joint_limits  # after a relaxed retry: the retry's
+        return super().solve_compiled(qp, joint_limits)
+
+    def last_problem(self) -> QpProblem:
+        """Return the last problem solved, copied out of the core (before the next tick)."""
+        assert self._last is not None
+        qp, joint_limits = self._last
+        return QpProblem(*qp.problem(joint_limits))
 
 
 class WalkRun(NamedTuple):
@@ -140,7 +147,7 @@ def measure_walking(robot_name: str) -> WalkRun:
         tick = walker.update(sim.time, force)
         ticks.append(time.perf_counter() - start)
         states.append((q, v))
-        problems.append(recorder.problems[-1])  # the one solved (after any relaxed retry)
+        problems.append(recorder.last_problem())  # copied out after the tick, not timed
         sim.step(tick.result.torques)
         force = sim.ground_reaction_force()
     workspace = _core.DaqpWorkspace()

@@ -42,7 +42,8 @@ class QpSolution:
     u
         Optimal inputs, or None when the solve failed.
     solve_time
-        Wall time of the solver call [s].
+        Wall time of the solver call [s]; through :meth:`QpSolver.solve_compiled` of a
+        backend compiled into the core, forming H and f there too.
     status
         How it ended.
     message
