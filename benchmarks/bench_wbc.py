@@ -33,6 +33,7 @@ import dataclasses
 import json
 import subprocess
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import NamedTuple
 
@@ -127,9 +128,25 @@ def measure_walking(robot_name: str) -> WalkRun:
     """Return the walking tick times [ms] over 3 s of ``walk``, their floor's and the QPs.
 
     The tick: model update, DCM control, swing, QP. The floor, tick by tick on the same
-    states and QPs afterwards: :func:`pinocchio_times` plus DAQP's warm update and solve
-    timed in C++.
+    states and QPs: :func:`pinocchio_times` plus DAQP's warm update and solve timed in C++.
+    The states and QPs are recorded in a second pass of the same walk (the simulation and
+    the controller are deterministic), untimed: a QP copied out of the core after each
+    tick would cool the next tick's caches (about 50 µs a tick more, measured).
     """
+    ticks = [tick for tick, _, _ in _walk(robot_name, record=False)]
+    recorded = list(_walk(robot_name, record=True))
+    states = [state for _, state, _ in recorded]
+    problems = [problem for _, _, problem in recorded if problem is not None]
+    workspace = _core.DaqpWorkspace()
+    qp = [workspace.solve(*problem)[3] for problem in problems]
+    floor = pinocchio_times(RobotModel(get_robot(robot_name)), states) + np.array(qp)
+    return WalkRun(1e3 * np.array(ticks), 1e3 * floor, problems)
+
+
+def _walk(
+    robot_name: str, record: bool
+) -> Iterator[tuple[float, tuple[FloatArray, FloatArray], QpProblem | None]]:
+    """Yield, tick by tick of ``walk``: the tick's time [s], its state and (``record``) QP."""
     scenario = WholeBodyWalkScenario.from_file("walk", robot_name)
     description = get_robot(robot_name)
     robot = RobotModel(description)
@@ -138,22 +155,16 @@ def measure_walking(robot_name: str) -> WalkRun:
     walker = scenario.embedding(robot, scenario.settings.solver)
     recorder = RecordingDaqp()
     walker.wbc.controller.solver = recorder
-    ticks, states, problems = [], [], []
     force = None
     for _ in range(WALK_TICKS):
         q, v = sim.state()
         start = time.perf_counter()
         robot.update(q, v)
         tick = walker.update(sim.time, force)
-        ticks.append(time.perf_counter() - start)
-        states.append((q, v))
-        problems.append(recorder.last_problem())  # copied out after the tick, not timed
+        elapsed = time.perf_counter() - start
+        yield elapsed, (q, v), recorder.last_problem() if record else None
         sim.step(tick.result.torques)
         force = sim.ground_reaction_force()
-    workspace = _core.DaqpWorkspace()
-    qp = [workspace.solve(*problem)[3] for problem in problems]
-    floor = pinocchio_times(robot, states) + np.array(qp)
-    return WalkRun(1e3 * np.array(ticks), 1e3 * floor, problems)
 
 
 QP_BACKENDS = ("daqp", "proxqp", "qpsolvers:quadprog")
