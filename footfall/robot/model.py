@@ -24,12 +24,6 @@ from footfall.robot.inertia import InertiaRepair
 from footfall.robot.urdf import dynamics_urdf
 
 
-def _frozen(array: FloatArray) -> FloatArray:
-    """Return ``array`` (a fresh result of the core) read-only: shared by all its readers."""
-    array.flags.writeable = False
-    return array
-
-
 def compiled_dynamics(model: pin.Model) -> _core.RigidBodyDynamics:
     """Return ``model`` rebuilt in :mod:`footfall._core`: joints, inertias, armature, frames.
 
@@ -255,7 +249,7 @@ class RobotModel:
         """Return the core's result ``name`` of the last update (read once, then shared)."""
         result = self._results.get(name)
         if result is None:
-            result = self._results[name] = _frozen(getattr(self._dynamics, name)())
+            result = self._results[name] = getattr(self._dynamics, name)()  # read-only
         return result
 
     @property
@@ -329,7 +323,7 @@ class RobotModel:
         """
         jacobian = self._jacobians.get(name)
         if jacobian is None:
-            jacobian = _frozen(self._dynamics.frame_jacobian(self.frame_id(name)))
+            jacobian = self._dynamics.frame_jacobian(self.frame_id(name))
             self._jacobians[name] = jacobian
         return jacobian
 
@@ -341,6 +335,6 @@ class RobotModel:
         """
         drift = self._drifts.get(name)
         if drift is None:
-            drift = _frozen(self._dynamics.frame_drift(self.frame_id(name)))
+            drift = self._dynamics.frame_drift(self.frame_id(name))
             self._drifts[name] = drift
         return drift

@@ -210,6 +210,8 @@ class WalkingController:
             keep_snapshots=not targets_every_tick,
         )
         self._tick_phase: PhaseConstants | None = None  # the phase the tick was given
+        self._phase: tuple[ContactSequence, FloatArray, FloatArray, int] | None = None
+        self._phase_until = -math.inf  # _phase holds before this time [s]
         self._update_tick_events()
 
     @property
@@ -342,18 +344,10 @@ class WalkingController:
         applied = (  # the core checks it
             self._tick.last_force if applied_external_force is None else applied_external_force
         )
-        self._place_footsteps(time)
-        sequence, v_start, v_end = self._sequence()
-        k = sequence.phase_index(time)
-        constants = self.planner.phase_constants(sequence, k)
-        if constants is not self._tick_phase:
-            starts = sequence.phases
-            self._tick.set_phase(
-                constants.core,
-                -math.inf if k == 0 else starts[k].start_time,
-                math.inf if k + 1 == len(starts) else starts[k + 1].start_time,
-            )
-            self._tick_phase = constants
+        if self._phase is None or not time < self._phase_until:  # a landing, a new phase
+            self._place_footsteps(time)
+            self._phase = self._phase_at(time)
+        sequence, v_start, v_end, k = self._phase
         force, rows = self._tick.tick(time, x, xd, applied)
         diagnostics = dict(zip(DIAGNOSTICS, rows, strict=True))
         force_estimate = diagnostics["force_estimate"]
@@ -371,6 +365,28 @@ class WalkingController:
             force_estimate=force_estimate if p.leaning else None,
             diagnostics=diagnostics,
         )
+
+    def _phase_at(self, t: float) -> tuple[ContactSequence, FloatArray, FloatArray, int]:
+        """Return the sequence, its weights (:meth:`_sequence`) and the phase index at ``t``.
+
+        Hands the compiled tick the phase's constants, and keeps until when all of it
+        holds: the next phase's start or the next footstep's touch-down, whichever is first.
+        """
+        sequence, v_start, v_end = self._sequence()
+        k = sequence.phase_index(t)
+        constants = self.planner.phase_constants(sequence, k)
+        starts = sequence.phases
+        end = math.inf if k + 1 == len(starts) else starts[k + 1].start_time
+        if constants is not self._tick_phase:
+            self._tick.set_phase(constants.core, -math.inf if k == 0 else starts[k].start_time, end)
+            self._tick_phase = constants
+        landing = (  # _place_footsteps places it from here
+            self.planned[self._placed].touchdown_time - 1e-9
+            if self._placed < len(self.planned)
+            else math.inf
+        )
+        self._phase_until = min(end, landing)
+        return sequence, v_start, v_end, k
 
     def _set_next_target(self, target: FloatArray) -> None:
         """Move the next footstep's target, capped at ``max_adjustment`` from the plan."""

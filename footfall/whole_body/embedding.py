@@ -158,7 +158,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 if task.frame in self._frame_tasks:  # two tasks, one reference: refuse
                     raise InvalidInputError(f"the frame {task.frame!r} has a frame task already")
                 self._frame_tasks[task.frame] = task
-        self._swings: dict[Side, tuple[int, SwingTrajectory]] = {}
+        # per swinging foot: its footstep, trajectory and the goal that it meets (or None)
+        self._swings: dict[Side, tuple[int, SwingTrajectory, SwingGoal | None]] = {}
         rotation = robot.frame_placement(description.torso_frame).rotation
         torso = from_rotation_matrix(rotation)
         start = reduced.initial_heading
@@ -253,7 +254,10 @@ class WholeBodyEmbedding(Generic[Reduced]):
     ) -> SwingTrajectory:
         """Return the swing of ``side``: planned for a new goal, re-targeted as it moves."""
         planned = self._swings.get(side)
-        if planned is None or planned[0] != goal.step:
+        reached: SwingGoal | None = goal  # the goal the trajectory meets, kept for next tick
+        if planned is not None and planned[2] is goal:  # met last tick (a goal is frozen)
+            trajectory = planned[1]
+        elif planned is None or planned[0] != goal.step:
             placement = self.robot.frame_placement(self._soles[side])
             swing = (
                 placement.translation,
@@ -285,9 +289,10 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 trajectory = trajectory.retarget(
                     t, goal.target, goal.touchdown_time, goal.max_acceleration
                 )
+                reached = None  # part-way or frozen, perhaps: compared again next tick
         if goal.report_frozen and trajectory.is_frozen(t):
             self.reduced.swing_target_frozen(side, trajectory.target)  # where it will land
-        self._swings[side] = (goal.step, trajectory)
+        self._swings[side] = (goal.step, trajectory, reached)
         return trajectory
 
     def _torso_at(self, t: float) -> QuaternionPoint:

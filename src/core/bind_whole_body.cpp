@@ -106,7 +106,8 @@ void bind_whole_body(nb::module_& m) {
           },
           "name"_a, "parent_joint"_a, "parent_frame"_a, "rotation"_a, "translation"_a, "type"_a);
 
-  // Every accessor returns a copy: the next update leaves the arrays Python holds.
+  // Every result accessor returns a read-only copy: the next update leaves the arrays
+  // Python holds, and every reader of one update may share them.
   nb::class_<RigidBodyDynamics>(m, "RigidBodyDynamics")
       .def(nb::init<const std::vector<JointSpec>&, const std::vector<FrameSpec>&, const Vector&>(),
            "joints"_a, "frames"_a, "armature"_a)
@@ -121,37 +122,37 @@ void bind_whole_body(nb::module_& m) {
           "q"_a, "v"_a)
       .def("configuration", [](const RigidBodyDynamics& d) { return numpy(d.configuration()); })
       .def("velocity", [](const RigidBodyDynamics& d) { return numpy(d.velocity()); })
-      .def("mass_matrix", [](const RigidBodyDynamics& d) { return numpy(d.mass_matrix()); })
+      .def("mass_matrix", [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.mass_matrix()); })
       .def("inverse_mass_matrix",
-           [](const RigidBodyDynamics& d) { return numpy(d.inverse_mass_matrix()); })
+           [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.inverse_mass_matrix()); })
       .def("nonlinear_effects",
-           [](const RigidBodyDynamics& d) { return numpy(d.nonlinear_effects()); })
-      .def("com", [](const RigidBodyDynamics& d) { return numpy(d.com()); })
-      .def("com_velocity", [](const RigidBodyDynamics& d) { return numpy(d.com_velocity()); })
-      .def("com_jacobian", [](const RigidBodyDynamics& d) { return numpy(d.com_jacobian()); })
+           [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.nonlinear_effects()); })
+      .def("com", [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.com()); })
+      .def("com_velocity", [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.com_velocity()); })
+      .def("com_jacobian", [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.com_jacobian()); })
       .def("centroidal_matrix",
-           [](const RigidBodyDynamics& d) { return numpy(d.centroidal_matrix()); })
+           [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.centroidal_matrix()); })
       .def("centroidal_drift",
-           [](const RigidBodyDynamics& d) { return numpy(d.centroidal_drift()); })
+           [](const RigidBodyDynamics& d) { return numpy<FrozenArray>(d.centroidal_drift()); })
       .def(
           "frame_rotation",
           [](const RigidBodyDynamics& d, Eigen::Index frame) {
-            return numpy(d.frame_rotation(frame));
+            return numpy<FrozenArray>(d.frame_rotation(frame));
           },
           "frame"_a)
       .def(
           "frame_translation",
           [](const RigidBodyDynamics& d, Eigen::Index frame) {
-            return numpy(d.frame_translation(frame));
+            return numpy<FrozenArray>(d.frame_translation(frame));
           },
           "frame"_a)
       .def(
           "frame_jacobian",
-          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy(d.frame_jacobian(frame)); },
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy<FrozenArray>(d.frame_jacobian(frame)); },
           "frame"_a)
       .def(
           "frame_drift",
-          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy(d.frame_drift(frame)); },
+          [](RigidBodyDynamics& d, Eigen::Index frame) { return numpy<FrozenArray>(d.frame_drift(frame)); },
           "frame"_a)
       // The floor of a tick's model update (benchmarks/bench_wbc.py): the update and the
       // frames' Jacobians and drifts, timed in C++ [s].

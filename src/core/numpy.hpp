@@ -19,22 +19,24 @@ namespace footfall {
 namespace nb = nanobind;
 
 using Array = nb::ndarray<nb::numpy, double>;
+using FrozenArray = nb::ndarray<nb::numpy, const double>;  // read-only in NumPy
 
-// An Eigen vector or row-major matrix as a NumPy array that owns it. nanobind's own caster
-// copies arrays under 1 KB through NumPy's copy(), four times the cost (2 µs a 3-vector).
-template <typename M>
-inline Array numpy(M&& value) {
+// An Eigen vector or row-major matrix as a NumPy array that owns it (read-only with
+// A = FrozenArray). nanobind's own caster copies arrays under 1 KB through NumPy's copy(),
+// four times the cost (2 µs a 3-vector).
+template <typename A = Array, typename M>
+A numpy(M&& value) {
   using T = std::decay_t<M>;
   static_assert(T::ColsAtCompileTime == 1 || T::IsRowMajor, "row-major matrices only");
   T* heap = new T(std::forward<M>(value));
   nb::capsule owner(heap, [](void* p) noexcept { delete static_cast<T*>(p); });
   if constexpr (T::ColsAtCompileTime == 1) {
     const std::size_t shape[1] = {static_cast<std::size_t>(heap->size())};
-    return Array(heap->data(), 1, shape, owner);
+    return A(heap->data(), 1, shape, owner);
   } else {
     const std::size_t shape[2] = {static_cast<std::size_t>(heap->rows()),
                                   static_cast<std::size_t>(heap->cols())};
-    return Array(heap->data(), 2, shape, owner);
+    return A(heap->data(), 2, shape, owner);
   }
 }
 
