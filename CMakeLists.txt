@@ -61,7 +61,8 @@ nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/cor
                     src/core/bind_reduced.cpp src/core/walking.cpp src/core/running.cpp
                     src/core/point_mass.cpp src/core/quaternion.cpp src/core/rigid_body.cpp
                     src/core/whole_body_qp.cpp src/core/constraint_attractor.cpp
-                    src/core/bind_whole_body.cpp src/core/polynomial.cpp)
+                    src/core/bind_whole_body.cpp src/core/polynomial.cpp
+                    src/core/swing.cpp)
 # The reduced models' ticks round as NumPy's element-wise operations do (no fused
 # multiply-adds), so that a run does not depend on which of them computed a tick; so do the
 # constraint attractors' bounds, which a caller may compare with its own (3.9)–(3.12), and the

@@ -9,6 +9,7 @@ from footfall._typing import FloatArray
 
 daqp_version: str
 UNIT_NORM_TOLERANCE: float
+MIN_PROJECTION_NORM: float
 
 def contact_maps(
     rotations: Sequence[FloatArray],
@@ -164,6 +165,22 @@ def posture_acceleration(
 def com_wrench_target(
     force: FloatArray, centroidal: FloatArray, velocity: FloatArray, gain: float
 ) -> FloatArray: ...
+
+class SwingCurve:
+    def __init__(
+        self,
+        horizontal: FloatArray,
+        horizontal_offset: float,
+        horizontal_scale: float,
+        vertical: FloatArray,
+        vertical_offset: float,
+        vertical_scale: float,
+        times: FloatArray,
+        orientation_times: FloatArray,
+        waypoints: FloatArray,
+        touchdown_speed: float,
+    ) -> None: ...
+    def evaluate(self, t: float) -> tuple[FloatArray, FloatArray]: ...
 
 class WholeBodyQp:
     def __init__(

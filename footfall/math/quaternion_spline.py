@@ -25,8 +25,9 @@ from footfall._typing import FloatArray
 from footfall.errors import DegenerateQuaternionError, InvalidInputError, ShapeMismatchError
 from footfall.math.quaternion import as_quaternion
 
-# Below this norm the direction of a non-unit quaternion, and so the projection, is lost.
-_MIN_NORM = 1e-3
+# Below this norm the direction of a non-unit quaternion, and so the projection, is lost
+# (1e-3; the core's bound, which the swing references use too).
+_MIN_NORM: float = _core.MIN_PROJECTION_NORM
 
 
 class QuaternionPoint(NamedTuple):

@@ -172,6 +172,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
         else:  # held until the first swing re-plans it
             still = self._torso_quaternion(start)
             self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
+        self._torso_end = -1.0  # when the spline comes to rest [s]
+        self._torso_held: FrameReference | None = None  # the torso task's last reference
         self._commanded_force: FloatArray | None = None
 
     def update(
@@ -221,7 +223,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 reference.acceleration,
                 reference.orientation,
             )
-        references[robot.description.torso_frame] = FrameReference(orientation=self._torso_at(t))
+        references[robot.description.torso_frame] = self._torso_reference(t)
         if command.frame_targets:
             unknown = command.frame_targets.keys() - self._frame_tasks.keys()
             if unknown:
@@ -280,6 +282,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                     [t, goal.touchdown_time],
                     [self._torso_at(t).zeta, self._torso_quaternion(heading_yaw)],
                 )
+                self._torso_end = goal.touchdown_time
         else:
             trajectory = planned[1]
             if (
@@ -299,7 +302,17 @@ class WholeBodyEmbedding(Generic[Reduced]):
         """Return the torso's orientation reference at ``t`` [s]."""
         if isinstance(self._torso, QuaternionPoint):
             return self._torso
-        return self._torso.evaluate(t)
+        point = self._torso.evaluate(t)
+        if t >= self._torso_end:  # at rest from here on: held as the point
+            self._torso = point
+        return point
+
+    def _torso_reference(self, t: float) -> FrameReference:
+        """Return the torso task's reference at ``t`` [s] (the same object while at rest)."""
+        point = self._torso_at(t)
+        if self._torso_held is None or self._torso_held.orientation is not point:
+            self._torso_held = FrameReference(orientation=point)
+        return self._torso_held
 
     def _torso_quaternion(self, yaw: float) -> FloatArray:
         """Return the torso orientation that faces ``yaw`` [rad], upright as at the start."""

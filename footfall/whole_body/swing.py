@@ -29,11 +29,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_positive_duration, as_scalar
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
@@ -136,6 +137,24 @@ class SwingTrajectory:
     vertical: Polynomial
     orientation: QuaternionSpline
     touchdown_speed: float = 0.0
+    _curve: _core.SwingCurve = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        # Evaluated every tick (reference): the plan handed to the core once.
+        h, v, spline = self.horizontal, self.vertical, self.orientation
+        curve = _core.SwingCurve(
+            h.coefficients,
+            h.time_offset,
+            h.time_scale,
+            v.coefficients.reshape(-1, 1),
+            v.time_offset,
+            v.time_scale,
+            np.array([self.start_time, self.end_time, self.horizontal_start, self.horizontal_end]),
+            spline.times[[0, -1]],
+            spline.waypoints[[0, -1]],
+            self.touchdown_speed,
+        )
+        object.__setattr__(self, "_curve", curve)
 
     @classmethod
     def plan(
@@ -297,22 +316,9 @@ class SwingTrajectory:
         )
 
     def reference(self, t: float) -> SwingReference:
-        """Return the sole reference at time ``t`` [s] (4.15)."""
-        time = as_scalar(t, "t")
-        tz = min(max(time, self.start_time), self.end_time)
-        linear = np.empty((3, 3))  # rows: position, velocity, acceleration
-        linear[:, :2] = self.horizontal.sample_rows(
-            min(max(time, self.horizontal_start), self.horizontal_end)
-        )
-        linear[:, 2] = self.vertical.sample_rows(tz)[:, 0]
-        if not self.horizontal_start <= time <= self.horizontal_end:
-            linear[1:, :2] = 0.0  # resting before or after the horizontal motion
-        if not self.start_time <= time <= self.end_time:
-            linear[1:, 2] = 0.0
-        if time > self.end_time and self.touchdown_speed > 0.0:  # on down to the ground
-            v_td = self.touchdown_speed
-            linear[:, 2] = (linear[0, 2] - v_td * (time - self.end_time), -v_td, 0.0)
-        return SwingReference(linear[0], linear[1], linear[2], self.orientation.evaluate(tz))
+        """Return the sole reference at time ``t`` [s] (4.15), evaluated by the core."""
+        linear, orientation = self._curve.evaluate(as_scalar(t, "t"))
+        return SwingReference(linear[0], linear[1], linear[2], QuaternionPoint(*orientation))
 
 
 def _horizontal(t0: float, start: Sequence[FloatArray], t1: float, end: FloatArray) -> Polynomial:

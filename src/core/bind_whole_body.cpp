@@ -15,6 +15,7 @@
 #include "daqp_qp.hpp"
 #include "numpy.hpp"
 #include "rigid_body.hpp"
+#include "swing.hpp"
 #include "walking.hpp"
 #include "whole_body_qp.hpp"
 
@@ -253,6 +254,43 @@ void bind_whole_body(nb::module_& m) {
         "reference"_a, "k_p"_a, "k_d"_a);
   m.def("com_wrench_target", &com_wrench_target, "force"_a, "centroidal"_a, "velocity"_a,
         "gain"_a);
+
+  // A swing's reference (footfall.whole_body.SwingTrajectory): polynomials as
+  // (coefficients, offset, scale), times [start, end, horizontal start, horizontal end],
+  // the orientation spline's two times and waypoints (2 × 4).
+  nb::class_<SwingCurve>(m, "SwingCurve")
+      .def(
+          "__init__",
+          [](SwingCurve* self, const Matrix& horizontal, double horizontal_offset,
+             double horizontal_scale, const Matrix& vertical, double vertical_offset,
+             double vertical_scale, const Eigen::Vector4d& times,
+             const Eigen::Vector2d& orientation_times, const Ref<Matrix>& waypoints,
+             double touchdown_speed) {
+            if (waypoints.rows() != 2 || waypoints.cols() != 4)
+              throw InvalidInput("a swing's orientation has two waypoints (2 × 4)");
+            new (self) SwingCurve({horizontal, horizontal_offset, horizontal_scale},
+                                  {vertical, vertical_offset, vertical_scale}, times[0], times[1],
+                                  times[2], times[3], orientation_times[0], orientation_times[1],
+                                  waypoints.row(0).transpose(), waypoints.row(1).transpose(),
+                                  touchdown_speed);
+          },
+          "horizontal"_a, "horizontal_offset"_a, "horizontal_scale"_a, "vertical"_a,
+          "vertical_offset"_a, "vertical_scale"_a, "times"_a, "orientation_times"_a,
+          "waypoints"_a, "touchdown_speed"_a)
+      // [position; velocity; acceleration] (3 × 3) and [ζ; ζ̇; ζ̈] (3 × 4) at t.
+      .def(
+          "evaluate",
+          [](const SwingCurve& curve, double t) {
+            const FrameTarget target = curve.evaluate(t);
+            Matrix3 linear;
+            linear << target.position.transpose(), target.velocity.transpose(),
+                target.acceleration.transpose();
+            Eigen::Matrix<double, 3, 4, Eigen::RowMajor> orientation;
+            orientation << target.orientation.zeta.transpose(),
+                target.orientation.zeta_dot.transpose(), target.orientation.zeta_ddot.transpose();
+            return nb::make_tuple(numpy(linear), numpy(orientation));
+          },
+          "t"_a);
 
   nb::class_<WholeBodyQp>(m, "WholeBodyQp")
       .def(

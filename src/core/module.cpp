@@ -76,6 +76,7 @@ NB_MODULE(_core, m) {
   m.doc() = "The compiled per-tick formulas of footfall's controllers.";
   m.attr("daqp_version") = FOOTFALL_DAQP_VERSION;  // of the C solver compiled in
   m.attr("UNIT_NORM_TOLERANCE") = kUnitNormTolerance;
+  m.attr("MIN_PROJECTION_NORM") = kMinProjectionNorm;
   // A formula's bad input is footfall's own error (imported when raised: footfall imports
   // this module).
   nb::register_exception_translator([](const std::exception_ptr& error, void*) {

@@ -29,6 +29,10 @@ Vector4 quaternion_transposed_product(const Vector4& a, const Vector4& b);
 Vector3 angular_acceleration(const Vector4& zeta, const Vector4& zeta_dot,
                              const Vector4& zeta_ddot);
 
+// Below this norm the direction of a non-unit quaternion, and so its projection onto the
+// unit sphere, is lost (footfall.math.quaternion_spline's bound, and the swings').
+inline constexpr double kMinProjectionNorm = 1e-3;
+
 // A non-unit quaternion and its derivatives projected onto the unit sphere (3.26), (3.28)
 // and ζ̈ with the tangential term (3.30) lacks (footfall.math.quaternion_spline); nullopt
 // when ‖ζ_NU‖ is below ``min_norm``.
