@@ -109,6 +109,19 @@ def test_friction_pyramids_and_torque_limits_hold(robot: RobotModel) -> None:
         assert f_t <= mu * f_n + 1e-6  # the pyramid lies inside the cone
 
 
+def test_the_contact_force_is_the_force_of_the_contact_wrenches(robot: RobotModel) -> None:
+    q, v = perturbed_state(robot)
+    robot.update(q, v)
+    wbc = standard_controller(robot)
+    result = standing_solve(wbc, 0.25 * robot.total_mass * 9.81)
+    summed = np.sum([wrench[:3] for wrench in result.wrenches.values()], axis=0)
+    np.testing.assert_array_equal(result.contact_force, summed)
+    # The force rows of the CoM wrench map (4.4) applied to ρ: the same sum, formed apart.
+    com_wrench = wbc.controller.build(BOTH).maps.com_wrench
+    np.testing.assert_allclose(result.contact_force, com_wrench[:3] @ result.forces, atol=1e-9)
+    assert result.contact_force[2] > 0.5 * robot.total_mass * 9.81  # it carries the robot
+
+
 def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: RobotModel) -> None:
     q = robot.reference_configuration
     robot.update(q, np.zeros(robot.nv))

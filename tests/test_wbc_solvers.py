@@ -147,6 +147,7 @@ def test_after_a_failure_the_controller_sends_the_last_torques_clipped(robot: Ro
     np.testing.assert_array_equal(again.torques, good.torques)  # within the limits already
     assert again.wrenches == {}
     np.testing.assert_array_equal(again.forces, 0.0)
+    np.testing.assert_array_equal(again.contact_force, 0.0)
 
 
 def test_a_new_backend_is_a_subclass_and_nothing_else() -> None:

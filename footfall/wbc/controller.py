@@ -132,6 +132,8 @@ class WbcResult:
     wrenches
         Per active contact, by its frame's name, the contact wrench [force; moment about
         the sole origin] (world axes) [N, N m]; empty after a failure.
+    contact_force
+        The sum of the contact forces [N] (world), shape (3,); zero after a failure.
     accelerations
         q̈ (4.7) of the solution (q̈_MB after a failure).
     solve_time
@@ -147,19 +149,12 @@ class WbcResult:
     torques: FloatArray
     forces: FloatArray
     wrenches: dict[str, FloatArray]
+    contact_force: FloatArray
     accelerations: FloatArray
     solve_time: float
     status: SolveStatus
     message: str = ""
     joint_limits_relaxed: bool = False
-
-    @property
-    def contact_force(self) -> FloatArray:
-        """Return the sum of the contact forces [N] (world), shape (3,); zero after a failure."""
-        total = np.zeros(3)
-        for wrench in self.wrenches.values():
-            total += wrench[:3]
-        return total
 
 
 class WbcProblem(NamedTuple):
@@ -327,6 +322,7 @@ class WholeBodyController:
                 np.clip(self._last_torques, -limit, limit),
                 np.zeros(n_rho),
                 {},
+                np.zeros(3),
                 qp.dynamics()[1],
                 solution.solve_time,
                 solution.status,
@@ -334,11 +330,12 @@ class WholeBodyController:
             )
         u = solution.u
         self._last_torques = u[:n_act].copy()
-        accelerations, wrenches = qp.outcome(u)
+        accelerations, wrenches, contact_force = qp.outcome(u)
         return WbcResult(
             u[:n_act],
             u[n_act:],
             dict(zip(active, wrenches, strict=True)),
+            contact_force,
             accelerations,
             solution.solve_time,
             solution.status,

@@ -216,13 +216,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
             if goal is None or side in command.stance:
                 self._swings.pop(side, None)
                 continue
-            reference = self._swing(t, side, goal, command.heading).reference(t)
-            references[self._soles[side]] = FrameReference(
-                reference.position,
-                reference.velocity,
-                reference.acceleration,
-                reference.orientation,
-            )
+            references[self._soles[side]] = self._swing(t, side, goal, command.heading).reference(t)
         references[robot.description.torso_frame] = self._torso_reference(t)
         if command.frame_targets:
             unknown = command.frame_targets.keys() - self._frame_tasks.keys()

@@ -46,6 +46,7 @@ from footfall.math import (
     QuaternionSpline,
     from_axis_angle,
 )
+from footfall.wbc import FrameReference
 
 HORIZONTAL_DELAYS = (0.0, 0.1, 0.2, 0.3)
 """Shares of the swing time by which the horizontal motion may start late and end early;
@@ -82,8 +83,8 @@ def heading(rotation: FloatArray) -> float:
 
 
 @dataclass(frozen=True)
-class SwingReference:
-    """The sole's reference at one instant.
+class SwingReference(FrameReference):
+    """The sole's reference at one instant: a frame task's reference with every part set.
 
     Position [m], velocity [m/s] and acceleration [m/s²] of the sole origin (world), and
     the sole's orientation with its rates.

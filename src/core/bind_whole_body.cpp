@@ -339,8 +339,8 @@ void bind_whole_body(nb::module_& m) {
            "per_input_change"_a)
       .def(
           "problem",
-          [](const WholeBodyQp& qp, bool joint_limits) {
-            QpMatrices p = qp.problem(joint_limits);
+          [](WholeBodyQp& qp, bool joint_limits) {
+            QpMatrices p = qp.problem(joint_limits);  // a copy, Python's own
             return nb::make_tuple(numpy(std::move(p.H)), numpy(std::move(p.f)),
                                   numpy(std::move(p.lower)), numpy(std::move(p.upper)),
                                   numpy(std::move(p.A)), numpy(std::move(p.a_lower)),
@@ -348,13 +348,11 @@ void bind_whole_body(nb::module_& m) {
           },
           "joint_limits"_a)
       // The same QP solved by a DAQP workspace where it is built: H, A and their bounds stay
-      // in C++ (DaqpWorkspace.solve's result).
+      // in C++ (DaqpWorkspace.solve's result), and the workspace takes H and A without a copy.
       .def(
           "solve_daqp",
-          [](const WholeBodyQp& qp, DaqpWorkspace& workspace, bool joint_limits) {
-            const QpMatrices p = qp.problem(joint_limits);
-            QpOutcome outcome = workspace.solve(p.H, p.f, p.lower, p.upper, p.A, p.a_lower,
-                                                p.a_upper);
+          [](WholeBodyQp& qp, DaqpWorkspace& workspace, bool joint_limits) {
+            QpOutcome outcome = workspace.solve(qp.problem(joint_limits));
             return nb::make_tuple(outcome.exitflag, numpy(std::move(outcome.u)),
                                   outcome.iterations, outcome.seconds);
           },
@@ -382,7 +380,8 @@ void bind_whole_body(nb::module_& m) {
              const InputDynamics& dynamics = qp.dynamics();
              return nb::make_tuple(numpy(dynamics.Q), numpy(dynamics.multibody_acceleration));
            })
-      // q̈ = q̈_MB + Q u (4.7) and each active contact's wrench B_w ρ_contact, for a solution u.
+      // q̈ = q̈_MB + Q u (4.7), each active contact's wrench B_w ρ_contact and the sum of
+      // their forces, for a solution u.
       .def(
           "outcome",
           [](const WholeBodyQp& qp, const Ref<Vector>& u) {
@@ -391,12 +390,15 @@ void bind_whole_body(nb::module_& m) {
             Vector accelerations = dynamics.multibody_acceleration;
             accelerations.noalias() += dynamics.Q * u;
             nb::list wrenches;
+            Vector3 force = Vector3::Zero();
             Eigen::Index start = qp.n_act();
             for (const Matrix& basis : qp.maps().sole_wrenches) {
-              wrenches.append(numpy(Vector(basis * u.segment(start, basis.cols()))));
+              Vector wrench = basis * u.segment(start, basis.cols());
+              force += wrench.head<3>();
+              wrenches.append(numpy(std::move(wrench)));
               start += basis.cols();
             }
-            return nb::make_tuple(numpy(std::move(accelerations)), wrenches);
+            return nb::make_tuple(numpy(std::move(accelerations)), wrenches, numpy(force));
           },
           "u"_a);
 }

@@ -24,10 +24,30 @@ QpOutcome DaqpWorkspace::solve(const Ref<Matrix>& H, const Ref<Vector>& f,
                                const Ref<Matrix>& A, const Ref<Vector>& a_lower,
                                const Ref<Vector>& a_upper) {
   const auto start = std::chrono::steady_clock::now();
-  const Eigen::Index n = H.rows(), m_general = A.rows(), m = n + m_general;
-  const bool fresh = work_ == nullptr || H_.rows() != n || A_.rows() != m_general;
   H_ = H;
   A_ = A;
+  return solve_loaded(f, lower, upper, a_lower, a_upper, start);
+}
+
+QpOutcome DaqpWorkspace::solve(QpMatrices& problem) {
+  const auto start = std::chrono::steady_clock::now();
+  H_.swap(problem.H);
+  A_.swap(problem.A);
+  return solve_loaded(problem.f, problem.lower, problem.upper, problem.a_lower, problem.a_upper,
+                      start);
+}
+
+QpOutcome DaqpWorkspace::solve_loaded(const Ref<Vector>& f, const Ref<Vector>& lower,
+                                      const Ref<Vector>& upper, const Ref<Vector>& a_lower,
+                                      const Ref<Vector>& a_upper,
+                                      std::chrono::steady_clock::time_point start) {
+  const Eigen::Index n = H_.rows(), m_general = A_.rows(), m = n + m_general;
+  if (H_.cols() != n || f.size() != n || lower.size() != n || upper.size() != n ||
+      (m_general > 0 && A_.cols() != n) || a_lower.size() != m_general ||
+      a_upper.size() != m_general)
+    throw InvalidInput("QP matrices of inconsistent sizes");
+  // DAQP's workspace holds the dimensions it was set up for: others start it afresh.
+  const bool fresh = work_ == nullptr || problem_.n != n || problem_.m != m;
   f_ = -f;  // DAQP minimises ½ xᵀHx + fᵀx
   upper_.resize(m);
   lower_.resize(m);

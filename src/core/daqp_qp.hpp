@@ -1,6 +1,8 @@
 // A warm-started DAQP workspace for the whole-body QP (thesis (4.30)–(4.31)).
 #pragma once
 
+#include <chrono>
+
 #include "wbc.hpp"
 
 extern "C" {
@@ -30,9 +32,17 @@ class DaqpWorkspace {
   QpOutcome solve(const Ref<Matrix>& H, const Ref<Vector>& f, const Ref<Vector>& lower,
                   const Ref<Vector>& upper, const Ref<Matrix>& A, const Ref<Vector>& a_lower,
                   const Ref<Vector>& a_upper);
+  // The same for a problem whose H and A it takes, handing back its previous buffers in
+  // their place (of the same sizes while the dimensions stay: a builder reuses them).
+  QpOutcome solve(QpMatrices& problem);
   void reset();  // the next solve starts cold
 
  private:
+  // The solve of the problem whose H_ and A_ are in place (``start``: when it began).
+  QpOutcome solve_loaded(const Ref<Vector>& f, const Ref<Vector>& lower, const Ref<Vector>& upper,
+                         const Ref<Vector>& a_lower, const Ref<Vector>& a_upper,
+                         std::chrono::steady_clock::time_point start);
+
   DAQPWorkspace* work_ = nullptr;
   DAQPProblem problem_{};
   bool solved_ = false;  // DAQP's working set is current

@@ -97,29 +97,39 @@ Eigen::Matrix<double, 6, 1> com_wrench_target(const Vector3& force, const Ref<Ma
   return target;
 }
 
-Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
-                   const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization) {
+void assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
+              const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization,
+              StackedRows& stacked, Matrix& H, Vector& f) {
   const Eigen::Index n = regularization.size();
   Eigen::Index total = 0;
   for (const auto& D : maps) total += D.rows();
   // The rows √W_i D_i and targets √W_i d_i stacked as S and s: H = SᵀS + W_reg is one
   // symmetric rank-k update (half the products of summing D_iᵀ W_i D_i), f = Sᵀs.
-  Matrix scaled(total, n);
-  Vector target(total);
+  Matrix& scaled = stacked.rows;
+  scaled.resize(total, n);
+  stacked.targets.resize(total);
   Eigen::Index row = 0;
   for (std::size_t i = 0; i < maps.size(); ++i) {
     const Eigen::Index k = maps[i].rows();
     if ((weights[i].array() < 0.0).any()) throw InvalidInput("task weights must be >= 0");
     const Vector root = weights[i].cwiseSqrt();
     scaled.middleRows(row, k).noalias() = root.asDiagonal() * maps[i];
-    target.segment(row, k) = root.cwiseProduct(targets[i]);
+    stacked.targets.segment(row, k) = root.cwiseProduct(targets[i]);
     row += k;
   }
-  Objective objective{Matrix::Zero(n, n), Vector(n)};
-  objective.H.diagonal() = regularization;  // (4.28): W_reg on the diagonal
-  objective.H.selfadjointView<Eigen::Lower>().rankUpdate(scaled.transpose());
-  objective.H.triangularView<Eigen::StrictlyUpper>() = objective.H.transpose();
-  objective.f.noalias() = scaled.transpose() * target;
+  H.setZero(n, n);
+  H.diagonal() = regularization;  // (4.28): W_reg on the diagonal
+  H.selfadjointView<Eigen::Lower>().rankUpdate(scaled.transpose());
+  H.triangularView<Eigen::StrictlyUpper>() = H.transpose();
+  f.resize(n);
+  f.noalias() = scaled.transpose() * stacked.targets;
+}
+
+Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
+                   const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization) {
+  StackedRows stacked;
+  Objective objective;
+  assemble(maps, targets, weights, regularization, stacked, objective.H, objective.f);
   return objective;
 }
 

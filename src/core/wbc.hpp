@@ -88,7 +88,27 @@ struct Objective {
   Vector f;
 };
 
-// (4.28)–(4.30): H = Σ D_iᵀ W_i D_i + W_reg, f = Σ D_iᵀ W_i d_i.
+// min ½ uᵀHu − fᵀu  s.t.  lower ≤ u ≤ upper,  a_lower ≤ A u ≤ a_upper.
+struct QpMatrices {
+  Matrix H;
+  Vector f, lower, upper;
+  Matrix A;
+  Vector a_lower, a_upper;
+};
+
+// The rows √W_i D_i and targets √W_i d_i of every task stacked, which assemble() forms H
+// and f from (kept between ticks, so that their buffers are reused).
+struct StackedRows {
+  Matrix rows;
+  Vector targets;
+};
+
+// (4.28)–(4.30): H = Σ D_iᵀ W_i D_i + W_reg, f = Σ D_iᵀ W_i d_i, written into H and f
+// (whose buffers are reused where their sizes match) through ``stacked``.
+void assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
+              const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization,
+              StackedRows& stacked, Matrix& H, Vector& f);
+// The same, into new buffers.
 Objective assemble(const std::vector<Ref<Matrix>>& maps, const std::vector<Ref<Vector>>& targets,
                    const std::vector<Ref<Vector>>& weights, const Ref<Vector>& regularization);
 

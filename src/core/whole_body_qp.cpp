@@ -121,7 +121,7 @@ const TaskRows& WholeBodyQp::rows(std::size_t block) const {
   return rows_[block];
 }
 
-QpMatrices WholeBodyQp::problem(bool joint_limits) const {
+QpMatrices& WholeBodyQp::problem(bool joint_limits) {
   if (count_ == 0) throw InvalidInput("a QP needs at least one task");
   const Eigen::Index n = n_u(), n_rho = n - n_act_;
   Vector regularization(n);  // (4.28)
@@ -137,12 +137,18 @@ QpMatrices WholeBodyQp::problem(bool joint_limits) const {
     targets.emplace_back(rows_[i].d);
     weights.emplace_back(rows_[i].weights);
   }
-  Objective objective = assemble(maps, targets, weights, regularization);
-  QpMatrices qp{std::move(objective.H), std::move(objective.f), Vector(n), Vector(n),
-                Matrix(0, n), Vector(0), Vector(0)};
+  QpMatrices& qp = qp_;
+  assemble(maps, targets, weights, regularization, stacked_, qp.H, qp.f);
+  qp.lower.resize(n);
+  qp.upper.resize(n);
   qp.lower << -torque_limits_, Vector::Zero(n_rho);
   qp.upper << torque_limits_, Vector::Constant(n_rho, max_contact_force_);
-  if (!joint_limits) return qp;
+  if (!joint_limits) {
+    qp.A.resize(0, n);
+    qp.a_lower.resize(0);
+    qp.a_upper.resize(0);
+    return qp;
+  }
   // (3.11)–(3.12) on q̈_act = q̈_MB,act + Q_act u.
   const AccelerationBounds bounds =
       acceleration_bounds(model_.configuration().tail(n_act_), model_.velocity().tail(n_act_),

@@ -25,14 +25,6 @@ struct ContactSpec {
   double weight;
 };
 
-// min ½ uᵀHu − fᵀu  s.t.  lower ≤ u ≤ upper,  a_lower ≤ A u ≤ a_upper.
-struct QpMatrices {
-  Matrix H;
-  Vector f, lower, upper;
-  Matrix A;
-  Vector a_lower, a_upper;
-};
-
 class WholeBodyQp {
  public:
   // The regularization weights (4.28) of torques and forces, τ_max per joint (infinite: no
@@ -70,8 +62,9 @@ class WholeBodyQp {
                         const Ref<Vector>& weights);
 
   // (4.30)–(4.31); with ``joint_limits``, the joint accelerations q̈_act = q̈_MB,act + Q_act u
-  // bounded by the attractors of the joints' limits (3.9)–(3.12) at the model's state.
-  QpMatrices problem(bool joint_limits) const;
+  // bounded by the attractors of the joints' limits (3.9)–(3.12) at the model's state. The
+  // matrices are this builder's (their buffers reused tick after tick) until the next call.
+  QpMatrices& problem(bool joint_limits);
 
   Eigen::Index n_act() const { return n_act_; }
   Eigen::Index n_u() const { return n_act_ + maps_.com_wrench.cols(); }
@@ -94,6 +87,8 @@ class WholeBodyQp {
   InputDynamics dynamics_;
   std::vector<TaskRows> rows_;  // the first count_ are this tick's, in the order added
   std::size_t count_ = 0;
+  StackedRows stacked_;  // problem()'s buffers
+  QpMatrices qp_;
 };
 
 }  // namespace footfall

@@ -106,6 +106,7 @@ class FrameTask(Task):
         self.name = frame if name is None else name
         self.frame = frame
         self._axes = axes
+        self._rows = axes.value.start, axes.value.stop - axes.value.start  # first, count
         self.weight = weight
         k_p, k_d = pole_placement_gains(poles)  # negative gains, (4.16)
         quaternion = QuaternionGains.from_poles(*poles)
@@ -124,8 +125,7 @@ class FrameTask(Task):
 
     @weight.setter
     def weight(self, weight: npt.ArrayLike) -> None:
-        axes = self._axes.value
-        weights = task_weights(weight, axes.stop - axes.start).copy()
+        weights = task_weights(weight, self._rows[1]).copy()
         weights.flags.writeable = False  # checked once, read by every tick
         self._weights = weights
 
@@ -154,11 +154,10 @@ class FrameTask(Task):
         reference = self.reference
         if reference is None:
             return False
-        axes = self.axes.value
-        count = axes.stop - axes.start
+        first, count = self._rows
         qp.add_frame_task(
             context.robot.frame_id(self.frame),
-            axes.start,
+            first,
             count,
             reference,
             self._gains,
@@ -172,15 +171,13 @@ class FrameTask(Task):
         reference = self.reference
         if reference is None:
             return None
-        axes = self.axes.value
         placement = robot.frame_placement(self.frame)
         velocity = robot.frame_jacobian(self.frame) @ robot.v
         return _core.frame_task_acceleration(
             placement.rotation,
             placement.translation,
             velocity,
-            axes.start,
-            axes.stop - axes.start,
+            *self._rows,
             reference,
             self._gains,
             self.name,
