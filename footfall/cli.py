@@ -92,7 +92,7 @@ def _simulate(args: argparse.Namespace) -> int:
         progress.done()
     written = result.save(out_dir, plots=not args.no_plots)
     if settings is not None:  # drawn from the log, as replay does
-        written += _video(result.log, out_dir / f"{scenario.name}.mp4", settings)
+        written += _video(result.log, out_dir / f"{scenario.name}.mp4", settings, args.quiet)
     metrics = result.metrics
     _print_metrics(metrics)
     if isinstance(metrics.get("per_step"), dict):
@@ -107,16 +107,22 @@ def _video_settings(args: argparse.Namespace) -> VideoSettings:
     from footfall.sim.video import VideoSettings, parse_resolution
 
     width, height = parse_resolution(args.resolution)
-    return VideoSettings(args.camera, width, height, args.fps)
+    return VideoSettings(args.camera, width, height, args.fps, args.video_quality)
 
 
-def _video(log: Mapping[str, Any], path: Path, settings: VideoSettings) -> list[Path]:
+def _video(
+    log: Mapping[str, Any], path: Path, settings: VideoSettings, quiet: bool = False
+) -> list[Path]:
     """Render a whole-body run's video from its log with the command's camera options."""
+    from footfall.progress import RunProgress
     from footfall.sim.replay import WORLD_KEY, render_video
 
     if WORLD_KEY not in log:  # lost at the first tick: nothing to show
         return []
-    video = render_video(log, path, settings)
+    progress = None if quiet else RunProgress(float(log["time"][-1]), action="rendering video")
+    video = render_video(log, path, settings, progress)
+    if progress is not None and video is not None:
+        progress.done()
     return [] if video is None else [video]
 
 
@@ -170,7 +176,7 @@ def _replay(args: argparse.Namespace) -> int:
 
 
 def _add_video_options(sub: argparse.ArgumentParser) -> None:
-    from footfall.sim.video import CAMERAS
+    from footfall.sim.video import CAMERAS, QUALITIES
 
     sub.add_argument(
         "--camera",
@@ -188,6 +194,13 @@ def _add_video_options(sub: argparse.ArgumentParser) -> None:
         type=float,
         default=30.0,
         help="video frames per simulated second (default: %(default)s)",
+    )
+    sub.add_argument(
+        "--video-quality",
+        choices=QUALITIES,
+        default="auto",
+        help="video shadows, reflections and antialiasing: full, fast (none) or auto (fast "
+        "where OpenGL draws in software, without a GPU; default)",
     )
 
 

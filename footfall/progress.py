@@ -49,6 +49,8 @@ class RunProgress:
         Rewrite one line; default: whether ``stream`` is a terminal.
     clock
         Wall clock [s] (tests pass their own).
+    action
+        What it reports on (``rendering video`` for a video drawn from a run's log).
     """
 
     def __init__(
@@ -57,8 +59,10 @@ class RunProgress:
         stream: TextIO | None = None,
         terminal: bool | None = None,
         clock: Callable[[], float] = time.perf_counter,
+        action: str = "simulating",
     ) -> None:
         self.simulated = simulated
+        self.action = action
         self.stream = stream or sys.stdout
         self.terminal = self.stream.isatty() if terminal is None else terminal
         self._clock = clock
@@ -68,7 +72,7 @@ class RunProgress:
 
     def _text(self, fraction: float) -> str:
         elapsed = self._clock() - self._start
-        text = f"  simulating ... {100 * fraction:3.0f} %"
+        text = f"  {self.action} ... {100 * fraction:3.0f} %"
         if fraction <= 0.0 or elapsed <= 0.0:
             return text
         factor = fraction * self.simulated / elapsed
@@ -96,7 +100,7 @@ class RunProgress:
         end = "\r" if self.terminal else ""
         clear = "\033[K" if self.terminal else ""
         print(
-            f"{end}  simulating ... done in {format_duration(elapsed)}{factor}{clear}",
+            f"{end}  {self.action} ... done in {format_duration(elapsed)}{factor}{clear}",
             file=self.stream,
             flush=True,
         )

@@ -111,6 +111,18 @@ def test_progress_prints_plain_lines_with_rate_and_time_left_off_a_terminal() ->
     assert lines[-1].startswith("  simulating ... done in")
 
 
+def test_progress_names_what_it_reports_on() -> None:
+    stream = io.StringIO()
+    progress = RunProgress(
+        4.0, stream=stream, terminal=False, clock=Clock(), action="rendering video"
+    )
+    progress(0.5)
+    progress.done()
+    lines = stream.getvalue().splitlines()
+    assert lines[0].startswith("  rendering video ...  50 % (2 / 4 s simulated")
+    assert lines[-1].startswith("  rendering video ... done in")
+
+
 def test_trial_progress_counts_trials_with_elapsed_and_left() -> None:
     stream = io.StringIO()
     trials = TrialProgress(4, stream=stream, clock=Clock())

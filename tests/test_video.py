@@ -20,6 +20,7 @@ def test_resolutions_are_read_as_width_by_height() -> None:
         ({"width": 0}, "positive size"),
         ({"fps": 0.0}, "positive size and frame rate"),
         ({"fps": float("nan")}, "positive size and frame rate"),
+        ({"quality": "best"}, "unknown video quality 'best'; known: auto, full, fast"),
     ],
 )
 def test_bad_video_settings_are_refused_by_name(fields: dict[str, object], message: str) -> None:
@@ -51,3 +52,51 @@ def test_the_side_camera_sees_walking_along_x_go_left_to_right() -> None:
     forward = np.array([np.cos(az) * np.cos(el), np.sin(az) * np.cos(el), np.sin(el)])
     right = np.cross(forward, [0.0, 0.0, 1.0])
     assert right[0] > 0.99 * np.linalg.norm(right)
+
+
+DRAW_EACH_QUALITY = """
+import json, mujoco, numpy as np
+from footfall.sim.video import FrameRenderer, VideoSettings, software_rendered
+SCENE = (
+    "<mujoco><worldbody><light pos='0 0 3' castshadow='true'/>"
+    "<geom type='plane' size='2 2 0.1'/><body pos='0 0 0.5'><freejoint/>"
+    "<geom type='box' size='0.1 0.1 0.1' rgba='1 0 0 1'/></body></worldbody></mujoco>"
+)
+out = {}
+for quality in ('full', 'fast', 'auto'):
+    model = mujoco.MjModel.from_xml_string(SCENE)
+    samples = int(model.vis.quality.offsamples)
+    try:
+        renderer = FrameRenderer(model, VideoSettings(width=64, height=48, quality=quality))
+    except Exception as error:  # as open_renderer: no offscreen OpenGL context
+        print(json.dumps({'skip': f'{type(error).__name__}: {error}'}))
+        raise SystemExit
+    frame = renderer.render(model.qpos0)
+    out[quality] = [renderer.fast, software_rendered(), samples,
+                    int(model.vis.quality.offsamples), list(frame.shape), int(np.ptp(frame))]
+    renderer.close()
+print(json.dumps(out))
+"""
+
+
+def test_a_fast_video_is_drawn_without_multisampling_and_a_full_one_with() -> None:
+    # In a process of its own: MuJoCo picks its OpenGL backend once, from MUJOCO_GL.
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "MUJOCO_GL": "egl"}
+    done = subprocess.run(
+        [sys.executable, "-c", DRAW_EACH_QUALITY], env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    drawn = json.loads(done.stdout.strip().splitlines()[-1])
+    if "skip" in drawn:
+        pytest.skip(f"no offscreen OpenGL renderer: {drawn['skip']}")
+    for quality, (fast, software, samples, kept, shape, spread) in drawn.items():
+        assert fast is (quality == "fast" or (quality == "auto" and software)), quality
+        assert samples > 0  # MuJoCo's default multisampling, which a fast video gives up
+        assert kept == (0 if fast else samples), quality
+        assert shape == [48, 64, 3]
+        assert spread > 0  # the box and the floor, not a blank frame

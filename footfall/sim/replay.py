@@ -17,7 +17,7 @@ import json
 import os
 import time
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -215,12 +215,16 @@ class Replay:
 
 
 def render_video(
-    log: Mapping[str, FloatArray], path: Path, settings: VideoSettings | None = None
+    log: Mapping[str, FloatArray],
+    path: Path,
+    settings: VideoSettings | None = None,
+    progress: Callable[[float], None] | None = None,
 ) -> Path | None:
     """Write the video of a logged run to ``path``; return the file (None: no renderer).
 
     Frame n shows the first logged tick at or after n / fps
-    (:meth:`~footfall.sim.video.VideoRecorder.capture`).
+    (:meth:`~footfall.sim.video.VideoRecorder.capture`). ``progress`` is told the share of
+    the log drawn after each frame.
 
     Raises
     ------
@@ -232,9 +236,11 @@ def render_video(
     recorder = open_video(model, path, settings)
     if recorder is None:
         return None
+    ticks = len(replay.time)
     try:
         for tick, t in enumerate(replay.time):
-            recorder.capture(float(t), replay.qpos(bridge, tick))
+            if recorder.capture(float(t), replay.qpos(bridge, tick)) and progress is not None:
+                progress((tick + 1) / ticks)
     finally:
         recorder.close()
     return recorder.path

@@ -9,6 +9,10 @@ without video.
 Frames show poses, not physics: :class:`FrameRenderer` sets a model's ``qpos`` in its own
 ``MjData`` and runs ``mj_forward``, so a simulation's video can be drawn during the run or
 afterwards from its log (:mod:`footfall.sim.replay`) alike.
+
+Without a GPU, Mesa draws in software (llvmpipe), where shadows, reflections and
+multisampling are most of a frame's cost: :attr:`VideoSettings.quality` ``"auto"`` leaves
+them out there and keeps them on a GPU.
 """
 
 from __future__ import annotations
@@ -54,6 +58,14 @@ CAMERAS = {
 (walking along +x goes left to right), ``front`` facing it, ``top`` from above."""
 
 
+QUALITIES = ("auto", "full", "fast")
+"""Video qualities: ``full`` draws MuJoCo's shadows and reflections with the model's
+multisampling, ``fast`` none of them, ``auto`` fast where OpenGL draws in software."""
+
+SOFTWARE_RENDERERS = ("llvmpipe", "softpipe", "swrast")
+"""Names in ``GL_RENDERER`` of Mesa's software rasterizers (no GPU)."""
+
+
 @dataclass(frozen=True)
 class VideoSettings:
     """What a video shows and how it is sampled.
@@ -66,21 +78,28 @@ class VideoSettings:
         Frame size [pixels].
     fps
         Frames per second of simulated time [1/s].
+    quality
+        One of :data:`QUALITIES`.
 
     Raises
     ------
     InvalidInputError
-        An unknown camera, or a size or rate that is not positive.
+        An unknown camera or quality, or a size or rate that is not positive.
     """
 
     camera: str = "follow"
     width: int = 640
     height: int = 480
     fps: float = 30.0
+    quality: str = "auto"
 
     def __post_init__(self) -> None:
         if self.camera not in CAMERAS:
             raise InvalidInputError(f"unknown camera {self.camera!r}; known: {', '.join(CAMERAS)}")
+        if self.quality not in QUALITIES:
+            raise InvalidInputError(
+                f"unknown video quality {self.quality!r}; known: {', '.join(QUALITIES)}"
+            )
         if self.width <= 0 or self.height <= 0 or not self.fps > 0:
             raise InvalidInputError(
                 f"a video needs a positive size and frame rate, not {self.width}×{self.height} "
@@ -111,8 +130,29 @@ def aim(camera: mujoco.MjvCamera, view: str, body: int = 1) -> None:
     camera.distance = chosen.distance
 
 
+def software_rendered() -> bool:
+    """Return whether the current OpenGL context draws in software (Mesa's rasterizers).
+
+    False where the context does not say (a video is then drawn in full).
+    """
+    try:
+        from OpenGL import GL  # PyOpenGL, which mujoco requires
+
+        renderer = GL.glGetString(GL.GL_RENDERER) or b""
+    except Exception:  # PyOpenGL's errors are its own classes; any of them: unknown
+        return False
+    return any(name in renderer.decode(errors="replace") for name in SOFTWARE_RENDERERS)
+
+
 class FrameRenderer:
-    """Draws a model at given joint positions, with its own data (no physics is run)."""
+    """Draws a model at given joint positions, with its own data (no physics is run).
+
+    Attributes
+    ----------
+    fast
+        Whether it draws without shadows, reflections and multisampling
+        (:attr:`VideoSettings.quality`).
+    """
 
     def __init__(self, model: mujoco.MjModel, settings: VideoSettings) -> None:
         # The offscreen buffer must hold the frame; its size is display-only state.
@@ -120,6 +160,20 @@ class FrameRenderer:
         model.vis.global_.offheight = max(model.vis.global_.offheight, settings.height)
         self.model, self.settings = model, settings
         self._renderer = mujoco.Renderer(model, height=settings.height, width=settings.width)
+        # The renderer's context is current: its GL_RENDERER says whether a GPU draws.
+        self.fast = settings.quality == "fast" or (
+            settings.quality == "auto" and software_rendered()
+        )
+        if self.fast:
+            if model.vis.quality.offsamples:  # the offscreen buffer is made with them
+                self._renderer.close()
+                model.vis.quality.offsamples = 0
+                self._renderer = mujoco.Renderer(
+                    model, height=settings.height, width=settings.width
+                )
+            flags = self._renderer.scene.flags
+            flags[mujoco.mjtRndFlag.mjRND_SHADOW] = False
+            flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = False
         self._data = mujoco.MjData(model)
         self._camera = mujoco.MjvCamera()
         aim(self._camera, settings.camera)
@@ -139,10 +193,16 @@ class FrameRenderer:
 def open_renderer(model: mujoco.MjModel, settings: VideoSettings) -> FrameRenderer | None:
     """Return a renderer, or None after saying why there is none (no OpenGL context)."""
     try:
-        return FrameRenderer(model, settings)
+        renderer = FrameRenderer(model, settings)
     except Exception as error:  # MuJoCo raises several types when no GL context exists
         print(f"  video skipped: no offscreen OpenGL renderer ({type(error).__name__}: {error})")
         return None
+    if renderer.fast and settings.quality == "auto":
+        print(
+            "  video: software OpenGL (no GPU), drawn without shadows, reflections and "
+            "antialiasing (quality 'full' draws them, several times slower)"
+        )
+    return renderer
 
 
 class VideoRecorder:
@@ -152,15 +212,16 @@ class VideoRecorder:
         self.path, self._renderer, self._writer = path, renderer, writer
         self._next_time = 0.0
 
-    def capture(self, time: float, qpos: npt.ArrayLike) -> None:
-        """Add the frame of the pose ``qpos`` at ``time`` [s] if a frame is due.
+    def capture(self, time: float, qpos: npt.ArrayLike) -> bool:
+        """Add the frame of the pose ``qpos`` at ``time`` [s] if a frame is due; say if one was.
 
         Frame n shows the first pose at or after n / fps.
         """
         if time + 1e-9 < self._next_time:
-            return
+            return False
         self._writer.append_data(self._renderer.render(qpos))
         self._next_time += 1.0 / self._renderer.settings.fps
+        return True
 
     def close(self) -> None:
         """Finish the file."""
