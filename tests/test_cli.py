@@ -39,6 +39,21 @@ def test_footfall_errors_become_an_exit_status(capsys: pytest.CaptureFixture[str
     assert "built-in ones are" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("command", [["simulate", "walk"], ["replay", "out/walk-talos"]])
+def test_the_video_options_reach_the_video_settings(command: list[str]) -> None:
+    from footfall.cli import _video_settings, build_parser
+
+    parser = build_parser()
+    default = _video_settings(parser.parse_args(command))
+    assert (default.quality, default.width, default.height) == ("auto", 640, 480)
+    chosen = _video_settings(
+        parser.parse_args([*command, "--video-quality", "fast", "--resolution", "320x240"])
+    )
+    assert (chosen.quality, chosen.width, chosen.height) == ("fast", 320, 240)
+    with pytest.raises(SystemExit):  # argparse names the choices
+        parser.parse_args([*command, "--video-quality", "best"])
+
+
 def test_scenarios_lists_the_built_in_ones(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["scenarios"]) == 0
     assert "crater" in capsys.readouterr().out

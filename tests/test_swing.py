@@ -1,9 +1,12 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
 from footfall.errors import InvalidInputError
 from footfall.footsteps import StairsTerrain
-from footfall.math import IDENTITY, rotation_angle, to_rotation_matrix
+from footfall.math import IDENTITY, QuaternionSpline, rotation_angle, to_rotation_matrix
+from footfall.wbc import FrameReference
 from footfall.whole_body import SwingTrajectory, heading, yaw_quaternion
 from footfall.whole_body.swing import FROZEN_BEFORE_TOUCHDOWN
 
@@ -125,6 +128,24 @@ def test_bad_input_raises() -> None:
         SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.5, -0.01)
     with pytest.raises(InvalidInputError):
         SwingTrajectory.plan(START, 0.0, TARGET, 0.0, 0.0, 0.0, 0.05)
+
+
+def test_a_swing_reference_is_its_frame_task_s_reference() -> None:
+    reference = swing().reference(1.2)
+    assert isinstance(reference, FrameReference)  # the embedding hands it to the task as is
+    for part in (reference.position, reference.velocity, reference.acceleration):
+        assert part is not None
+        assert part.shape == (3,)
+    assert reference.orientation is not None
+
+
+def test_an_orientation_through_more_than_two_waypoints_is_refused() -> None:
+    s = swing()
+    turning = QuaternionSpline(
+        [1.0, 1.25, 1.5], [IDENTITY, yaw_quaternion(0.2), yaw_quaternion(0.4)]
+    )
+    with pytest.raises(InvalidInputError, match="two waypoints, not 3"):
+        dataclasses.replace(s, orientation=turning)
 
 
 # Around mid-swing, where a kept apex condition made the spikes. Later re-plans to a 15 cm

@@ -5,11 +5,17 @@ import pinocchio as pin
 import pytest
 
 from footfall import _core
-from footfall.errors import InvalidInputError, NonFiniteValueError, ShapeMismatchError
+from footfall.errors import (
+    InvalidGainError,
+    InvalidInputError,
+    NonFiniteValueError,
+    ShapeMismatchError,
+)
 from footfall.math import QuaternionPoint, damped_pseudo_inverse, from_rotation_matrix
 from footfall.robot import G1, TALOS, RobotModel
 from footfall.wbc import (
     FrameReference,
+    FrameTask,
     SolveStatus,
     StandardWbc,
     Task,
@@ -120,6 +126,36 @@ def test_the_contact_force_is_the_force_of_the_contact_wrenches(robot: RobotMode
     com_wrench = wbc.controller.build(BOTH).maps.com_wrench
     np.testing.assert_allclose(result.contact_force, com_wrench[:3] @ result.forces, atol=1e-9)
     assert result.contact_force[2] > 0.5 * robot.total_mass * 9.81  # it carries the robot
+    assert not result.contact_force.flags.writeable  # shared: the next tick's applied force
+
+
+class NegativeRows(Task):
+    """A task that hands the compiled QP a row of negative weight, past task_weights."""
+
+    name = "negative"
+
+    def rows(self, context: TaskContext) -> TaskRows | None:
+        return None
+
+    def add_rows(self, context: TaskContext, qp: _core.WholeBodyQp) -> bool:
+        qp.add_rows(np.zeros((1, qp.n_u)), np.zeros(1), np.array([-1.0]))
+        return True
+
+
+def test_a_negative_task_weight_is_refused_by_name_however_it_reaches_the_qp(
+    robot: RobotModel,
+) -> None:
+    with pytest.raises(InvalidGainError, match=r"task weights must be >= 0"):
+        FrameTask("torso", -1.0, (-10.0, -10.0))
+    with pytest.raises(InvalidGainError, match=r"task weights must be >= 0"):
+        FrameTask("torso", [1.0, -1.0, 1.0, 1.0, 1.0, 1.0], (-10.0, -10.0))
+    robot.update(robot.reference_configuration, np.zeros(robot.nv))
+    for backend in ("daqp", "proxqp"):  # formed in the core, or copied out first
+        wbc = standard_controller(robot, solver=backend)
+        wbc.controller.tasks.append(NegativeRows())
+        stand(wbc)
+        with pytest.raises(InvalidInputError, match=r"task weights must be >= 0"):
+            wbc.controller.solve(BOTH)
 
 
 def test_without_active_inequalities_the_qp_is_the_damped_pseudo_inverse(robot: RobotModel) -> None:

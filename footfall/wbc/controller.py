@@ -137,7 +137,7 @@ class WbcResult:
     accelerations
         q̈ (4.7) of the solution (q̈_MB after a failure).
     solve_time
-        QP solve time [s].
+        QP solve time [s] (DAQP's includes forming H and f in the core).
     status
         ``SolveStatus.OPTIMAL``, or how the solve failed (the fallback torques were sent).
     message

@@ -121,10 +121,15 @@ class SwingTrajectory:
     vertical
         z polynomial (4.14), 6th order with the mid-swing condition.
     orientation
-        Quaternion polynomial from the lift-off to the touchdown yaw.
+        Quaternion spline through two waypoints, from the lift-off to the touchdown yaw.
     touchdown_speed
         Downward speed [m/s] of the sole at touchdown; after it, the reference goes on down
         at this speed until the foot meets the ground (0: it rests at the target).
+
+    Raises
+    ------
+    InvalidInputError
+        An orientation spline through more than two waypoints.
     """
 
     start_time: float
@@ -143,6 +148,10 @@ class SwingTrajectory:
     def __post_init__(self) -> None:
         # Evaluated every tick (reference): the plan handed to the core once.
         h, v, spline = self.horizontal, self.vertical, self.orientation
+        if spline.times.size != 2:  # the core blends two waypoints (5.34)-(5.36)
+            raise InvalidInputError(
+                f"a swing's orientation spline has two waypoints, not {spline.times.size}"
+            )
         curve = _core.SwingCurve(
             h.coefficients,
             h.time_offset,
@@ -151,8 +160,8 @@ class SwingTrajectory:
             v.time_offset,
             v.time_scale,
             np.array([self.start_time, self.end_time, self.horizontal_start, self.horizontal_end]),
-            spline.times[[0, -1]],
-            spline.waypoints[[0, -1]],
+            spline.times,
+            spline.waypoints,
             self.touchdown_speed,
         )
         object.__setattr__(self, "_curve", curve)

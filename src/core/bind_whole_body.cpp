@@ -16,7 +16,6 @@
 #include "numpy.hpp"
 #include "rigid_body.hpp"
 #include "swing.hpp"
-#include "walking.hpp"
 #include "whole_body_qp.hpp"
 
 namespace nb = nanobind;
@@ -107,8 +106,9 @@ void bind_whole_body(nb::module_& m) {
           },
           "name"_a, "parent_joint"_a, "parent_frame"_a, "rotation"_a, "translation"_a, "type"_a);
 
-  // Every result accessor returns a read-only copy: the next update leaves the arrays
-  // Python holds, and every reader of one update may share them.
+  // Every result accessor returns a read-only copy (the state, q and v, a writable one):
+  // the next update leaves the arrays Python holds, and every reader of one update may
+  // share them.
   nb::class_<RigidBodyDynamics>(m, "RigidBodyDynamics")
       .def(nb::init<const std::vector<JointSpec>&, const std::vector<FrameSpec>&, const Vector&>(),
            "joints"_a, "frames"_a, "armature"_a)
@@ -182,17 +182,12 @@ void bind_whole_body(nb::module_& m) {
         return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
       },
       "zeta_nu"_a, "zeta_nu_dot"_a, "zeta_nu_ddot"_a, "min_norm"_a);
-  // A quaternion spline through two waypoints (footfall.math.QuaternionSpline): the quintic
-  // blend (5.34)–(5.36) from ζ₀ to ζ₁ at ``t`` [s] after its start, projected onto the unit
-  // sphere (3.26)–(3.30); None where the blend's norm is below ``min_norm``.
+  // quaternion_blend (swing.hpp): None where the blend's norm is below ``min_norm``.
   m.def(
       "quaternion_blend",
       [](const Vector4& start, const Vector4& end, double t, double duration,
          double min_norm) -> std::optional<nb::tuple> {
-        const BlendWeights w = quintic_blend_weights(t, duration);
-        const Vector4 step = end - start;
-        const auto point =
-            project_to_unit_sphere(start + w.w * step, w.w_dot * step, w.w_ddot * step, min_norm);
+        const auto point = quaternion_blend(start, end, t, duration, min_norm);
         if (!point) return std::nullopt;
         return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
       },
@@ -395,10 +390,12 @@ void bind_whole_body(nb::module_& m) {
             for (const Matrix& basis : qp.maps().sole_wrenches) {
               Vector wrench = basis * u.segment(start, basis.cols());
               force += wrench.head<3>();
-              wrenches.append(numpy(std::move(wrench)));
+              wrenches.append(numpy<FrozenArray>(std::move(wrench)));
               start += basis.cols();
             }
-            return nb::make_tuple(numpy(std::move(accelerations)), wrenches, numpy(force));
+            // The wrenches and their force are shared (a log, the next tick's applied force).
+            return nb::make_tuple(numpy(std::move(accelerations)), wrenches,
+                                  numpy<FrozenArray>(force));
           },
           "u"_a);
 }

@@ -23,25 +23,37 @@ Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives
   return rows;
 }
 
+namespace {
+
+// The ``derivative``-th time derivative at the normalised time τ, t_d(τ)ᵀ P / s^d
+// (d/dt = s⁻¹ d/dτ), of a polynomial whose time scale s was checked.
+Eigen::RowVectorXd derivative_at(const Ref<Matrix>& coefficients, double scale, double tau,
+                                 int derivative) {
+  const int order = static_cast<int>(coefficients.rows()) - 1;
+  return time_vector(tau, order, derivative).transpose() * coefficients /
+         std::pow(scale, derivative);
+}
+
+void check_scale(double scale) {
+  if (!(scale > 0.0)) throw InvalidInput("a polynomial's time scale must be positive");
+}
+
+}  // namespace
+
 Matrix polynomial_values(const Ref<Matrix>& coefficients, double offset, double scale,
                          const Ref<Vector>& t, int derivative) {
-  if (!(scale > 0.0)) throw InvalidInput("a polynomial's time scale must be positive");
-  const int order = static_cast<int>(coefficients.rows()) - 1;
-  const double rate = std::pow(scale, derivative);  // d/dt = s⁻¹ d/dτ
+  check_scale(scale);
   Matrix values(t.size(), coefficients.cols());
   for (Eigen::Index i = 0; i < t.size(); ++i)
-    values.row(i) =
-        time_vector((t[i] - offset) / scale, order, derivative).transpose() * coefficients / rate;
+    values.row(i) = derivative_at(coefficients, scale, (t[i] - offset) / scale, derivative);
   return values;
 }
 
 Matrix polynomial_sample(const Ref<Matrix>& coefficients, double offset, double scale, double t) {
-  if (!(scale > 0.0)) throw InvalidInput("a polynomial's time scale must be positive");
-  const int order = static_cast<int>(coefficients.rows()) - 1;
+  check_scale(scale);
   const double tau = (t - offset) / scale;
   Matrix rows(3, coefficients.cols());
-  for (int d = 0; d < 3; ++d)
-    rows.row(d) = time_vector(tau, order, d).transpose() * coefficients / std::pow(scale, d);
+  for (int d = 0; d < 3; ++d) rows.row(d) = derivative_at(coefficients, scale, tau, d);
   return rows;
 }
 

@@ -7,6 +7,13 @@
 
 namespace footfall {
 
+std::optional<QuaternionReference> quaternion_blend(const Vector4& start, const Vector4& end,
+                                                    double t, double duration, double min_norm) {
+  const BlendWeights w = quintic_blend_weights(t, duration);
+  const Vector4 step = end - start;
+  return project_to_unit_sphere(start + w.w * step, w.w_dot * step, w.w_ddot * step, min_norm);
+}
+
 SwingCurve::SwingCurve(TimedPolynomial horizontal, TimedPolynomial vertical, double start,
                        double end, double horizontal_start, double horizontal_end,
                        double orientation_start, double orientation_end,
@@ -47,13 +54,10 @@ FrameTarget SwingCurve::evaluate(double t) const {
     rows[1][2] = -touchdown_speed_;
     rows[2][2] = 0.0;
   }
-  const BlendWeights w =
-      quintic_blend_weights(std::clamp(tz, orientation_start_, orientation_end_) -
-                                orientation_start_,
-                            orientation_end_ - orientation_start_);
-  const Vector4 step = zeta_end_ - zeta_start_;
-  const auto orientation = project_to_unit_sphere(zeta_start_ + w.w * step, w.w_dot * step,
-                                                  w.w_ddot * step, kMinProjectionNorm);
+  const double since = std::clamp(tz, orientation_start_, orientation_end_) - orientation_start_;
+  const auto orientation = quaternion_blend(zeta_start_, zeta_end_, since,
+                                            orientation_end_ - orientation_start_,
+                                            kMinProjectionNorm);
   if (!orientation) throw InvalidInput("a swing's orientation passes too close to zero");
   return {rows[0], rows[1], rows[2], *orientation};
 }

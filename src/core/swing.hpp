@@ -4,6 +4,8 @@
 // them when the target moves); this evaluates one plan.
 #pragma once
 
+#include <optional>
+
 #include "polynomial.hpp"
 #include "wbc.hpp"
 
@@ -15,6 +17,12 @@ struct TimedPolynomial {
   Matrix coefficients;
   double offset, scale;
 };
+
+// A quaternion spline through two waypoints (footfall.math.QuaternionSpline): the quintic
+// blend (5.34)–(5.36) from ζ₀ to ζ₁ at ``t`` [s] after its start, projected onto the unit
+// sphere (3.26)–(3.30); none where the blend's norm is below ``min_norm``.
+std::optional<QuaternionReference> quaternion_blend(const Vector4& start, const Vector4& end,
+                                                    double t, double duration, double min_norm);
 
 class SwingCurve {
  public:

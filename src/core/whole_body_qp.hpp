@@ -63,7 +63,8 @@ class WholeBodyQp {
 
   // (4.30)–(4.31); with ``joint_limits``, the joint accelerations q̈_act = q̈_MB,act + Q_act u
   // bounded by the attractors of the joints' limits (3.9)–(3.12) at the model's state. The
-  // matrices are this builder's (their buffers reused tick after tick) until the next call.
+  // matrices are this builder's (their buffers reused tick after tick) until the next call,
+  // or until a DaqpWorkspace takes H and A (handing its previous buffers back in their place).
   QpMatrices& problem(bool joint_limits);
 
   Eigen::Index n_act() const { return n_act_; }

@@ -17,6 +17,7 @@ from enum import Enum
 from footfall import _core
 from footfall._checks import all_finite
 from footfall._typing import FloatArray
+from footfall.errors import FootfallError
 from footfall.wbc.qp import QpProblem
 
 
@@ -98,6 +99,8 @@ class QpSolver(ABC):
         start = time.perf_counter()
         try:
             outcome = solve()
+        except FootfallError:  # bad input (a compiled backend forms the problem itself): raised
+            raise
         except (ValueError, ArithmeticError, RuntimeError) as error:  # backend-level failure
             outcome = SolveStatus.ERROR, f"solver error: {error}"
         elapsed = time.perf_counter() - start

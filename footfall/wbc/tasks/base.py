@@ -38,7 +38,7 @@ import numpy.typing as npt
 from footfall import _core
 from footfall._checks import as_array
 from footfall._typing import FloatArray
-from footfall.errors import InvalidInputError, ShapeMismatchError
+from footfall.errors import InvalidGainError, InvalidInputError, ShapeMismatchError
 from footfall.robot.model import RobotModel
 from footfall.wbc.dynamics import InputDynamics
 
@@ -155,16 +155,19 @@ def task_weights(weight: npt.ArrayLike, size: int) -> FloatArray:
 
     Raises
     ------
-    ShapeMismatchError, NonFiniteValueError
-        A vector of another size, or NaN.
+    ShapeMismatchError, NonFiniteValueError, InvalidGainError
+        A vector of another size, NaN, or a negative weight (W must be positive
+        semi-definite for the QP (4.28) to be convex).
     """
-    if isinstance(weight, float | int) and math.isfinite(weight):  # the common case, fast
+    if isinstance(weight, float | int) and math.isfinite(weight) and weight >= 0.0:  # fast
         return np.full(size, float(weight))
     array = as_array(weight, "weight")
     if array.ndim == 0:
-        return np.full(size, float(array))
+        array = np.full(size, float(array))
     if array.shape != (size,):
         raise ShapeMismatchError(f"weight must have shape ({size},), got {array.shape}")
+    if (array < 0.0).any():
+        raise InvalidGainError(f"task weights must be >= 0, got {array}")
     return array
 
 

@@ -91,8 +91,9 @@ class FrameTask(Task):
 
     Raises
     ------
-    ShapeMismatchError, NonFiniteValueError
-        A weight vector of another length than the rows, or NaN (also when set later).
+    ShapeMismatchError, NonFiniteValueError, InvalidGainError
+        A weight vector of another length than the rows, NaN or a negative weight (also
+        when set later).
     """
 
     def __init__(
