@@ -211,7 +211,7 @@ class WalkingController:
         )
         self._tick_phase: PhaseConstants | None = None  # the phase the tick was given
         self._phase: tuple[ContactSequence, FloatArray, FloatArray, int] | None = None
-        self._phase_until = -math.inf  # _phase holds before this time [s]
+        self._phase_end = -math.inf  # _phase holds before this time, or a landing [s]
         self._update_tick_events()
 
     @property
@@ -295,10 +295,7 @@ class WalkingController:
 
     def _place_footsteps(self, t: float) -> None:
         placed = self._placed
-        while (
-            self._placed < len(self.planned)
-            and self.planned[self._placed].touchdown_time <= t + 1e-9
-        ):
+        while self._landing_due(t):
             pending = self._tick.snapshot  # the target the foot would have landed on
             if pending is not None and not self._next_fixed:
                 time, x, xd, force_estimate = pending
@@ -344,7 +341,7 @@ class WalkingController:
         applied = (  # the core checks it
             self._tick.last_force if applied_external_force is None else applied_external_force
         )
-        if self._phase is None or not time < self._phase_until:  # a landing, a new phase
+        if self._phase is None or not time < self._phase_end or self._landing_due(time):
             self._place_footsteps(time)
             self._phase = self._phase_at(time)
         sequence, v_start, v_end, k = self._phase
@@ -369,8 +366,8 @@ class WalkingController:
     def _phase_at(self, t: float) -> tuple[ContactSequence, FloatArray, FloatArray, int]:
         """Return the sequence, its weights (:meth:`_sequence`) and the phase index at ``t``.
 
-        Hands the compiled tick the phase's constants, and keeps until when all of it
-        holds: the next phase's start or the next footstep's touch-down, whichever is first.
+        Hands the compiled tick the phase's constants, and keeps when the phase ends: all of
+        it holds until then or the next footstep's touch-down (:meth:`_landing_due`).
         """
         sequence, v_start, v_end = self._sequence()
         k = sequence.phase_index(t)
@@ -380,13 +377,15 @@ class WalkingController:
         if constants is not self._tick_phase:
             self._tick.set_phase(constants.core, -math.inf if k == 0 else starts[k].start_time, end)
             self._tick_phase = constants
-        landing = (  # _place_footsteps places it from here
-            self.planned[self._placed].touchdown_time - 1e-9
-            if self._placed < len(self.planned)
-            else math.inf
-        )
-        self._phase_until = min(end, landing)
+        self._phase_end = end
         return sequence, v_start, v_end, k
+
+    def _landing_due(self, t: float) -> bool:
+        """Return whether the next footstep to be placed has touched down by ``t`` [s]."""
+        return (
+            self._placed < len(self.planned)
+            and self.planned[self._placed].touchdown_time <= t + 1e-9
+        )
 
     def _set_next_target(self, target: FloatArray) -> None:
         """Move the next footstep's target, capped at ``max_adjustment`` from the plan."""
