@@ -176,6 +176,22 @@ def test_a_stance_foot_that_is_no_side_is_refused_by_name(robot: RobotModel) -> 
         WholeBodyEmbedding(robot, Hopping(robot)).update(0.0)
 
 
+def test_a_stance_given_as_a_list_stands_as_its_tuple(robot: RobotModel) -> None:
+    class Listed(Scripted):  # a user's controller that hands its stance over as a list
+        def update(
+            self,
+            t: float,
+            com: ComState,
+            applied_force: npt.ArrayLike | None,
+            feet: Mapping[Side, FootMeasurement] | None = None,
+        ) -> BodyCommand:
+            centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
+            return BodyCommand(self.weight, [Side.LEFT, Side.RIGHT], centroidal)  # type: ignore[arg-type]
+
+    tick = WholeBodyEmbedding(robot, Listed(robot)).update(0.0)
+    assert set(tick.result.wrenches) == {LEFT, RIGHT}
+
+
 def test_only_the_vertical_part_of_a_force_estimate_is_weight_for_the_qp() -> None:
     # A heavier robot's or a payload's weight acts like gravity, on every body; a push
     # acts at a point the estimate does not know (see missing_weight).

@@ -233,8 +233,10 @@ class WholeBodyEmbedding(Generic[Reduced]):
             self._commanded_force = result.contact_force
         return BodyTick(command, command.stance, references, result)
 
-    def _active(self, stance: tuple[Side, ...]) -> tuple[str, ...]:
+    def _active(self, stance: Sequence[Side]) -> tuple[str, ...]:
         """Return the sole frames of the feet in ``stance`` (each stance's once, then kept)."""
+        if type(stance) is not tuple:  # a list, say: kept by its (hashable) tuple
+            stance = tuple(stance)
         active = self._stance_soles.get(stance)
         if active is None:
             strangers = [side for side in stance if side not in self._soles]
