@@ -160,35 +160,31 @@ def test_a_second_frame_task_on_a_frame_is_refused(robot: RobotModel) -> None:
         WholeBodyEmbedding(robot, Scripted(robot), extra_tasks=(hand, hand))
 
 
-def test_a_stance_foot_that_is_no_side_is_refused_by_name(robot: RobotModel) -> None:
-    class Hopping(Scripted):
-        def update(
-            self,
-            t: float,
-            com: ComState,
-            applied_force: npt.ArrayLike | None,
-            feet: Mapping[Side, FootMeasurement] | None = None,
-        ) -> BodyCommand:
-            centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
-            return BodyCommand(self.weight, ("front",), centroidal)  # type: ignore[arg-type]
+class Standing(Scripted):
+    """Stands on ``stance`` as given, whatever it holds (a user's controller)."""
 
+    def __init__(self, robot: RobotModel, stance: object) -> None:
+        super().__init__(robot)
+        self.stance = stance
+
+    def update(
+        self,
+        t: float,
+        com: ComState,
+        applied_force: npt.ArrayLike | None,
+        feet: Mapping[Side, FootMeasurement] | None = None,
+    ) -> BodyCommand:
+        centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
+        return BodyCommand(self.weight, self.stance, centroidal)  # type: ignore[arg-type]
+
+
+def test_a_stance_foot_that_is_no_side_is_refused_by_name(robot: RobotModel) -> None:
     with pytest.raises(InvalidInputError, match="unknown feet \\['front'\\]"):
-        WholeBodyEmbedding(robot, Hopping(robot)).update(0.0)
+        WholeBodyEmbedding(robot, Standing(robot, ("front",))).update(0.0)
 
 
 def test_a_stance_given_as_a_list_stands_as_its_tuple(robot: RobotModel) -> None:
-    class Listed(Scripted):  # a user's controller that hands its stance over as a list
-        def update(
-            self,
-            t: float,
-            com: ComState,
-            applied_force: npt.ArrayLike | None,
-            feet: Mapping[Side, FootMeasurement] | None = None,
-        ) -> BodyCommand:
-            centroidal = CentroidalCommand(self.weight, (), np.zeros((0, 3)), 0)
-            return BodyCommand(self.weight, [Side.LEFT, Side.RIGHT], centroidal)  # type: ignore[arg-type]
-
-    tick = WholeBodyEmbedding(robot, Listed(robot)).update(0.0)
+    tick = WholeBodyEmbedding(robot, Standing(robot, [Side.LEFT, Side.RIGHT])).update(0.0)
     assert set(tick.result.wrenches) == {LEFT, RIGHT}
 
 

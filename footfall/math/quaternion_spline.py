@@ -169,6 +169,11 @@ class QuaternionSpline:
         return self._times.copy()
 
     @property
+    def end_time(self) -> float:
+        """The last waypoint's time [s], from which the spline rests there."""
+        return self._t_end
+
+    @property
     def waypoints(self) -> FloatArray:
         """Waypoints after antipode preprocessing (3.25), shape (N, 4)."""
         return self._waypoints.copy()

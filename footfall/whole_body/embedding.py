@@ -30,7 +30,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Generic, TypeVar
+from typing import Generic, NamedTuple, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -78,6 +78,14 @@ def missing_weight(force_estimate: FloatArray | None) -> FloatArray | None:
     if force_estimate is None:
         return None
     return np.array([0.0, 0.0, force_estimate[2]])
+
+
+class _Swing(NamedTuple):
+    """A swinging foot's footstep, its trajectory and the goal that it meets (or None)."""
+
+    step: int
+    trajectory: SwingTrajectory
+    reached: SwingGoal | None
 
 
 @dataclass(frozen=True)
@@ -158,8 +166,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 if task.frame in self._frame_tasks:  # two tasks, one reference: refuse
                     raise InvalidInputError(f"the frame {task.frame!r} has a frame task already")
                 self._frame_tasks[task.frame] = task
-        # per swinging foot: its footstep, trajectory and the goal that it meets (or None)
-        self._swings: dict[Side, tuple[int, SwingTrajectory, SwingGoal | None]] = {}
+        self._swings: dict[Side, _Swing] = {}  # per swinging foot
         rotation = robot.frame_placement(description.torso_frame).rotation
         torso = from_rotation_matrix(rotation)
         start = reduced.initial_heading
@@ -172,7 +179,6 @@ class WholeBodyEmbedding(Generic[Reduced]):
         else:  # held until the first swing re-plans it
             still = self._torso_quaternion(start)
             self._torso = QuaternionSpline([-2.0, -1.0], [still, still])
-        self._torso_end = -1.0  # when the spline comes to rest [s]
         self._torso_held: FrameReference | None = None  # the torso task's last reference
         self._commanded_force: FloatArray | None = None
 
@@ -253,9 +259,9 @@ class WholeBodyEmbedding(Generic[Reduced]):
         """Return the swing of ``side``: planned for a new goal, re-targeted as it moves."""
         planned = self._swings.get(side)
         reached: SwingGoal | None = goal  # the goal the trajectory meets, kept for next tick
-        if planned is not None and planned[2] is goal:  # met last tick (a goal is frozen)
-            trajectory = planned[1]
-        elif planned is None or planned[0] != goal.step:
+        if planned is not None and planned.reached is goal:  # met last tick (goals are frozen)
+            trajectory = planned.trajectory
+        elif planned is None or planned.step != goal.step:
             placement = self.robot.frame_placement(self._soles[side])
             swing = (
                 placement.translation,
@@ -278,9 +284,8 @@ class WholeBodyEmbedding(Generic[Reduced]):
                     [t, goal.touchdown_time],
                     [self._torso_at(t).zeta, self._torso_quaternion(heading_yaw)],
                 )
-                self._torso_end = goal.touchdown_time
         else:
-            trajectory = planned[1]
+            trajectory = planned.trajectory
             if (
                 float(np.linalg.norm(trajectory.target - goal.target)) > 1e-4
                 or abs(trajectory.end_time - goal.touchdown_time) > 1e-3
@@ -291,7 +296,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
                 reached = None  # part-way or frozen, perhaps: compared again next tick
         if goal.report_frozen and trajectory.is_frozen(t):
             self.reduced.swing_target_frozen(side, trajectory.target)  # where it will land
-        self._swings[side] = (goal.step, trajectory, reached)
+        self._swings[side] = _Swing(goal.step, trajectory, reached)
         return trajectory
 
     def _torso_at(self, t: float) -> QuaternionPoint:
@@ -299,7 +304,7 @@ class WholeBodyEmbedding(Generic[Reduced]):
         if isinstance(self._torso, QuaternionPoint):
             return self._torso
         point = self._torso.evaluate(t)
-        if t >= self._torso_end:  # at rest from here on: held as the point
+        if t >= self._torso.end_time:  # at rest from here on: held as the point
             self._torso = point
         return point
 

@@ -19,6 +19,7 @@ and the next step absorbs the rest.
 from __future__ import annotations
 
 from collections.abc import Mapping
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -42,6 +43,16 @@ in a 0.4 s single support), which its leg gives anyway."""
 def mean_yaw(a: float, b: float) -> float:
     """Return the yaw [rad] halfway between yaws ``a`` and ``b`` the short way round."""
     return float(np.arctan2(np.sin(a) + np.sin(b), np.cos(a) + np.cos(b)))
+
+
+class _Feet(NamedTuple):
+    """The stance, swing goals and torso yaw of one support and set of footholds."""
+
+    key: tuple[tuple[int, ...], int]  # the support's footsteps, the placed count
+    footholds: FloatArray  # the command's array (a moved foothold makes a new one)
+    stance: tuple[Side, ...]
+    swing: dict[Side, SwingGoal]
+    heading: float | None
 
 
 class WalkingAdapter:
@@ -73,17 +84,7 @@ class WalkingAdapter:
         self.footsteps: tuple[Footstep, ...] = walking.planned
         first, second = self.footsteps[:2]
         self.initial_heading: float | None = mean_yaw(first.yaw, second.yaw)
-        # (support, placed count), footholds → stance, swing goals, torso yaw: see update
-        self._feet: (
-            tuple[
-                tuple[tuple[int, ...], int],
-                FloatArray,
-                tuple[Side, ...],
-                dict[Side, SwingGoal],
-                float | None,
-            ]
-            | None
-        ) = None
+        self._feet: _Feet | None = None  # the last support's, see update
 
     def update(
         self,
@@ -95,17 +96,17 @@ class WalkingAdapter:
         """Return the walking command at time ``t`` [s] (see the module docstring)."""
         command = self.walking.update(t, com, applied_force)
         key = (command.support, self.walking.placed_count)
-        if self._feet is None or self._feet[0] != key or self._feet[1] is not command.footholds:
+        formed = self._feet
+        if formed is None or formed.key != key or formed.footholds is not command.footholds:
             # The stance and the swings change with the support, a placed footstep or a moved
             # foothold (a new array of footholds): formed then, shared by the ticks between.
-            self._feet = (key, command.footholds, *self._stance_and_swings(command))
-        _, _, stance, swing, heading = self._feet
+            formed = self._feet = _Feet(key, command.footholds, *self._stance_and_swings(command))
         return BodyCommand(
             command.external_force,
-            stance,
+            formed.stance,
             command,
-            swing,
-            heading=heading,
+            formed.swing,
+            heading=formed.heading,
             force_estimate=command.force_estimate,
         )
 

@@ -68,6 +68,11 @@ FrameTarget reference_target(nb::handle reference, Eigen::Index first, Eigen::In
   return target;
 }
 
+// ζ, ζ̇, ζ̈ as the arrays of a footfall.math.QuaternionPoint.
+nb::tuple quaternion_tuple(const QuaternionReference& point) {
+  return nb::make_tuple(numpy(point.zeta), numpy(point.zeta_dot), numpy(point.zeta_ddot));
+}
+
 FrameGains frame_gains(const Eigen::Vector4d& gains) {
   return {gains[0], gains[1], {gains[2], gains[3]}};
 }
@@ -179,7 +184,7 @@ void bind_whole_body(nb::module_& m) {
          double min_norm) -> std::optional<nb::tuple> {
         const auto point = project_to_unit_sphere(zeta_nu, zeta_nu_dot, zeta_nu_ddot, min_norm);
         if (!point) return std::nullopt;
-        return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
+        return quaternion_tuple(*point);
       },
       "zeta_nu"_a, "zeta_nu_dot"_a, "zeta_nu_ddot"_a, "min_norm"_a);
   // quaternion_blend (swing.hpp): None where the blend's norm is below ``min_norm``.
@@ -189,7 +194,7 @@ void bind_whole_body(nb::module_& m) {
          double min_norm) -> std::optional<nb::tuple> {
         const auto point = quaternion_blend(start, end, t, duration, min_norm);
         if (!point) return std::nullopt;
-        return nb::make_tuple(numpy(point->zeta), numpy(point->zeta_dot), numpy(point->zeta_ddot));
+        return quaternion_tuple(*point);
       },
       "start"_a, "end"_a, "t"_a, "duration"_a, "min_norm"_a);
   m.def("quaternion_product", &quaternion_product, "a"_a, "b"_a);
