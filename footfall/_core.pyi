@@ -1,6 +1,6 @@
 """Types of footfall._core (src/core): the compiled per-tick formulas of the controllers."""
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -324,6 +324,9 @@ class WalkerTick(CompiledTicks):
 
 def time_vector(t: float, order: int, derivative: int) -> FloatArray: ...
 def time_matrix(t: FloatArray, derivatives: npt.NDArray[np.int32], order: int) -> FloatArray: ...
+def polynomial_through(
+    times: FloatArray, derivatives: npt.NDArray[np.int32], values: FloatArray
+) -> tuple[FloatArray, float, float, float]: ...
 def polynomial_values(
     coefficients: FloatArray, offset: float, scale: float, t: FloatArray, derivative: int
 ) -> FloatArray: ...
@@ -390,6 +393,45 @@ def horizontal_parameters(
 def terminal_velocity_map(
     maps: Sequence[object], last_stance_time: float
 ) -> tuple[FloatArray, FloatArray]: ...
+def keep_side(
+    foothold: FloatArray, other: FloatArray, heading: float, lateral_sign: float, margin: float
+) -> tuple[FloatArray, bool]: ...
+def avoid_cross_over(
+    footholds: FloatArray,
+    headings: list[float],
+    lateral_signs: list[float],
+    margin: float,
+    end: int,
+) -> FloatArray: ...
+def adjusted_touchdown_height(
+    current: float, desired: float, leg_length: float, max_leg_length: float
+) -> float: ...
+
+class BidPreview:
+    def __init__(
+        self,
+        stances: int,
+        min_apex_clearance: float,
+        cross_over_margin: float | None,
+        max_touchdown_leg: float | None,
+        leg_length_iterations: int,
+        footholds_follow_time: bool,
+        g: float,
+    ) -> None: ...
+    def plan(
+        self,
+        t: float,
+        position: FloatArray,
+        velocity: FloatArray,
+        first: int,
+        floor: float,
+        touchdown: FloatArray | None,
+        gait_time: float,
+        placed: FloatArray | None,
+        placed_heading: float,
+        footholds: Callable[[int, float], object],
+        gait: Callable[[float], object],
+    ) -> tuple[FloatArray, float, float, FloatArray, FloatArray, FloatArray, float, float]: ...
 
 class RunnerTick(CompiledTicks):
     def __init__(self, mass: float, gravity: FloatArray, touchdown_from_height: bool) -> None: ...

@@ -319,3 +319,54 @@ def test_one_plan_asks_the_reference_once_per_foothold() -> None:
     assert not log.fell
     assert plans > 100
     assert repeated == 0
+
+
+def test_the_joystick_reads_its_profiles_as_np_interp_does() -> None:
+    joystick = Joystick([0.0, 3.0, 8.0], [0.5, 3.0, 0.0], [0.0, 0.4, -0.2], horizon=20.0)
+    grid = joystick._grid
+    rng = np.random.default_rng(3)
+    times = np.concatenate(
+        (
+            rng.uniform(-1.0, 21.0, 2000),  # before, inside and after the grid
+            grid[::397],  # on its samples
+            np.nextafter(grid[1::401], -np.inf),  # just before them
+            [grid[0], grid[-1]],
+        )
+    )
+    for t in times.tolist():
+        expected = [
+            float(np.interp(t, grid, p)) for p in (joystick._x, joystick._y, joystick._heading)
+        ]
+        assert list(joystick.pose(t)) == expected  # the same floats
+        assert joystick.speed(t) == float(np.interp(t, grid, joystick._speed))
+
+
+def test_the_compiled_preview_stops_the_last_stance_on_the_desired_footholds() -> None:
+    # In flight the first foothold is the control variable (6.42): with the later ones at
+    # the reference's footholds, the chained quintics of the preview (6.38)-(6.39) end the
+    # last stance at rest (6.41), which the public maps check independently of the solve.
+    parameters = replace(PARAMETERS, cross_over_margin=None)
+    controller = RunningController(FootholdList(DESIRED), parameters)
+    x, v = np.array([0.1, 0.05, 1.02]), np.array([1.4, -0.2, -0.3])
+    plan, height = controller._plan(0.0, x, v, 1, float(DESIRED[1].position[2]))
+    np.testing.assert_array_equal(plan.feet[1:], [DESIRED[k].position for k in (2, 3)])
+    td, dt = touchdown_state(x, v, height)
+    assert plan.touchdown_time == pytest.approx(dt, abs=1e-12)
+    offsets = plan.touchdown_offsets[1:]
+    stances = vertical_preview(
+        td.position[2],
+        td.velocity[2],
+        plan.feet[:, 2],
+        [parameters.stance_time] * 3,
+        offsets,
+        max(
+            parameters.apex_height, td.position[2] - plan.feet[0, 2] + parameters.min_apex_clearance
+        ),
+    )
+    for axis in range(2):
+        p = horizontal_parameters(
+            stances, [td.position[axis], td.velocity[axis]], plan.feet[:, axis]
+        )
+        np.testing.assert_allclose(plan.parameters[axis], p, rtol=1e-12, atol=1e-12)
+        last = time_vector(stances[-1].vertical.stance_time, 5, 1) @ p[-1]
+        assert last == pytest.approx(0.0, abs=1e-9)

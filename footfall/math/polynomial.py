@@ -13,6 +13,7 @@ time offset and scale.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -132,22 +133,35 @@ class Polynomial:
         if len(set(shapes)) > 1:
             raise InvalidInputError(f"all boundary values must share one shape, got {shapes}")
         values = as_array(np.array([c.value for c in conditions]), "boundary condition values")
+        return cls.through(times, derivatives, values)
+
+    @classmethod
+    def through(
+        cls, times: FloatArray, derivatives: npt.NDArray[np.int_], values: FloatArray
+    ) -> Polynomial:
+        """:meth:`from_boundary_conditions` of conditions given as checked arrays.
+
+        ``times`` [s] (k,), float; ``derivatives`` (k,), integers ≥ 0; ``values`` (k, ...)
+        finite, float. For planners that build their conditions themselves (a swing foot's,
+        re-planned every tick); the compiled core solves (3.3)–(3.4) in the normalised time
+        τ = (t − t₀)/s, t₀ and s the middle and half the span of the times.
+
+        Raises
+        ------
+        SingularBoundaryConditionsError
+            The conditions do not determine the polynomial.
+        """
         value_shape = values.shape[1:]
-        order = len(conditions) - 1
-        offset = 0.5 * float(times.min() + times.max())
-        half_span = 0.5 * float(times.max() - times.min())
-        scale = half_span if half_span > 0.0 else 1.0
-        T_c = _time_matrix((times - offset) / scale, derivatives, order)  # (3.3), in τ
-        condition_number = np.linalg.cond(T_c)
-        if not np.isfinite(condition_number) or condition_number > _MAX_CONDITION_NUMBER:
+        order = len(times) - 1
+        coefficients, offset, scale, condition_number = _core.polynomial_through(
+            times, derivatives.astype(np.int32), values.reshape(order + 1, -1)
+        )
+        if not math.isfinite(condition_number) or condition_number > _MAX_CONDITION_NUMBER:
             listed = ", ".join(f"f^({d})(t={t:g})" for t, d in zip(times, derivatives, strict=True))
             raise SingularBoundaryConditionsError(
                 f"boundary conditions {listed} do not determine an order-{order} polynomial "
                 f"(cond(T_c) = {condition_number:.3g})"
             )
-        # A condition on the d-th derivative in t is s^d times that derivative in τ.
-        f_c = (values.reshape(order + 1, -1).T * scale**derivatives).T
-        coefficients = np.linalg.solve(T_c, f_c)  # (3.4)
         return cls(coefficients.reshape((order + 1, *value_shape)), offset, scale)
 
     @property

@@ -31,25 +31,13 @@ import numpy.typing as npt
 from footfall import _core
 from footfall._checks import as_array, as_scalar
 from footfall._typing import FloatArray
-from footfall.centroidal import GRAVITY_VECTOR, CentroidalCommand, ComState
+from footfall.centroidal import GRAVITY, GRAVITY_VECTOR, CentroidalCommand, ComState
 from footfall.errors import InfeasibleGaitError, InvalidGainError, InvalidInputError
 from footfall.math import time_vector
-from footfall.running.crossover import avoid_cross_over, keep_side
-from footfall.running.flight import (
-    apex_height,
-    ballistic_state,
-    relative_touchdown_height,
-    touchdown_state,
-)
-from footfall.running.gait import GaitDesign, GaitParameters, adjusted_touchdown_height, design_gait
+from footfall.running.flight import apex_height, ballistic_state
+from footfall.running.gait import GaitDesign, GaitParameters, design_gait
 from footfall.running.horizontal import ORDER
-from footfall.running.reference import DesiredFoothold, FootholdReference, Joystick
-from footfall.running.targeting import (
-    PreviewedStance,
-    chained_stances,
-    horizontal_parameters_xy,
-    terminal_velocity_map,
-)
+from footfall.running.reference import FootholdReference, Joystick
 from footfall.running.vertical import VerticalPlan
 
 
@@ -139,9 +127,9 @@ class RunningParameters:
 
 @dataclass(frozen=True)
 class _Plan:
-    """A solved preview: stances, footholds (first = control variable) and parameters."""
+    """A solved preview: its first stance, footholds (first = control variable), parameters."""
 
-    stances: tuple[PreviewedStance, ...]
+    vertical: VerticalPlan  # the first stance's
     feet: FloatArray  # (N, 3)
     parameters: FloatArray  # (2, N, 6): x and y
     touchdown_offsets: FloatArray  # (N,) Δz_TD of each stance
@@ -240,6 +228,15 @@ class RunningController:
         # The tick between events: the stance force, the flight's touch-down height, the
         # last state; no touch-down before the first preview (height −inf).
         self._tick = _core.RunnerTick(parameters.mass, GRAVITY_VECTOR, touchdown_from_height)
+        self._preview = _core.BidPreview(
+            parameters.preview,
+            parameters.min_apex_clearance,
+            parameters.cross_over_margin,
+            parameters.max_touchdown_leg,
+            parameters.leg_length_iterations,
+            reference.depends_on_time,
+            GRAVITY,
+        )
         self._stance_start = 0.0
         self._stance_plan: _Plan | None = None
         self._next_plan: _Plan | None = None
@@ -306,121 +303,6 @@ class RunningController:
 
     # -- planning ---------------------------------------------------------------------------
 
-    def _desired(
-        self,
-        first: int,
-        touchdown_time: float,
-        gait: GaitParameters,
-        flights: list[float],
-        asked: dict[tuple[int, float], DesiredFoothold],
-    ) -> tuple[FloatArray, list[DesiredFoothold]]:
-        """Return the desired footholds of the preview, kept from crossing, shape (N, 3).
-
-        Also returns them as the reference gave them (with side and heading). ``asked``
-        holds the reference's answers by (stance, touch-down time) within one :meth:`_plan`,
-        whose solves ask for the same footholds again; new answers are added to it.
-        """
-        n = self.parameters.preview
-        times = [touchdown_time]
-        for j in range(n - 1):
-            times.append(times[-1] + gait.stance_time + flights[j])
-        desired = []
-        for j in range(n):
-            key = (first + j, times[j])
-            if key not in asked:
-                asked[key] = self.reference.foothold(*key)
-            desired.append(asked[key])
-        feet = np.array([d.position for d in desired])
-        if self.parameters.cross_over_margin is not None:
-            feet = avoid_cross_over(
-                feet,
-                [d.side for d in desired],
-                [d.heading for d in desired],
-                self.parameters.cross_over_margin,
-                range(1, n - 1),
-            )
-        return feet, desired
-
-    def _control_footholds(
-        self,
-        stances: tuple[PreviewedStance, ...],
-        position: FloatArray,
-        velocity: FloatArray,
-        feet: FloatArray,
-        desired: list[DesiredFoothold],
-    ) -> None:
-        """Set the first foothold, the control variable, by (6.42), kept from crossing.
-
-        The first foothold must lie on its side of the foot placed before it, by the
-        cross-over margin across the heading there (Fig. 6.7). If (6.42) puts it beyond,
-        it is moved onto the margin's line and the second foothold takes over as the
-        control variable of the terminal constraint (6.41), itself kept on its side of the
-        first. Changes ``feet`` in place.
-        """
-        rows = terminal_velocity_map(stances)  # (6.40)–(6.41)
-        taus = [np.array([position[axis], velocity[axis]]) for axis in range(2)]
-        for axis in range(2):
-            feet[0, axis] = rows.foothold(taus[axis], feet[:, axis], 0)  # (6.42)
-        margin = self.parameters.cross_over_margin
-        if margin is None or not self.placed:
-            return
-        kept = keep_side(feet[0], self.placed[-1], self._placed_heading, desired[0].side, margin)
-        if kept is feet[0]:
-            return
-        feet[0] = kept
-        for axis in range(2):
-            feet[1, axis] = rows.foothold(taus[axis], feet[:, axis], 1)
-        feet[1] = keep_side(feet[1], feet[0], desired[0].heading, desired[1].side, margin)
-
-    def _solve(
-        self,
-        touchdown_time: float,
-        position: FloatArray,
-        velocity: FloatArray,
-        first: int,
-        fixed_first: FloatArray | None,
-        offsets: FloatArray,
-        asked: dict[tuple[int, float], DesiredFoothold],
-    ) -> _Plan:
-        """Solve the preview from a touch-down state; the first foothold is free unless fixed.
-
-        ``asked`` is :meth:`_desired`'s store of the reference's footholds.
-        """
-        gait = self.gait(touchdown_time)
-        n = self.parameters.preview
-
-        def footholds(flights: list[float]) -> tuple[FloatArray, list[DesiredFoothold]]:
-            feet, desired = self._desired(first, touchdown_time, gait, flights, asked)
-            if fixed_first is not None:
-                feet[0] = fixed_first
-            return feet, desired
-
-        def vertical(feet: FloatArray) -> tuple[PreviewedStance, ...]:
-            # A touch-down above the apex (a robot landing early from a high flight) takes
-            # off to an apex just above itself: no stance takes off downwards to its apex.
-            clearance = self.parameters.min_apex_clearance
-            apex = max(gait.apex_height, position[2] - feet[0, 2] + clearance)
-            return chained_stances(
-                float(position[2]),
-                float(velocity[2]),
-                np.ascontiguousarray(feet[:, 2]),
-                np.full(n, gait.stance_time),
-                np.ascontiguousarray(offsets[1:]),
-                float(apex),
-            )
-
-        feet, desired = footholds([gait.flight_time] * (n - 1))
-        stances = vertical(feet)
-        if isinstance(self.reference, Joystick):  # footholds depend on the previewed times
-            floors = feet[:, 2].copy()
-            feet, desired = footholds([s.flight_time for s in stances[:-1]])
-            if not np.array_equal(feet[:, 2], floors):  # other floors, other vertical plans
-                stances = vertical(feet)
-        if fixed_first is None:
-            self._control_footholds(stances, position, velocity, feet, desired)
-        parameters = horizontal_parameters_xy(stances, position, velocity, feet)
-        return _Plan(stances, feet, parameters, offsets, touchdown_time)
-
     def _plan(
         self,
         t: float,
@@ -437,57 +319,31 @@ class RunningController:
         flight keeps the one of its take-off, as the stance before it previewed.
 
         In flight, the first touch-down happens at z_floor + Δz_TD,1 with Δz_TD,1 limited by
-        the guard (6.8); the first foothold is the control variable. With active leg length
-        control, (6.53) lowers every touch-down height, the first included, until the
-        previewed touch-down legs fit. Returns the plan and the first touch-down height [m].
+        the guard (6.8); the first foothold is the control variable (6.42), kept on its side
+        of the foot placed before it (Fig. 6.7). With active leg length control, (6.53)
+        lowers every touch-down height, the first included, until the previewed touch-down
+        legs fit. The compiled core solves it (``footfall._core.BidPreview``), asking the
+        reference for each foothold once and the gait for each touch-down's parameters.
+        Returns the plan and the first touch-down height [m].
         """
-        p = self.parameters
-        desired = self.gait(t if gait_time is None else gait_time).touchdown_height
-        offsets = np.full(p.preview, desired)
-        if touchdown is None:
-            guard = relative_touchdown_height(
-                position[2], velocity[2], floor, desired, p.min_apex_clearance
-            )  # (6.8)
-            offsets[0] = guard
-        asked: dict[tuple[int, float], DesiredFoothold] = {}
-        for iteration in range(p.leg_length_iterations + 1):
-            if touchdown is None:
-                td, dt = touchdown_state(position, velocity, floor + offsets[0])  # (6.7)
-                start = (t + dt, td.position, td.velocity)
-            else:
-                start = (t, position, velocity)
-            plan = self._solve(*start, first, touchdown, offsets, asked)
-            if p.max_touchdown_leg is None or iteration == p.leg_length_iterations:
-                break
-            legs = self._touchdown_legs(plan, start[1])
-            new = np.array(
-                [
-                    adjusted_touchdown_height(offsets[j], desired, legs[j], p.max_touchdown_leg)
-                    for j in range(p.preview)
-                ]
+        placed = self.placed[-1] if self.placed else None
+        coefficients, stance_time, null, feet, parameters, offsets, touchdown_time, height = (
+            self._preview.plan(
+                t,
+                position,
+                velocity,
+                first,
+                floor,
+                touchdown,
+                t if gait_time is None else gait_time,
+                placed,
+                self._placed_heading,
+                self.reference.foothold,
+                self.gait,
             )
-            if touchdown is not None:
-                new[0] = offsets[0]  # the touch-down has happened
-            else:
-                new[0] = min(new[0], guard)
-            # np.allclose's test (rtol 1e-5, atol 1e-8), without its cost on N values
-            if np.all(np.abs(new - offsets) <= 1e-8 + 1e-5 * np.abs(offsets)):
-                break
-            offsets = new
-        return plan, floor + offsets[0]
-
-    @staticmethod
-    def _touchdown_legs(plan: _Plan, position: FloatArray) -> FloatArray:
-        """Return the previewed touch-down leg lengths |x_TD,i − foot_i| [m]."""
-        legs = np.empty(len(plan.stances))
-        td = np.array(position, dtype=float)
-        for j, stance in enumerate(plan.stances):
-            leg = td - plan.feet[j]
-            legs[j] = math.sqrt(float(leg.dot(leg)))  # np.linalg.norm's, at a third of its cost
-            if j + 1 < len(plan.stances):
-                x, y = plan.parameters[:, j].dot(stance.maps.next_touchdown[0]).tolist()  # (6.39)
-                td = np.array([x, y, plan.feet[j + 1, 2] + plan.touchdown_offsets[j + 1]])
-        return legs
+        )
+        vertical = VerticalPlan(coefficients, stance_time, null)
+        return _Plan(vertical, feet, parameters, offsets, touchdown_time), height
 
     def _flight_plan(self, t: float, x: FloatArray, v: FloatArray) -> tuple[_Plan, float]:
         """Return the flight plan from (t, x, v) and its touch-down height [m].
@@ -605,7 +461,7 @@ class RunningController:
 
     def _stance_time(self) -> float:
         assert self._stance_plan is not None
-        return self._stance_plan.stances[0].vertical.stance_time
+        return self._stance_plan.vertical.stance_time
 
     def _touch_down(self, t: float, x: FloatArray, v: FloatArray) -> None:
         """Place the foot at its target and freeze the stance plan from the actual state."""
@@ -616,7 +472,7 @@ class RunningController:
         plan = self._plan(t, x, v, self.stance_index, float(foot[2]), foot)[0]
         self._stance_plan = plan
         self._stance_polynomial = plan.parameters[:, 0]  # [x; y] (2, 6)
-        self._vertical = plan.stances[0].vertical
+        self._vertical = plan.vertical
         self._vertical_start = 0.0
         self._apex = apex_height(*self._vertical.takeoff())
         self._impact_pending = self.parameters.impact_replan is not None

@@ -10,11 +10,10 @@ half-plane, the smallest Euclidean displacement.
 
 from __future__ import annotations
 
-import math
-
-import numpy as np
-
+from footfall import _core
+from footfall._checks import as_array
 from footfall._typing import FloatArray
+from footfall.errors import InvalidInputError
 from footfall.footsteps import Side
 
 
@@ -23,16 +22,17 @@ def keep_side(
 ) -> FloatArray:
     """Return ``foothold`` [m] moved onto its side of ``other`` [m] by at least ``margin``.
 
-    ``heading`` [rad] is the direction of travel at ``other``; only x and y change.
+    ``heading`` [rad] is the direction of travel at ``other``; only x and y change. The
+    compiled core's, as the BID preview uses it.
     """
-    left_x, left_y = -math.sin(heading), math.cos(heading)  # the unit normal left of travel
-    sign = side.lateral_sign
-    # Scalars: the planner asks several times per preview solve, where 3-vectors cost more.
-    lateral = ((foothold[0] - other[0]) * left_x + (foothold[1] - other[1]) * left_y) * sign
-    if lateral >= margin:
-        return foothold
-    shift = (margin - lateral) * sign
-    return np.array([foothold[0] + shift * left_x, foothold[1] + shift * left_y, foothold[2]])
+    kept, moved = _core.keep_side(
+        as_array(foothold, "foothold", (3,)),
+        as_array(other, "other", (3,)),
+        float(heading),
+        float(side.lateral_sign),
+        float(margin),
+    )
+    return kept if moved else foothold
 
 
 def avoid_cross_over(
@@ -40,9 +40,9 @@ def avoid_cross_over(
     sides: list[Side],
     headings: list[float],
     margin: float,
-    adjustable: range,
+    end: int,
 ) -> FloatArray:
-    """Return the footholds with ``adjustable`` ones kept on their side of their predecessor.
+    """Return the footholds with those before ``end`` kept on their side of their predecessor.
 
     Parameters
     ----------
@@ -50,11 +50,13 @@ def avoid_cross_over(
         Consecutive footholds of alternating feet [m], shape (n, 3).
     sides, headings
         Foot and heading [rad] of each foothold.
-    adjustable
-        Indices that may move (the thesis moves the 2nd and 3rd of four, not the last).
+    end
+        Footholds 1 … end − 1 may move, in order (the thesis moves the 2nd and 3rd of four,
+        not the last; the first is the targeting's).
     """
-    result = np.array(footholds, dtype=np.float64)
-    for i in adjustable:
-        if i >= 1:
-            result[i] = keep_side(result[i], result[i - 1], headings[i - 1], sides[i], margin)
+    feet = as_array(footholds, "footholds", (None, 3))
+    if not 0 < end <= len(feet):
+        raise InvalidInputError(f"end must lie in 1 … {len(feet)}, got {end}")
+    signs = [float(side.lateral_sign) for side in sides]
+    result: FloatArray = _core.avoid_cross_over(feet, list(headings), signs, float(margin), end)
     return result

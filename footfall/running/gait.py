@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from footfall import _core
 from footfall.centroidal import GRAVITY
 from footfall.errors import InvalidGainError
 
@@ -82,5 +83,10 @@ def design_gait(speed: float, design: GaitDesign) -> GaitParameters:
 def adjusted_touchdown_height(
     current: float, desired: float, leg_length: float, max_leg_length: float
 ) -> float:
-    """Return Δz_TD,n+1 = min(Δz_TD,des, (l_max/l_n) Δz_TD,n) [m] (6.53)."""
-    return min(desired, max_leg_length / leg_length * current)
+    """Return Δz_TD,n+1 = min(Δz_TD,des, (l_max/l_n) Δz_TD,n) [m] (6.53).
+
+    The compiled core's, as the BID preview's leg length control uses it.
+    """
+    return _core.adjusted_touchdown_height(
+        float(current), float(desired), float(leg_length), float(max_leg_length)
+    )

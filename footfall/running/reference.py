@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -24,7 +24,14 @@ class DesiredFoothold(NamedTuple):
 
 
 class FootholdReference(ABC):
-    """Desired footholds of the stances, counted from 0."""
+    """Desired footholds of the stances, counted from 0.
+
+    ``depends_on_time`` says whether a foothold depends on its touch-down time: the BID
+    preview then asks again at the touch-down times it previewed (a reference that says
+    False is asked at the nominal gait's times only).
+    """
+
+    depends_on_time: ClassVar[bool] = True
 
     @abstractmethod
     def foothold(self, index: int, touchdown_time: float) -> DesiredFoothold:
@@ -33,6 +40,8 @@ class FootholdReference(ABC):
 
 class FootholdList(FootholdReference):
     """Footholds given in advance (stepping stones); after the last, run on the last two."""
+
+    depends_on_time: ClassVar[bool] = False
 
     def __init__(self, footsteps: tuple[Footstep, ...]) -> None:
         if len(footsteps) < 2:
@@ -92,6 +101,8 @@ class Joystick(FootholdReference):
         self.first_side = first_side
         self.terrain = terrain or FlatTerrain()
         self._grid = np.arange(float(knots[0]), float(knots[0]) + horizon, resolution)
+        self._first, self._last = float(self._grid[0]), float(self._grid[-1])
+        self._resolution = float(resolution)
         self._speed = np.interp(self._grid, knots, v)
         yaw_rate = np.interp(self._grid, knots, w)
         heading = start[2] + np.concatenate(([0.0], np.cumsum(yaw_rate[:-1]) * resolution))
@@ -103,15 +114,47 @@ class Joystick(FootholdReference):
 
     def speed(self, t: float) -> float:
         """Return the commanded speed [m/s] at ``t`` [s]."""
-        return float(np.interp(t, self._grid, self._speed))
+        return self._interpolate(self._speed, t, self._segment(t))
 
     def pose(self, t: float) -> tuple[float, float, float]:
         """Return the path pose (x [m], y [m], heading [rad]) at ``t`` [s]."""
+        j = self._segment(t)
         return (
-            float(np.interp(t, self._grid, self._x)),
-            float(np.interp(t, self._grid, self._y)),
-            float(np.interp(t, self._grid, self._heading)),
+            self._interpolate(self._x, t, j),
+            self._interpolate(self._y, t, j),
+            self._interpolate(self._heading, t, j),
         )
+
+    # The profiles are sampled on a uniform grid and read between its samples as np.interp
+    # reads them (the same segment, the same formula: the same floats), without its
+    # per-call set-up: the BID preview asks for a dozen poses a tick.
+
+    def _segment(self, t: float) -> int:
+        """Return j with grid[j] ≤ t < grid[j + 1]; −1 before the grid, its last index after."""
+        grid = self._grid
+        if not t >= self._first:
+            return -1
+        if t >= self._last:
+            return len(grid) - 1
+        j = min(int((t - self._first) / self._resolution), len(grid) - 2)
+        while float(grid[j]) > t:
+            j -= 1
+        while float(grid[j + 1]) <= t:
+            j += 1
+        return j
+
+    def _interpolate(self, values: FloatArray, t: float, j: int) -> float:
+        """Return ``values`` [unit] at ``t`` [s] on the segment j of :meth:`_segment`."""
+        if j < 0:
+            return float(values[0])
+        if j >= len(values) - 1:
+            return float(values[-1])
+        x0 = float(self._grid[j])
+        y0 = float(values[j])
+        if x0 == t:
+            return y0
+        slope = (float(values[j + 1]) - y0) / (float(self._grid[j + 1]) - x0)
+        return slope * (t - x0) + y0
 
     def foothold(self, index: int, touchdown_time: float) -> DesiredFoothold:
         """Return the point beside the path at the touch-down time."""

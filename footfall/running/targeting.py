@@ -83,36 +83,13 @@ def vertical_preview(
         raise InvalidInputError(
             f"the apex ({apex_offset} m) must lie above the touch-down height ({offsets} m)"
         )
-    return chained_stances(
+    chain = _core.vertical_preview(
         float(touchdown_height),
         float(touchdown_velocity),
         z_floor,
         T_s,
         np.ascontiguousarray(offsets),
         float(apex_offset),
-    )
-
-
-def chained_stances(
-    touchdown_height: float,
-    touchdown_velocity: float,
-    floors: FloatArray,
-    stance_times: FloatArray,
-    touchdown_offsets: FloatArray,
-    apex_offset: float,
-) -> tuple[PreviewedStance, ...]:
-    """:func:`vertical_preview` of checked inputs: float64 arrays of N, N, N − 1 values.
-
-    For the running controller, whose previews (several per stance) build their inputs
-    themselves.
-    """
-    chain = _core.vertical_preview(
-        touchdown_height,
-        touchdown_velocity,
-        floors,
-        stance_times,
-        touchdown_offsets,
-        apex_offset,
         GRAVITY,
     )
     return tuple(
@@ -183,21 +160,4 @@ def horizontal_parameters(
     footholds = as_array(feet, "feet", (len(stances),))
     maps = [stance.maps for stance in stances]
     parameters: FloatArray = _core.horizontal_parameters(maps, tau[None], footholds[:, None])[0]
-    return parameters
-
-
-def horizontal_parameters_xy(
-    stances: tuple[PreviewedStance, ...],
-    position: FloatArray,
-    velocity: FloatArray,
-    feet: FloatArray,
-) -> FloatArray:
-    """:func:`horizontal_parameters` of x and y at once, shape (2, N, 6).
-
-    From the touch-down position and velocity [m, m/s] (x and y used) and footholds of shape
-    (N, 3); for the running controller, which plans both axes of every preview.
-    """
-    touchdown = np.array([[position[0], velocity[0]], [position[1], velocity[1]]])
-    maps = [stance.maps for stance in stances]
-    parameters: FloatArray = _core.horizontal_parameters(maps, touchdown, feet[:, :2])
     return parameters

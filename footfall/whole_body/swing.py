@@ -40,7 +40,6 @@ from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
 from footfall.footsteps import FlatTerrain, Terrain
 from footfall.math import (
-    BoundaryCondition,
     Polynomial,
     QuaternionPoint,
     QuaternionSpline,
@@ -331,17 +330,19 @@ class SwingTrajectory:
         return SwingReference(linear[0], linear[1], linear[2], QuaternionPoint(*orientation))
 
 
+_QUINTIC_DERIVATIVES = np.array([0, 1, 2, 0, 1, 2])
+"""Derivative orders of a quintic's conditions: the value and its rates at both ends."""
+
+_SEXTIC_DERIVATIVES = np.array([0, 1, 2, 0, 0, 1, 2])
+"""The same with a mid-way value: the vertical sextic's through its apex."""
+
+
 def _horizontal(t0: float, start: Sequence[FloatArray], t1: float, end: FloatArray) -> Polynomial:
     """Return the x, y polynomial of (4.14) from ``start`` (p, ṗ, p̈) at t0 to rest at t1."""
-    rest = np.zeros(2)
-    return Polynomial.from_boundary_conditions(
-        [BoundaryCondition(t0, d, start[d]) for d in range(3)]
-        + [
-            BoundaryCondition(t1, 0, end),
-            BoundaryCondition(t1, 1, rest),
-            BoundaryCondition(t1, 2, rest),
-        ]
-    )
+    values = np.zeros((6, 2))
+    values[0], values[1], values[2], values[3] = start[0], start[1], start[2], end
+    times = np.array([t0, t0, t0, t1, t1, t1], dtype=np.float64)
+    return Polynomial.through(times, _QUINTIC_DERIVATIVES, values)
 
 
 def _reachable_share(
@@ -403,12 +404,14 @@ def _vertical(
     From ``start`` = (z, ż, z̈) at t0 to ``end`` at t1, arriving with ż = −``touchdown_speed``
     and z̈ = 0, through ``apex`` at ``middle`` when given.
     """
-    conditions = [BoundaryCondition(t0, d, start[d]) for d in range(3)]
-    if middle is not None:
-        conditions.append(BoundaryCondition(middle, 0, apex))
-    conditions += [
-        BoundaryCondition(t1, 0, end),
-        BoundaryCondition(t1, 1, -touchdown_speed),
-        BoundaryCondition(t1, 2, 0.0),
-    ]
-    return Polynomial.from_boundary_conditions(conditions)
+    if middle is None:
+        times = [t0, t0, t0, t1, t1, t1]
+        values = [start[0], start[1], start[2], end, -touchdown_speed, 0.0]
+        derivatives = _QUINTIC_DERIVATIVES
+    else:
+        times = [t0, t0, t0, middle, t1, t1, t1]
+        values = [start[0], start[1], start[2], apex, end, -touchdown_speed, 0.0]
+        derivatives = _SEXTIC_DERIVATIVES
+    return Polynomial.through(
+        np.array(times, dtype=np.float64), derivatives, np.array(values, dtype=np.float64)
+    )

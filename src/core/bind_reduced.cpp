@@ -8,6 +8,7 @@
 #include "numpy.hpp"
 #include "point_mass.hpp"
 #include "running.hpp"
+#include "running_preview.hpp"
 #include "walking.hpp"
 
 namespace nb = nanobind;
@@ -154,6 +155,15 @@ void bind_reduced(nb::module_& m) {
       },
       "t"_a, "derivatives"_a, "order"_a);
   m.def(
+      "polynomial_through",
+      [](const Ref<Vector>& times, const Ref<Eigen::VectorXi>& derivatives,
+         const Ref<Matrix>& values) {
+        ConditionedPolynomial p = polynomial_through(times, derivatives, values);
+        return nb::make_tuple(numpy(std::move(p.coefficients)), p.offset, p.scale,
+                              p.condition_number);
+      },
+      "times"_a, "derivatives"_a, "values"_a);
+  m.def(
       "polynomial_values",
       [](const Ref<Matrix>& coefficients, double offset, double scale, const Ref<Vector>& t,
          int derivative) {
@@ -244,12 +254,14 @@ void bind_reduced(nb::module_& m) {
       "touchdown_height"_a, "touchdown_velocity"_a, "floors"_a, "stance_times"_a,
       "touchdown_offsets"_a, "apex_offset"_a, "g"_a);
 
-  // The maps of a preview's stances from Python's StanceMaps (touchdown, foot, next rows).
-  auto stance_list = [](const nb::sequence& items) {
-    std::vector<StanceMaps> stances;
+  // A preview's stances from Python's StanceMaps (touchdown, foot, next rows): their maps,
+  // the last stance's time ``last_stance_time`` [s].
+  auto stance_list = [](const nb::sequence& items, double last_stance_time) {
+    std::vector<PreviewedStance> stances;
     stances.reserve(nb::len(items));
     for (nb::handle item : items) {
-      StanceMaps maps;
+      PreviewedStance stance{};
+      StanceMaps& maps = stance.maps;
       maps.touchdown_map = nb::cast<Matrix>(item.attr("touchdown_map"));
       maps.foot_map = nb::cast<Vector>(item.attr("foot_map"));
       maps.next_touchdown = nb::cast<Matrix>(item.attr("next_touchdown"));
@@ -257,8 +269,9 @@ void bind_reduced(nb::module_& m) {
           maps.foot_map.size() != 6 || maps.next_touchdown.rows() != 2 ||
           maps.next_touchdown.cols() != 6)
         throw InvalidInput("stance maps of the wrong shape");
-      stances.push_back(std::move(maps));
+      stances.push_back(std::move(stance));
     }
+    if (!stances.empty()) stances.back().vertical.stance_time = last_stance_time;
     return stances;
   };
   // Per horizontal axis k (rows of τ₁, columns of the footholds): a (k, N, 6) array.
@@ -266,7 +279,7 @@ void bind_reduced(nb::module_& m) {
       "horizontal_parameters",
       [stance_list](const nb::sequence& maps, const Ref<Matrix>& touchdown,
                     const Ref<Matrix>& feet) {
-        const std::vector<StanceMaps> stances = stance_list(maps);
+        const std::vector<PreviewedStance> stances = stance_list(maps, 0.0);
         const Eigen::Index axes = touchdown.rows(), n = static_cast<Eigen::Index>(stances.size());
         if (touchdown.cols() != 2 || feet.rows() != n || feet.cols() != axes)
           throw InvalidInput("touch-down states (k × 2) and footholds (N × k) of k axes");
@@ -281,10 +294,83 @@ void bind_reduced(nb::module_& m) {
   m.def(
       "terminal_velocity_map",
       [stance_list](const nb::sequence& maps, double last_stance_time) {
-        auto [touchdown, foot] = terminal_velocity_map(stance_list(maps), last_stance_time);
+        auto [touchdown, foot] = terminal_velocity_map(stance_list(maps, last_stance_time));
         return nb::make_tuple(numpy(std::move(touchdown)), numpy(std::move(foot)));
       },
       "maps"_a, "last_stance_time"_a);
+
+  m.def(
+      "keep_side",
+      [](const Vector3& foothold, const Vector3& other, double heading, double lateral_sign,
+         double margin) {
+        Vector3 kept = foothold;
+        const bool moved = keep_side(kept, other, heading, lateral_sign, margin);
+        return nb::make_tuple(numpy(kept), moved);
+      },
+      "foothold"_a, "other"_a, "heading"_a, "lateral_sign"_a, "margin"_a);
+  m.def(
+      "avoid_cross_over",
+      [](const Ref<Matrix>& footholds, const std::vector<double>& headings,
+         const std::vector<double>& lateral_signs, double margin, Eigen::Index end) {
+        Matrix kept = footholds;
+        avoid_cross_over(kept, headings, lateral_signs, margin, end);
+        return numpy(std::move(kept));
+      },
+      "footholds"_a, "headings"_a, "lateral_signs"_a, "margin"_a, "end"_a);
+  m.def("adjusted_touchdown_height", &adjusted_touchdown_height, "current"_a, "desired"_a,
+        "leg_length"_a, "max_leg_length"_a);
+
+  nb::class_<BidPreview>(m, "BidPreview")
+      .def(
+          "__init__",
+          [](BidPreview* self, Eigen::Index stances, double min_apex_clearance,
+             std::optional<double> cross_over_margin, std::optional<double> max_touchdown_leg,
+             int leg_length_iterations, bool footholds_follow_time, double g) {
+            new (self) BidPreview(PreviewSettings{stances, min_apex_clearance, cross_over_margin,
+                                                  max_touchdown_leg, leg_length_iterations,
+                                                  footholds_follow_time, g});
+          },
+          "stances"_a, "min_apex_clearance"_a, "cross_over_margin"_a.none(),
+          "max_touchdown_leg"_a.none(), "leg_length_iterations"_a, "footholds_follow_time"_a,
+          "g"_a)
+      .def(
+          "plan",
+          [](const BidPreview& self, double t, const Vector3& position, const Vector3& velocity,
+             int first, double floor, const std::optional<Vector3>& touchdown, double gait_time,
+             const std::optional<Vector3>& placed, double placed_heading,
+             const nb::callable& footholds, const nb::callable& gait) {
+            // The reference's DesiredFoothold (position, heading, side) and the GaitParameters.
+            const FootholdSource source = [&footholds](int index, double time) {
+              const nb::object answer = footholds(index, time);
+              return DesiredFoothold{
+                  finite_vector<Vector3>(answer[0], "the reference's foothold", 3),
+                  nb::cast<double>(answer[1]), nb::cast<double>(answer[2].attr("lateral_sign"))};
+            };
+            const GaitSource gait_at = [&gait](double time) {
+              const nb::object g = gait(time);
+              return GaitParameters{
+                  nb::cast<double>(g.attr("touchdown_height")),
+                  nb::cast<double>(g.attr("apex_height")),
+                  nb::cast<double>(g.attr("stance_time")),
+                  nb::cast<double>(g.attr("flight_time"))};
+            };
+            std::optional<PlacedFoot> before;
+            if (placed) before = PlacedFoot{*placed, placed_heading};
+            Preview preview = self.plan(t, position, velocity, first, floor, touchdown, gait_time,
+                                        before, source, gait_at);
+            const Eigen::Index n = preview.feet.rows();
+            Matrix parameters(2 * n, 6);  // (2, N, 6): x, then y
+            parameters << preview.parameters[0], preview.parameters[1];
+            VerticalPlan& vertical = preview.stances.front().vertical;
+            Array parameters_xy = numpy(std::move(parameters));
+            return nb::make_tuple(numpy(std::move(vertical.coefficients)), vertical.stance_time,
+                                  vertical.null_parameter, numpy(std::move(preview.feet)),
+                                  parameters_xy.cast().attr("reshape")(2, n, 6),
+                                  numpy(std::move(preview.touchdown_offsets)),
+                                  preview.touchdown_time, preview.touchdown_height);
+          },
+          "t"_a, "position"_a, "velocity"_a, "first"_a, "floor"_a, "touchdown"_a.none(),
+          "gait_time"_a, "placed"_a.none(), "placed_heading"_a, "footholds"_a, "gait"_a);
 
   nb::class_<RunnerTick, CompiledTicks>(m, "RunnerTick")
       .def(nb::init<double, const Vector3&, bool>(), "mass"_a, "gravity"_a,

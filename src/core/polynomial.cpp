@@ -1,6 +1,9 @@
 #include "polynomial.hpp"
 
+#include <Eigen/SVD>
+
 #include <cmath>
+#include <limits>
 
 namespace footfall {
 
@@ -21,6 +24,31 @@ Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives
   for (Eigen::Index i = 0; i < t.size(); ++i)
     rows.row(i) = time_vector(t[i], order, derivatives[i]).transpose();
   return rows;
+}
+
+ConditionedPolynomial polynomial_through(const Ref<Vector>& times,
+                                         const Ref<Eigen::VectorXi>& derivatives,
+                                         const Ref<Matrix>& values) {
+  const Eigen::Index k = times.size();
+  if (k == 0) throw InvalidInput("at least one boundary condition is needed");
+  if (derivatives.size() != k || values.rows() != k)
+    throw InvalidInput("one time, derivative order and value per boundary condition");
+  if ((derivatives.array() < 0).any()) throw InvalidInput("derivative orders must be >= 0");
+  ConditionedPolynomial p;
+  const double first = times.minCoeff(), last = times.maxCoeff();
+  p.offset = 0.5 * (first + last);
+  const double half_span = 0.5 * (last - first);
+  p.scale = half_span > 0.0 ? half_span : 1.0;
+  const int order = static_cast<int>(k) - 1;
+  const Vector tau = ((times.array() - p.offset) / p.scale).matrix();
+  const Matrix T_c = time_matrix(tau, derivatives, order);  // (3.3)
+  const Vector sigma = Eigen::JacobiSVD<Matrix>(T_c).singularValues();
+  p.condition_number = sigma[k - 1] > 0.0 ? sigma[0] / sigma[k - 1]
+                                         : std::numeric_limits<double>::infinity();
+  Matrix F_c = values;  // a condition on the d-th derivative in t is s^d times that in τ
+  for (Eigen::Index i = 0; i < k; ++i) F_c.row(i) *= std::pow(p.scale, derivatives[i]);
+  p.coefficients = T_c.partialPivLu().solve(F_c);  // (3.4)
+  return p;
 }
 
 namespace {

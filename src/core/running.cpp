@@ -296,14 +296,14 @@ std::vector<PreviewedStance> vertical_preview(double touchdown_height, double to
 
 namespace footfall {
 
-Matrix horizontal_parameters(const std::vector<StanceMaps>& stances, const Vector& touchdown,
+Matrix horizontal_parameters(const std::vector<PreviewedStance>& stances, const Vector& touchdown,
                              const Ref<Vector>& feet) {
   const Eigen::Index n = static_cast<Eigen::Index>(stances.size());
   if (feet.size() != n) throw InvalidInput("one foothold per previewed stance");
   Matrix parameters(n, horizontal_order + 1);
   Vector tau = touchdown;
   for (Eigen::Index i = 0; i < n; ++i) {
-    const StanceMaps& maps = stances[i];
+    const StanceMaps& maps = stances[i].maps;
     const Vector p = maps.touchdown_map * tau + maps.foot_map * feet[i];  // (6.38)
     parameters.row(i) = p.transpose();
     tau = maps.next_touchdown * p;  // (6.39)
@@ -311,17 +311,18 @@ Matrix horizontal_parameters(const std::vector<StanceMaps>& stances, const Vecto
   return parameters;
 }
 
-std::pair<Vector, Vector> terminal_velocity_map(const std::vector<StanceMaps>& stances,
-                                                double last_stance_time) {
+std::pair<Vector, Vector> terminal_velocity_map(const std::vector<PreviewedStance>& stances) {
   const Eigen::Index n = static_cast<Eigen::Index>(stances.size());
   if (n == 0) throw InvalidInput("a preview needs stances");
-  Eigen::RowVectorXd row = time_vector(last_stance_time, horizontal_order, 1).transpose();
+  Eigen::RowVectorXd row =
+      time_vector(stances.back().vertical.stance_time, horizontal_order, 1).transpose();
   Vector foot(n);
   for (Eigen::Index i = n - 1; i >= 0; --i) {
-    if (i < n - 1) row = (row * stances[i + 1].touchdown_map) * stances[i].next_touchdown;
-    foot[i] = row.dot(stances[i].foot_map.transpose());
+    if (i < n - 1)
+      row = (row * stances[i + 1].maps.touchdown_map) * stances[i].maps.next_touchdown;
+    foot[i] = row.dot(stances[i].maps.foot_map.transpose());
   }
-  return {(row * stances[0].touchdown_map).transpose(), foot};
+  return {(row * stances[0].maps.touchdown_map).transpose(), foot};
 }
 
 }  // namespace footfall

@@ -174,13 +174,12 @@ std::vector<PreviewedStance> vertical_preview(double touchdown_height, double to
 
 // p_χ,i of every stance (rows, N × 6) by alternating p_i = A_TD,i τ_i + e_i^⊕ χ_foot,i (6.38)
 // and τ_{i+1} = S_i p_i (6.39), from the first touch-down state τ₁ [m, m/s] and the footholds.
-Matrix horizontal_parameters(const std::vector<StanceMaps>& stances, const Vector& touchdown,
+Matrix horizontal_parameters(const std::vector<PreviewedStance>& stances, const Vector& touchdown,
                              const Ref<Vector>& feet);
 
 // The rows of χ̇_TO,N in τ₁ (2) and in the footholds (N) (6.40)–(6.41): backwards from
 // h_N = t_χ̇(T_s,N)ᵀ, h_i = h_{i+1} A_TD,i+1 S_i; the foot row is h_i e_i^⊕, the touch-down
 // row h_1 A_TD,1.
-std::pair<Vector, Vector> terminal_velocity_map(const std::vector<StanceMaps>& stances,
-                                                double last_stance_time);
+std::pair<Vector, Vector> terminal_velocity_map(const std::vector<PreviewedStance>& stances);
 
 }  // namespace footfall
