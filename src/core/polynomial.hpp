@@ -19,7 +19,9 @@ Matrix time_matrix(const Ref<Vector>& t, const Ref<Eigen::VectorXi>& derivatives
 struct ConditionedPolynomial {
   Matrix coefficients;  // P, k × m, ascending powers of τ
   double offset, scale;
-  double condition_number;  // of T_c in the 2-norm (∞ for a singular one): P is valid below ~1e10
+  // cond(T_c) in the 2-norm, ∞ for a singular T_c: the caller judges P by it
+  // (footfall.math.Polynomial refuses above 1e10)
+  double condition_number;
 };
 ConditionedPolynomial polynomial_through(const Ref<Vector>& times,
                                          const Ref<Eigen::VectorXi>& derivatives,

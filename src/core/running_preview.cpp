@@ -135,7 +135,8 @@ Preview BidPreview::solve(double touchdown_time, const Vector3& position,
   // A touch-down above the apex (a robot landing early from a high flight) takes off to an
   // apex just above itself: no stance takes off downwards to its apex.
   const auto chain = [&]() {
-    const double apex = std::max(gait.apex_height, position.z() - feet(0, 2) + s.min_apex_clearance);
+    const double apex =
+        std::max(gait.apex_height, position.z() - feet(0, 2) + s.min_apex_clearance);
     preview.stances = vertical_preview(position.z(), velocity.z(), feet.col(2),
                                        Vector::Constant(n, gait.stance_time), offsets.tail(n - 1),
                                        apex, s.g);
@@ -163,13 +164,11 @@ Preview BidPreview::solve(double touchdown_time, const Vector3& position,
       // Beyond the foot placed before it, the first is moved onto the margin's line and the
       // second takes over the terminal constraint, itself kept on its side of the first.
       Vector3 foot = feet.row(0).transpose();
-      if (keep_side(foot, placed->position, placed->heading, sides[0],
-                    *s.cross_over_margin)) {
+      if (keep_side(foot, placed->position, placed->heading, sides[0], *s.cross_over_margin)) {
         feet.row(0) = foot.transpose();
         for (Eigen::Index axis = 0; axis < 2; ++axis) feet(1, axis) = foothold(axis, 1);
         Vector3 second = feet.row(1).transpose();
-        keep_side(second, foot, headings[0], sides[1],
-                  *s.cross_over_margin);
+        keep_side(second, foot, headings[0], sides[1], *s.cross_over_margin);
         feet.row(1) = second.transpose();
       }
     }
