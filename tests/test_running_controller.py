@@ -5,7 +5,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from footfall.centroidal import ComState
-from footfall.errors import InvalidGainError, InvalidInputError
+from footfall.errors import InvalidGainError, InvalidInputError, NonFiniteValueError
 from footfall.footsteps import FlatTerrain, Footstep, Side
 from footfall.math import time_vector
 from footfall.running import (
@@ -370,3 +370,26 @@ def test_the_compiled_preview_stops_the_last_stance_on_the_desired_footholds() -
         np.testing.assert_allclose(plan.parameters[axis], p, rtol=1e-12, atol=1e-12)
         last = time_vector(stances[-1].vertical.stance_time, 5, 1) @ p[-1]
         assert last == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_references_error_and_a_non_finite_foothold_reach_the_caller_by_name() -> None:
+    # The compiled preview asks the reference through a callback: what the reference
+    # raises, and a foothold it returns with a NaN, come back as footfall's named errors.
+    class Ending(FootholdList):
+        def foothold(self, index: int, touchdown_time: float):  # type: ignore[no-untyped-def]
+            if index > 1:
+                raise InvalidInputError(f"no foothold {index}")
+            return super().foothold(index, touchdown_time)
+
+    class Sunk(FootholdList):
+        def foothold(self, index: int, touchdown_time: float):  # type: ignore[no-untyped-def]
+            foothold = super().foothold(index, touchdown_time)
+            if index > 0:
+                foothold.position[2] = np.nan
+            return foothold
+
+    flight = ComState(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    with pytest.raises(InvalidInputError, match="no foothold 2"):
+        RunningController(Ending(DESIRED), PARAMETERS).update(0.0, flight)
+    with pytest.raises(NonFiniteValueError, match="foothold"):
+        RunningController(Sunk(DESIRED), PARAMETERS).update(0.0, flight)
