@@ -59,8 +59,8 @@ set_target_properties(daqp PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/core/daqp_qp.cpp
                     src/core/bind_reduced.cpp src/core/walking.cpp src/core/running.cpp
-                    src/core/running_preview.cpp src/core/point_mass.cpp
-                    src/core/quaternion.cpp src/core/rigid_body.cpp
+                    src/core/running_preview.cpp src/core/joystick.cpp
+                    src/core/point_mass.cpp src/core/quaternion.cpp src/core/rigid_body.cpp
                     src/core/whole_body_qp.cpp src/core/constraint_attractor.cpp
                     src/core/bind_whole_body.cpp src/core/polynomial.cpp
                     src/core/swing.cpp)
@@ -69,7 +69,8 @@ nanobind_add_module(_core NB_STATIC src/core/module.cpp src/core/wbc.cpp src/cor
 # constraint attractors' bounds, which a caller may compare with its own (3.9)–(3.12), and the
 # polynomials that the reduced models evaluate.
 set_source_files_properties(src/core/walking.cpp src/core/running.cpp
-                            src/core/running_preview.cpp src/core/point_mass.cpp
+                            src/core/running_preview.cpp src/core/joystick.cpp
+                            src/core/point_mass.cpp
                             src/core/constraint_attractor.cpp src/core/polynomial.cpp
                             PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_link_libraries(_core PRIVATE Eigen3::Eigen daqp)

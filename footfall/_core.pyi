@@ -407,6 +407,37 @@ def adjusted_touchdown_height(
     current: float, desired: float, leg_length: float, max_leg_length: float
 ) -> float: ...
 
+class JoystickPath:
+    def __init__(
+        self,
+        grid: FloatArray,
+        resolution: float,
+        x: FloatArray,
+        y: FloatArray,
+        heading: FloatArray,
+        speed: FloatArray,
+    ) -> None: ...
+    def pose(self, t: float) -> tuple[float, float, float]: ...
+    def speed(self, t: float) -> float: ...
+    def foothold(
+        self, t: float, lateral_offset: float, lateral_sign: float, height: float
+    ) -> tuple[FloatArray, float]: ...
+    @property
+    def grid(self) -> FloatArray: ...
+    @property
+    def x(self) -> FloatArray: ...
+    @property
+    def y(self) -> FloatArray: ...
+    @property
+    def heading(self) -> FloatArray: ...
+    @property
+    def speeds(self) -> FloatArray: ...
+
+class JoystickFootholds:
+    def __init__(
+        self, path: JoystickPath, lateral_offset: float, first_sign: float, height: float
+    ) -> None: ...
+
 class BidPreview:
     def __init__(
         self,
@@ -429,7 +460,7 @@ class BidPreview:
         gait_time: float,
         placed: FloatArray | None,
         placed_heading: float,
-        footholds: Callable[[int, float], object],
+        footholds: Callable[[int, float], object] | JoystickFootholds,
         gait: Callable[[float], object],
     ) -> tuple[FloatArray, float, float, FloatArray, FloatArray, FloatArray, float, float]: ...
 

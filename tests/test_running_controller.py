@@ -318,12 +318,14 @@ def test_one_plan_asks_the_reference_once_per_foothold() -> None:
     )
     assert not log.fell
     assert plans > 100
+    assert asked  # the overriding foothold is the one asked, not the compiled joystick's
     assert repeated == 0
 
 
 def test_the_joystick_reads_its_profiles_as_np_interp_does() -> None:
     joystick = Joystick([0.0, 3.0, 8.0], [0.5, 3.0, 0.0], [0.0, 0.4, -0.2], horizon=20.0)
-    grid = joystick._grid
+    path = joystick._path
+    grid = path.grid
     rng = np.random.default_rng(3)
     times = np.concatenate(
         (
@@ -334,11 +336,9 @@ def test_the_joystick_reads_its_profiles_as_np_interp_does() -> None:
         )
     )
     for t in times.tolist():
-        expected = [
-            float(np.interp(t, grid, p)) for p in (joystick._x, joystick._y, joystick._heading)
-        ]
+        expected = [float(np.interp(t, grid, p)) for p in (path.x, path.y, path.heading)]
         assert list(joystick.pose(t)) == expected  # the same floats
-        assert joystick.speed(t) == float(np.interp(t, grid, joystick._speed))
+        assert joystick.speed(t) == float(np.interp(t, grid, path.speeds))
 
 
 def test_the_compiled_preview_stops_the_last_stance_on_the_desired_footholds() -> None:
@@ -393,3 +393,30 @@ def test_a_references_error_and_a_non_finite_foothold_reach_the_caller_by_name()
         RunningController(Ending(DESIRED), PARAMETERS).update(0.0, flight)
     with pytest.raises(NonFiniteValueError, match="foothold"):
         RunningController(Sunk(DESIRED), PARAMETERS).update(0.0, flight)
+
+
+def test_joystick_footholds_lie_beside_its_path_and_compiled_plan_as_asked_ones() -> None:
+    joystick = Joystick([0.0, 1.0, 3.0], [1.0, 2.5, 2.5], [0.0, 0.5, 0.5], lateral_offset=0.12)
+    for index, t in [(0, 0.0), (1, 0.7), (2, 1.9), (7, 2.6)]:
+        x, y, heading = joystick.pose(t)
+        foothold = joystick.foothold(index, t)
+        sign = 1.0 if index % 2 == 0 else -1.0  # stance 0 on the left
+        left = np.array([-np.sin(heading), np.cos(heading)])  # of travel
+        np.testing.assert_allclose(foothold.position[:2], [x, y] + 0.12 * sign * left, atol=1e-15)
+        assert foothold.position[2] == 0.0
+        assert foothold.heading == heading
+    # The preview asks the compiled footholds on flat ground and plans as with the Python ones.
+    parameters = replace(PARAMETERS, max_touchdown_leg=1.0)
+    controller = RunningController(joystick, parameters)
+    compiled = joystick.preview_footholds()
+    assert not callable(compiled)
+    position, velocity = np.array([0.3, 0.02, 1.0]), np.array([1.8, 0.1, 0.2])
+    placed = np.array([0.0, 0.1, 0.0])
+    plans = [
+        controller._preview.plan(
+            0.4, position, velocity, 1, 0.0, None, 0.4, placed, 0.0, footholds, controller.gait
+        )
+        for footholds in (compiled, joystick.foothold)
+    ]
+    for a, b in zip(*plans, strict=True):
+        np.testing.assert_array_equal(a, b)

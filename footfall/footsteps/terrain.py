@@ -30,6 +30,10 @@ class Terrain(ABC):
         """Return the ground height [m] at one point."""
         return float(self.height(x, y))
 
+    def uniform_height(self) -> float | None:
+        """Return the height [m] of a ground that has one everywhere, else None."""
+        return None
+
     def intersect_ray(
         self, origin: npt.ArrayLike, through: npt.ArrayLike, max_distance: float = 10.0
     ) -> FloatArray:
@@ -76,6 +80,10 @@ class FlatTerrain(Terrain):
     elevation: float = 0.0
 
     def height_at(self, x: float, y: float) -> float:
+        """Return the floor height."""
+        return float(self.elevation)
+
+    def uniform_height(self) -> float:
         """Return the floor height."""
         return float(self.elevation)
 

@@ -338,7 +338,7 @@ class RunningController:
                 t if gait_time is None else gait_time,
                 placed,
                 self._placed_heading,
-                self.reference.foothold,
+                self.reference.preview_footholds(),
                 self.gait,
             )
         )

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-import math
 from abc import ABC, abstractmethod
+from collections.abc import Callable
 from typing import ClassVar, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
 
+from footfall import _core
 from footfall._checks import as_array, as_increasing_times
 from footfall._typing import FloatArray
 from footfall.errors import InvalidInputError
@@ -36,6 +37,12 @@ class FootholdReference(ABC):
     @abstractmethod
     def foothold(self, index: int, touchdown_time: float) -> DesiredFoothold:
         """Return the desired foothold of stance ``index`` touching down at ``touchdown_time``."""
+
+    def preview_footholds(
+        self,
+    ) -> Callable[[int, float], DesiredFoothold] | _core.JoystickFootholds:
+        """Return what the BID preview asks for footholds: :meth:`foothold`, or compiled ones."""
+        return self.foothold
 
 
 class FootholdList(FootholdReference):
@@ -100,66 +107,44 @@ class Joystick(FootholdReference):
         self.lateral_offset = float(lateral_offset)
         self.first_side = first_side
         self.terrain = terrain or FlatTerrain()
-        self._grid = np.arange(float(knots[0]), float(knots[0]) + horizon, resolution)
-        self._first, self._last = float(self._grid[0]), float(self._grid[-1])
-        self._resolution = float(resolution)
-        self._speed = np.interp(self._grid, knots, v)
-        yaw_rate = np.interp(self._grid, knots, w)
+        grid = np.arange(float(knots[0]), float(knots[0]) + horizon, resolution)
+        speed = np.interp(grid, knots, v)
+        yaw_rate = np.interp(grid, knots, w)
         heading = start[2] + np.concatenate(([0.0], np.cumsum(yaw_rate[:-1]) * resolution))
-        dx = self._speed * np.cos(heading) * resolution
-        dy = self._speed * np.sin(heading) * resolution
-        self._x = start[0] + np.concatenate(([0.0], np.cumsum(dx[:-1])))
-        self._y = start[1] + np.concatenate(([0.0], np.cumsum(dy[:-1])))
-        self._heading = heading
+        dx = speed * np.cos(heading) * resolution
+        dy = speed * np.sin(heading) * resolution
+        x = start[0] + np.concatenate(([0.0], np.cumsum(dx[:-1])))
+        y = start[1] + np.concatenate(([0.0], np.cumsum(dy[:-1])))
+        # Read between its samples as np.interp reads them, in the core: the BID preview
+        # asks for a dozen footholds a tick.
+        self._path = _core.JoystickPath(grid, float(resolution), x, y, heading, speed)
 
     def speed(self, t: float) -> float:
         """Return the commanded speed [m/s] at ``t`` [s]."""
-        return self._interpolate(self._speed, t, self._segment(t))
+        return self._path.speed(float(t))
 
     def pose(self, t: float) -> tuple[float, float, float]:
         """Return the path pose (x [m], y [m], heading [rad]) at ``t`` [s]."""
-        j = self._segment(t)
-        return (
-            self._interpolate(self._x, t, j),
-            self._interpolate(self._y, t, j),
-            self._interpolate(self._heading, t, j),
-        )
-
-    # The profiles are sampled on a uniform grid and read between its samples as np.interp
-    # reads them (the same segment, the same formula: the same floats), without its
-    # per-call set-up: the BID preview asks for a dozen poses a tick.
-
-    def _segment(self, t: float) -> int:
-        """Return j with grid[j] ≤ t < grid[j + 1]; −1 before the grid, its last index after."""
-        grid = self._grid
-        if not t >= self._first:
-            return -1
-        if t >= self._last:
-            return len(grid) - 1
-        j = min(int((t - self._first) / self._resolution), len(grid) - 2)
-        while float(grid[j]) > t:
-            j -= 1
-        while float(grid[j + 1]) <= t:
-            j += 1
-        return j
-
-    def _interpolate(self, values: FloatArray, t: float, j: int) -> float:
-        """Return ``values`` [unit] at ``t`` [s] on the segment j of :meth:`_segment`."""
-        if j < 0:
-            return float(values[0])
-        if j >= len(values) - 1:
-            return float(values[-1])
-        x0 = float(self._grid[j])
-        y0 = float(values[j])
-        if x0 == t:
-            return y0
-        slope = (float(values[j + 1]) - y0) / (float(self._grid[j + 1]) - x0)
-        return slope * (t - x0) + y0
+        return self._path.pose(float(t))
 
     def foothold(self, index: int, touchdown_time: float) -> DesiredFoothold:
         """Return the point beside the path at the touch-down time."""
         side = self.first_side if index % 2 == 0 else self.first_side.other
-        x, y, heading = self.pose(touchdown_time)
-        offset = self.lateral_offset * side.lateral_sign
-        fx, fy = x - offset * math.sin(heading), y + offset * math.cos(heading)
-        return DesiredFoothold(np.array([fx, fy, self.terrain.height_at(fx, fy)]), heading, side)
+        position, heading = self._path.foothold(
+            float(touchdown_time), self.lateral_offset, side.lateral_sign, 0.0
+        )
+        position[2] = self.terrain.height_at(position[0], position[1])
+        return DesiredFoothold(position, heading, side)
+
+    def preview_footholds(
+        self,
+    ) -> Callable[[int, float], DesiredFoothold] | _core.JoystickFootholds:
+        """Return the footholds compiled on ground of one height, else :meth:`foothold`.
+
+        A subclass that overrides :meth:`foothold` is asked through it.
+        """
+        height = self.terrain.uniform_height()
+        if height is None or type(self).foothold is not Joystick.foothold:
+            return self.foothold
+        sign = self.first_side.lateral_sign
+        return _core.JoystickFootholds(self._path, self.lateral_offset, sign, height)

@@ -8,6 +8,7 @@
 #include "numpy.hpp"
 #include "point_mass.hpp"
 #include "running.hpp"
+#include "joystick.hpp"
 #include "running_preview.hpp"
 #include "walking.hpp"
 
@@ -320,6 +321,39 @@ void bind_reduced(nb::module_& m) {
   m.def("adjusted_touchdown_height", &adjusted_touchdown_height, "current"_a, "desired"_a,
         "leg_length"_a, "max_leg_length"_a);
 
+  nb::class_<JoystickPath>(m, "JoystickPath")
+      .def(nb::init<Vector, double, Vector, Vector, Vector, Vector>(), "grid"_a, "resolution"_a,
+           "x"_a, "y"_a, "heading"_a, "speed"_a)
+      .def(
+          "pose",
+          [](const JoystickPath& self, double t) {
+            const Vector3 p = self.pose(t);
+            return nb::make_tuple(p[0], p[1], p[2]);
+          },
+          "t"_a)
+      .def("speed", &JoystickPath::speed, "t"_a)
+      .def(
+          "foothold",
+          [](const JoystickPath& self, double t, double lateral_offset, double lateral_sign,
+             double height) {
+            const DesiredFoothold f = self.foothold(t, lateral_offset, lateral_sign, height);
+            return nb::make_tuple(numpy(f.position), f.heading);
+          },
+          "t"_a, "lateral_offset"_a, "lateral_sign"_a, "height"_a)
+      .def_prop_ro("grid", &JoystickPath::grid, nb::rv_policy::reference_internal)
+      .def_prop_ro("x", &JoystickPath::x, nb::rv_policy::reference_internal)
+      .def_prop_ro("y", &JoystickPath::y, nb::rv_policy::reference_internal)
+      .def_prop_ro("heading", &JoystickPath::heading, nb::rv_policy::reference_internal)
+      .def_prop_ro("speeds", &JoystickPath::speeds, nb::rv_policy::reference_internal);
+  nb::class_<JoystickFootholds>(m, "JoystickFootholds")
+      .def(
+          "__init__",
+          [](JoystickFootholds* self, const JoystickPath& path, double lateral_offset,
+             double first_sign, double height) {
+            new (self) JoystickFootholds{&path, lateral_offset, first_sign, height};
+          },
+          "path"_a, "lateral_offset"_a, "first_sign"_a, "height"_a, nb::keep_alive<1, 2>());
+
   nb::class_<BidPreview>(m, "BidPreview")
       .def(
           "__init__",
@@ -338,14 +372,21 @@ void bind_reduced(nb::module_& m) {
           [](const BidPreview& self, double t, const Vector3& position, const Vector3& velocity,
              int first, double floor, const std::optional<Vector3>& touchdown, double gait_time,
              const std::optional<Vector3>& placed, double placed_heading,
-             const nb::callable& footholds, const nb::callable& gait) {
-            // The reference's DesiredFoothold (position, heading, side) and the GaitParameters.
-            const FootholdSource source = [&footholds](int index, double time) {
-              const nb::object answer = footholds(index, time);
-              return DesiredFoothold{
-                  finite_vector<Vector3>(answer[0], "the reference's foothold", 3),
-                  nb::cast<double>(answer[1]), nb::cast<double>(answer[2].attr("lateral_sign"))};
-            };
+             nb::handle footholds, const nb::callable& gait) {
+            // A joystick's footholds compiled, or the reference's DesiredFoothold (position,
+            // heading, side) from a callable; the gait's GaitParameters.
+            FootholdSource source;
+            if (nb::isinstance<JoystickFootholds>(footholds)) {
+              source = nb::cast<JoystickFootholds>(footholds);
+            } else {
+              source = [footholds](int index, double time) {
+                const nb::object answer = footholds(index, time);
+                return DesiredFoothold{
+                    finite_vector<Vector3>(answer[0], "the reference's foothold", 3),
+                    nb::cast<double>(answer[1]),
+                    nb::cast<double>(answer[2].attr("lateral_sign"))};
+              };
+            }
             const GaitSource gait_at = [&gait](double time) {
               const nb::object g = gait(time);
               return GaitParameters{
