@@ -293,7 +293,7 @@ class SwingTrajectory:
         if share < 1.0:
             end = self.target + share * (end - self.target)
             horizontal = _horizontal(h0, start, h1, end[:2])
-        now_z = tuple(float(self.vertical.evaluate(time, d)) for d in range(3))
+        now_z = self.vertical.sample_rows(time)[:, 0].tolist()  # z, ż, z̈
         # The vertical profile keeps its shape, lifted by what the target rose: its point
         # halfway through the remaining swing (always well inside, so the sextic stays
         # tame) moves up by max(0, Δz) and the end to the new height.
