@@ -393,6 +393,13 @@ def horizontal_parameters(
 def terminal_velocity_map(
     maps: Sequence[object], last_stance_time: float
 ) -> tuple[FloatArray, FloatArray]: ...
+def terminal_foothold(
+    on_touchdown: FloatArray,
+    on_foot: FloatArray,
+    touchdown: FloatArray,
+    feet: FloatArray,
+    index: int,
+) -> float: ...
 def keep_side(
     foothold: FloatArray, other: FloatArray, heading: float, lateral_sign: float, margin: float
 ) -> tuple[FloatArray, bool]: ...

@@ -5,7 +5,12 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from footfall.centroidal import ComState
-from footfall.errors import InvalidGainError, InvalidInputError, NonFiniteValueError
+from footfall.errors import (
+    InfeasibleGaitError,
+    InvalidGainError,
+    InvalidInputError,
+    NonFiniteValueError,
+)
 from footfall.footsteps import FlatTerrain, Footstep, Side
 from footfall.math import time_vector
 from footfall.running import (
@@ -420,3 +425,36 @@ def test_joystick_footholds_lie_beside_its_path_and_compiled_plan_as_asked_ones(
     ]
     for a, b in zip(*plans, strict=True):
         np.testing.assert_array_equal(a, b)
+
+
+def test_previewed_footholds_keep_their_side_of_the_targeted_first() -> None:
+    # (6.42) moves the first foothold with the state; the second, kept from crossing the
+    # desired first, must then keep its side of the targeted one too (Fig. 6.7), and the
+    # first its side of the foot placed before it.
+    parameters = RunningParameters(60.0)
+    margin = parameters.cross_over_margin
+    assert margin is not None
+    joystick = Joystick([0.0, 1.0, 3.0], [0.0, 2.0, 2.0], [0.0, 0.0, 0.4])
+    controller = RunningController(joystick, parameters)
+    rng = np.random.default_rng(0)
+
+    def lateral(foot: np.ndarray, other: np.ndarray, heading: float, index: int) -> float:
+        left = np.array([-np.sin(heading), np.cos(heading)])  # of travel
+        return float((foot[:2] - other[:2]) @ left) * (1.0 if index % 2 == 0 else -1.0)
+
+    for _ in range(300):
+        first = int(rng.integers(1, 8))
+        t = 0.4 * first + rng.uniform(0.0, 0.1)
+        before = joystick.foothold(first - 1, t - 0.4)
+        controller.placed = [before.position + np.r_[rng.normal(0.0, 0.05, 2), 0.0]]
+        controller._placed_heading = before.heading
+        x = np.r_[joystick.pose(t)[:2] + rng.normal(0.0, 0.1, 2), 1.0 + rng.uniform(0.0, 0.05)]
+        v = np.r_[rng.normal(1.0, 0.6), rng.normal(0.0, 0.6), rng.uniform(-0.5, 0.8)]
+        try:
+            plan = controller._plan(t, x, v, first, 0.0)[0]
+        except InfeasibleGaitError:  # a flight that does not come down to the touch-down
+            continue
+        heading = joystick.foothold(first, plan.touchdown_time).heading
+        feet = plan.feet
+        assert lateral(feet[0], controller.placed[0], before.heading, first) >= margin - 1e-9
+        assert lateral(feet[1], feet[0], heading, first + 1) >= margin - 1e-9

@@ -150,6 +150,8 @@ class Polynomial:
         ------
         SingularBoundaryConditionsError
             The conditions do not determine the polynomial.
+        NonFiniteValueError, InvalidInputError
+            A non-finite time or value; arrays of different lengths, a negative order.
         """
         value_shape = values.shape[1:]
         order = len(times) - 1

@@ -121,8 +121,9 @@ class TerminalVelocityMap(NamedTuple):
 
         ``touchdown`` is τ₁ [m, m/s]; ``feet`` has shape (N,), its entry ``index`` ignored.
         """
-        others = float(self.foot @ feet) - float(self.foot[index] * feet[index])
-        return -(float(self.touchdown @ touchdown) + others) / float(self.foot[index])
+        return _core.terminal_foothold(
+            self.touchdown, self.foot, np.asarray(touchdown, dtype=np.float64), feet, index
+        )
 
 
 def terminal_velocity_map(stances: tuple[PreviewedStance, ...]) -> TerminalVelocityMap:

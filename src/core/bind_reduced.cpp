@@ -300,6 +300,8 @@ void bind_reduced(nb::module_& m) {
       },
       "maps"_a, "last_stance_time"_a);
 
+  m.def("terminal_foothold", &terminal_foothold, "on_touchdown"_a, "on_foot"_a, "touchdown"_a,
+        "feet"_a, "index"_a);
   m.def(
       "keep_side",
       [](const Vector3& foothold, const Vector3& other, double heading, double lateral_sign,
@@ -340,11 +342,22 @@ void bind_reduced(nb::module_& m) {
             return nb::make_tuple(numpy(f.position), f.heading);
           },
           "t"_a, "lateral_offset"_a, "lateral_sign"_a, "height"_a)
-      .def_prop_ro("grid", &JoystickPath::grid, nb::rv_policy::reference_internal)
-      .def_prop_ro("x", &JoystickPath::x, nb::rv_policy::reference_internal)
-      .def_prop_ro("y", &JoystickPath::y, nb::rv_policy::reference_internal)
-      .def_prop_ro("heading", &JoystickPath::heading, nb::rv_policy::reference_internal)
-      .def_prop_ro("speeds", &JoystickPath::speeds, nb::rv_policy::reference_internal);
+      // read-only copies: the grid must stay increasing
+      .def_prop_ro(
+          "grid", [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.grid())); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "x", [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.x())); },
+          nb::rv_policy::move)
+      .def_prop_ro(
+          "y", [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.y())); },
+          nb::rv_policy::move)
+      .def_prop_ro("heading",
+                   [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.heading())); },
+                   nb::rv_policy::move)
+      .def_prop_ro("speeds",
+                   [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.speeds())); },
+                   nb::rv_policy::move);
   nb::class_<JoystickFootholds>(m, "JoystickFootholds")
       .def(
           "__init__",

@@ -34,6 +34,7 @@ Eigen::Index JoystickPath::segment(double t) const {
 }
 
 double JoystickPath::interpolate(const Vector& values, double t, Eigen::Index j) const {
+  if (std::isnan(t)) return t;  // as np.interp: no time, no value
   if (j < 0) return values[0];
   if (j >= values.size() - 1) return values[values.size() - 1];
   const double x0 = grid_[j], y0 = values[j];

@@ -14,7 +14,8 @@ class JoystickPath {
   // profiles sampled on it: x, y [m], heading [rad], speed [m/s].
   JoystickPath(Vector grid, double resolution, Vector x, Vector y, Vector heading, Vector speed);
 
-  // (x [m], y [m], heading [rad]) at t [s]; before the grid its first sample, after it its last.
+  // (x [m], y [m], heading [rad]) at t [s]; before the grid its first sample, after it its
+  // last, at NaN NaN.
   Vector3 pose(double t) const;
   double speed(double t) const;  // [m/s]
 

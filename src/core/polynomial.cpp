@@ -34,6 +34,8 @@ ConditionedPolynomial polynomial_through(const Ref<Vector>& times,
   if (derivatives.size() != k || values.rows() != k)
     throw InvalidInput("one time, derivative order and value per boundary condition");
   if ((derivatives.array() < 0).any()) throw InvalidInput("derivative orders must be >= 0");
+  if (!times.allFinite() || !values.allFinite())
+    throw NonFinite("boundary condition times and values must be finite");
   ConditionedPolynomial p;
   const double first = times.minCoeff(), last = times.maxCoeff();
   p.offset = 0.5 * (first + last);

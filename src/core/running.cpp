@@ -325,4 +325,15 @@ std::pair<Vector, Vector> terminal_velocity_map(const std::vector<PreviewedStanc
   return {(row * stances[0].maps.touchdown_map).transpose(), foot};
 }
 
+double terminal_foothold(const Ref<Vector>& on_touchdown, const Ref<Vector>& on_foot,
+                         const Eigen::Vector2d& touchdown, const Ref<Vector>& feet,
+                         Eigen::Index index) {
+  if (on_touchdown.size() != 2 || feet.size() != on_foot.size() || index < 0 ||
+      index >= feet.size())
+    throw InvalidInput("the rows of τ₁ (2) and of N footholds, and a foothold among them");
+  const double others = on_foot.dot(feet) - on_foot[index] * feet[index];
+  const double tau = on_touchdown[0] * touchdown[0] + on_touchdown[1] * touchdown[1];
+  return -(tau + others) / on_foot[index];
+}
+
 }  // namespace footfall

@@ -182,4 +182,10 @@ Matrix horizontal_parameters(const std::vector<PreviewedStance>& stances, const 
 // row h_1 A_TD,1.
 std::pair<Vector, Vector> terminal_velocity_map(const std::vector<PreviewedStance>& stances);
 
+// (6.42): χ_foot,index [m] that makes χ̇_TO,N = on_touchdown·τ₁ + on_foot·χ_foot = 0 with the
+// other footholds `feet` [m] held (its entry `index` ignored), for τ₁ [m, m/s].
+double terminal_foothold(const Ref<Vector>& on_touchdown, const Ref<Vector>& on_foot,
+                         const Eigen::Vector2d& touchdown, const Ref<Vector>& feet,
+                         Eigen::Index index);
+
 }  // namespace footfall

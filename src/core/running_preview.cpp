@@ -48,8 +48,11 @@ struct BidPreview::Asked {
   DesiredFoothold operator()(int index, double time) {
     for (const auto& [key, answer] : answers)
       if (key.first == index && key.second == time) return answer;
-    answers.emplace_back(std::make_pair(index, time), source(index, time));
-    return answers.back().second;
+    DesiredFoothold answer = source(index, time);
+    if (!answer.position.allFinite() || !std::isfinite(answer.heading))
+      throw NonFinite("the reference's foothold must be finite");
+    answers.emplace_back(std::make_pair(index, time), answer);
+    return answer;
   }
 };
 
@@ -155,22 +158,24 @@ Preview BidPreview::solve(double touchdown_time, const Vector3& position,
     const auto [on_touchdown, on_foot] = terminal_velocity_map(preview.stances);
     const auto foothold = [&, &on_touchdown = on_touchdown, &on_foot = on_foot](
                               Eigen::Index axis, Eigen::Index index) {
-      const double others = on_foot.dot(feet.col(axis)) - on_foot[index] * feet(index, axis);
-      const double tau = on_touchdown[0] * position[axis] + on_touchdown[1] * velocity[axis];
-      return -(tau + others) / on_foot[index];
+      return terminal_foothold(on_touchdown, on_foot,
+                               Eigen::Vector2d(position[axis], velocity[axis]), feet.col(axis),
+                               index);
     };
     for (Eigen::Index axis = 0; axis < 2; ++axis) feet(0, axis) = foothold(axis, 0);
     if (s.cross_over_margin && placed) {
       // Beyond the foot placed before it, the first is moved onto the margin's line and the
-      // second takes over the terminal constraint, itself kept on its side of the first.
+      // second takes over the terminal constraint; the second is kept on its side of the
+      // first either way (the first was targeted after the second was kept from crossing
+      // the desired one).
       Vector3 foot = feet.row(0).transpose();
       if (keep_side(foot, placed->position, placed->heading, sides[0], *s.cross_over_margin)) {
         feet.row(0) = foot.transpose();
         for (Eigen::Index axis = 0; axis < 2; ++axis) feet(1, axis) = foothold(axis, 1);
-        Vector3 second = feet.row(1).transpose();
-        keep_side(second, foot, headings[0], sides[1], *s.cross_over_margin);
-        feet.row(1) = second.transpose();
       }
+      Vector3 second = feet.row(1).transpose();
+      if (keep_side(second, foot, headings[0], sides[1], *s.cross_over_margin))
+        feet.row(1) = second.transpose();
     }
   }
   for (Eigen::Index axis = 0; axis < 2; ++axis)

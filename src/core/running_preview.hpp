@@ -91,7 +91,6 @@ class BidPreview {
                const std::optional<PlacedFoot>& placed, const FootholdSource& footholds,
                const GaitSource& gait) const;
 
-  const PreviewSettings& settings() const { return settings_; }
 
  private:
   struct Asked;  // the reference's answers within one plan()
