@@ -357,7 +357,7 @@ def test_the_compiled_preview_stops_the_last_stance_on_the_desired_footholds() -
     np.testing.assert_array_equal(plan.feet[1:], [DESIRED[k].position for k in (2, 3)])
     td, dt = touchdown_state(x, v, height)
     assert plan.touchdown_time == pytest.approx(dt, abs=1e-12)
-    offsets = plan.touchdown_offsets[1:]
+    offsets = [parameters.touchdown_height] * 2  # no leg length control: the desired ones
     stances = vertical_preview(
         td.position[2],
         td.velocity[2],

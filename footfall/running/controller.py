@@ -132,7 +132,6 @@ class _Plan:
     vertical: VerticalPlan  # the first stance's
     feet: FloatArray  # (N, 3)
     parameters: FloatArray  # (2, N, 6): x and y
-    touchdown_offsets: FloatArray  # (N,) Δz_TD of each stance
     touchdown_time: float  # [s] of the first stance
 
 
@@ -327,7 +326,7 @@ class RunningController:
         Returns the plan and the first touch-down height [m].
         """
         placed = self.placed[-1] if self.placed else None
-        coefficients, stance_time, null, feet, parameters, offsets, touchdown_time, height = (
+        coefficients, stance_time, null, feet, parameters, touchdown_time, height = (
             self._preview.plan(
                 t,
                 position,
@@ -343,7 +342,7 @@ class RunningController:
             )
         )
         vertical = VerticalPlan(coefficients, stance_time, null)
-        return _Plan(vertical, feet, parameters, offsets, touchdown_time), height
+        return _Plan(vertical, feet, parameters, touchdown_time), height
 
     def _flight_plan(self, t: float, x: FloatArray, v: FloatArray) -> tuple[_Plan, float]:
         """Return the flight plan from (t, x, v) and its touch-down height [m].

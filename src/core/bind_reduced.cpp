@@ -420,7 +420,6 @@ void bind_reduced(nb::module_& m) {
             return nb::make_tuple(numpy(std::move(vertical.coefficients)), vertical.stance_time,
                                   vertical.null_parameter, numpy(std::move(preview.feet)),
                                   parameters_xy.cast().attr("reshape")(2, n, 6),
-                                  numpy(std::move(preview.touchdown_offsets)),
                                   preview.touchdown_time, preview.touchdown_height);
           },
           "t"_a, "position"_a, "velocity"_a, "first"_a, "floor"_a, "touchdown"_a.none(),
