@@ -1,4 +1,5 @@
 import numpy as np
+import numpy.typing as npt
 import pytest
 
 from footfall.errors import InvalidDurationError, InvalidInputError, NonFiniteValueError
@@ -138,6 +139,22 @@ def test_ray_meets_the_ground_where_the_height_function_says() -> None:
     np.testing.assert_allclose(along, direction / np.linalg.norm(direction), atol=1e-6)
     flat = FlatTerrain(0.2)
     np.testing.assert_allclose(flat.intersect_ray([0, 0, 1.0], [0.4, 0, 0.6]), [0.8, 0, 0.2])
+
+
+def test_only_a_flat_floor_claims_one_height() -> None:
+    # What is compiled for ground of one height (the joystick's footholds) must not be used
+    # for a subclass whose own height varies, whichever of the two height methods it overrides.
+    class Ramp(FlatTerrain):
+        def height(self, x: npt.ArrayLike, y: npt.ArrayLike) -> np.ndarray:
+            return 0.1 * np.asarray(x, dtype=float) + 0.0 * np.asarray(y)
+
+    class Bump(FlatTerrain):
+        def height_at(self, x: float, y: float) -> float:
+            return 0.05 if abs(x) < 0.2 else 0.0
+
+    assert FlatTerrain(0.2).uniform_height() == 0.2
+    assert Ramp().uniform_height() is None
+    assert Bump().uniform_height() is None
 
 
 def test_bad_plans_raise_named_errors() -> None:

@@ -427,6 +427,60 @@ def test_joystick_footholds_lie_beside_its_path_and_compiled_plan_as_asked_ones(
         np.testing.assert_array_equal(a, b)
 
 
+def test_a_joystick_subclass_path_and_its_own_ground_are_followed() -> None:
+    # A subclass that moves the path (pose) or a ground of varying height is asked through
+    # Python, not the compiled footholds of the class's own path: its footholds lie beside
+    # its path, at its height, and the plan follows them. The plan of a path shifted by Δ
+    # from a state shifted by Δ is the plan of the unshifted one, shifted.
+    shift = np.array([0.0, 0.5, 0.0])
+
+    class Shifted(Joystick):
+        def pose(self, t: float) -> tuple[float, float, float]:
+            x, y, heading = super().pose(t)
+            return x, y + float(shift[1]), heading
+
+    class Ramp(FlatTerrain):
+        def height_at(self, x: float, y: float) -> float:
+            return 0.1 * x
+
+    knots = ([0.0, 1.0, 3.0], [1.0, 2.5, 2.5], [0.0, 0.5, 0.5])
+    plain, shifted = Joystick(*knots, lateral_offset=0.12), Shifted(*knots, lateral_offset=0.12)
+    sloped = Joystick(*knots, lateral_offset=0.12, terrain=Ramp())
+    assert callable(shifted.preview_footholds())
+    assert callable(sloped.preview_footholds())
+    for index, t in [(0, 0.0), (1, 0.7), (2, 1.9), (7, 2.6)]:
+        foothold = plain.foothold(index, t)
+        moved = shifted.foothold(index, t).position
+        np.testing.assert_array_equal(moved, foothold.position + shift)
+        assert sloped.foothold(index, t).position[2] == 0.1 * foothold.position[0]
+    parameters = replace(PARAMETERS, max_touchdown_leg=1.0)
+    position, velocity = np.array([0.3, 0.02, 1.0]), np.array([1.8, 0.1, 0.2])
+    placed = np.array([0.0, 0.1, 0.0])
+    plans = []
+    for joystick, offset in ((plain, 0.0 * shift), (shifted, shift)):
+        controller = RunningController(joystick, parameters)
+        controller.placed, controller._placed_heading = [placed + offset], 0.0
+        plans.append(controller._plan(0.4, position + offset, velocity, 1, 0.0)[0])
+    np.testing.assert_allclose(plans[1].feet, plans[0].feet + shift, atol=1e-12)
+
+
+def test_a_reference_with_only_a_foothold_method_is_asked_as_a_foothold_reference() -> None:
+    # Not derived from FootholdReference: asked at every previewed touch-down, as the base
+    # class asks; footholds that do not depend on time then plan as their list does.
+    class Listed:
+        def __init__(self) -> None:
+            self.listed = FootholdList(DESIRED)
+
+        def foothold(self, index: int, touchdown_time: float):  # type: ignore[no-untyped-def]
+            return self.listed.foothold(index, touchdown_time)
+
+    flight = ComState(np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))
+    duck = RunningController(Listed(), PARAMETERS).update(0.0, flight)  # type: ignore[arg-type]
+    listed = RunningController(FootholdList(DESIRED), PARAMETERS).update(0.0, flight)
+    np.testing.assert_array_equal(duck.footholds, listed.footholds)
+    np.testing.assert_array_equal(duck.external_force, listed.external_force)
+
+
 def test_previewed_footholds_keep_their_side_of_the_targeted_first() -> None:
     # (6.42) moves the first foothold with the state; the second, kept from crossing the
     # desired first, must then keep its side of the targeted one too (Fig. 6.7), and the

@@ -83,8 +83,15 @@ class FlatTerrain(Terrain):
         """Return the floor height."""
         return float(self.elevation)
 
-    def uniform_height(self) -> float:
-        """Return the floor height."""
+    def uniform_height(self) -> float | None:
+        """Return the floor height; None for a subclass whose own height may vary.
+
+        A subclass that overrides :meth:`height` or :meth:`height_at` describes another
+        ground: what is compiled for one height (the joystick's footholds) must ask it.
+        """
+        cls = type(self)
+        if cls.height is not FlatTerrain.height or cls.height_at is not FlatTerrain.height_at:
+            return None
         return float(self.elevation)
 
     def height(self, x: npt.ArrayLike, y: npt.ArrayLike) -> FloatArray:

@@ -22,6 +22,7 @@ Python and calls it, and a point-mass simulator runs it alone
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from enum import Enum
 
@@ -37,7 +38,7 @@ from footfall.math import time_vector
 from footfall.running.flight import apex_height, ballistic_state
 from footfall.running.gait import GaitDesign, GaitParameters, design_gait
 from footfall.running.horizontal import ORDER
-from footfall.running.reference import FootholdReference, Joystick
+from footfall.running.reference import DesiredFoothold, FootholdReference, Joystick
 from footfall.running.vertical import VerticalPlan
 
 
@@ -191,7 +192,9 @@ class RunningController:
     Parameters
     ----------
     reference
-        Desired footholds: a list (stepping stones) or a joystick.
+        Desired footholds: a list (stepping stones), a joystick or any
+        :class:`~footfall.running.FootholdReference` (an object with only its ``foothold``
+        method is asked as one).
     parameters
         Model and design parameters.
     touchdown_from_height
@@ -233,7 +236,9 @@ class RunningController:
             parameters.cross_over_margin,
             parameters.max_touchdown_leg,
             parameters.leg_length_iterations,
-            reference.depends_on_time,
+            # A reference that does not derive from FootholdReference but has its foothold
+            # method is asked as FootholdReference asks: at every previewed touch-down time.
+            getattr(reference, "depends_on_time", True),
             GRAVITY,
         )
         self._stance_start = 0.0
@@ -337,12 +342,17 @@ class RunningController:
                 t if gait_time is None else gait_time,
                 placed,
                 self._placed_heading,
-                self.reference.preview_footholds(),
+                self._asked_footholds(),
                 self.gait,
             )
         )
         vertical = VerticalPlan(coefficients, stance_time, null)
         return _Plan(vertical, feet, parameters, touchdown_time), height
+
+    def _asked_footholds(self) -> Callable[[int, float], DesiredFoothold] | _core.JoystickFootholds:
+        """Return what the preview asks for footholds (the reference's own, compiled or not)."""
+        ask = getattr(self.reference, "preview_footholds", None)
+        return self.reference.foothold if ask is None else ask()
 
     def _flight_plan(self, t: float, x: FloatArray, v: FloatArray) -> tuple[_Plan, float]:
         """Return the flight plan from (t, x, v) and its touch-down height [m].

@@ -128,10 +128,11 @@ class Joystick(FootholdReference):
         return self._path.pose(float(t))
 
     def foothold(self, index: int, touchdown_time: float) -> DesiredFoothold:
-        """Return the point beside the path at the touch-down time."""
+        """Return the point beside the path (:meth:`pose`) at the touch-down time."""
         side = self.first_side if index % 2 == 0 else self.first_side.other
-        position, heading = self._path.foothold(
-            float(touchdown_time), self.lateral_offset, side.lateral_sign, 0.0
+        x, y, heading = self.pose(touchdown_time)  # a subclass's path, where it has one
+        position, heading = _core.beside_path(
+            x, y, heading, self.lateral_offset, side.lateral_sign, 0.0
         )
         position[2] = self.terrain.height_at(position[0], position[1])
         return DesiredFoothold(position, heading, side)
@@ -141,10 +142,12 @@ class Joystick(FootholdReference):
     ) -> Callable[[int, float], DesiredFoothold] | _core.JoystickFootholds:
         """Return the footholds compiled on ground of one height, else :meth:`foothold`.
 
-        A subclass that overrides :meth:`foothold` is asked through it.
+        A subclass that overrides :meth:`foothold` or :meth:`pose` is asked through
+        :meth:`foothold`: the compiled footholds lie beside this class's own path.
         """
         height = self.terrain.uniform_height()
-        if height is None or type(self).foothold is not Joystick.foothold:
+        cls = type(self)
+        if height is None or cls.foothold is not Joystick.foothold or cls.pose is not Joystick.pose:
             return self.foothold
         sign = self.first_side.lateral_sign
         return _core.JoystickFootholds(self._path, self.lateral_offset, sign, height)

@@ -323,6 +323,15 @@ void bind_reduced(nb::module_& m) {
   m.def("adjusted_touchdown_height", &adjusted_touchdown_height, "current"_a, "desired"_a,
         "leg_length"_a, "max_leg_length"_a);
 
+  m.def(
+      "beside_path",
+      [](double x, double y, double heading, double lateral_offset, double lateral_sign,
+         double height) {
+        const DesiredFoothold f =
+            beside_path(Vector3(x, y, heading), lateral_offset, lateral_sign, height);
+        return nb::make_tuple(numpy(f.position), f.heading);
+      },
+      "x"_a, "y"_a, "heading"_a, "lateral_offset"_a, "lateral_sign"_a, "height"_a);
   nb::class_<JoystickPath>(m, "JoystickPath")
       .def(nb::init<Vector, double, Vector, Vector, Vector, Vector>(), "grid"_a, "resolution"_a,
            "x"_a, "y"_a, "heading"_a, "speed"_a)
@@ -334,14 +343,6 @@ void bind_reduced(nb::module_& m) {
           },
           "t"_a)
       .def("speed", &JoystickPath::speed, "t"_a)
-      .def(
-          "foothold",
-          [](const JoystickPath& self, double t, double lateral_offset, double lateral_sign,
-             double height) {
-            const DesiredFoothold f = self.foothold(t, lateral_offset, lateral_sign, height);
-            return nb::make_tuple(numpy(f.position), f.heading);
-          },
-          "t"_a, "lateral_offset"_a, "lateral_sign"_a, "height"_a)
       // read-only copies: the grid must stay increasing
       .def_prop_ro(
           "grid", [](const JoystickPath& p) { return numpy<FrozenArray>(Vector(p.grid())); },

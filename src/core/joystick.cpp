@@ -50,12 +50,17 @@ Vector3 JoystickPath::pose(double t) const {
 
 double JoystickPath::speed(double t) const { return interpolate(speed_, t, segment(t)); }
 
+DesiredFoothold beside_path(const Vector3& pose, double lateral_offset, double lateral_sign,
+                            double height) {
+  const double offset = lateral_offset * lateral_sign;
+  return {Vector3(pose[0] - offset * std::sin(pose[2]), pose[1] + offset * std::cos(pose[2]),
+                  height),
+          pose[2], lateral_sign};
+}
+
 DesiredFoothold JoystickPath::foothold(double t, double lateral_offset, double lateral_sign,
                                        double height) const {
-  const Vector3 p = pose(t);
-  const double offset = lateral_offset * lateral_sign;
-  return {Vector3(p[0] - offset * std::sin(p[2]), p[1] + offset * std::cos(p[2]), height), p[2],
-          lateral_sign};
+  return beside_path(pose(t), lateral_offset, lateral_sign, height);
 }
 
 }  // namespace footfall

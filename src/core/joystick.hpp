@@ -8,6 +8,12 @@
 
 namespace footfall {
 
+// The point `lateral_offset` [m] beside the path pose `pose` (x [m], y [m], heading [rad]) on
+// the side `lateral_sign` (+1 left of travel), at the ground height `height` [m]: the
+// joystick's foothold (Sec. 6.8), whatever path the pose comes from.
+DesiredFoothold beside_path(const Vector3& pose, double lateral_offset, double lateral_sign,
+                            double height);
+
 class JoystickPath {
  public:
   // The grid [s] (increasing, ≥ 2 samples, spaced by `resolution` [s] up to rounding) and the
@@ -19,8 +25,7 @@ class JoystickPath {
   Vector3 pose(double t) const;
   double speed(double t) const;  // [m/s]
 
-  // The point `lateral_offset` [m] beside the path at t [s], on the side `lateral_sign` (+1
-  // left of travel), at the ground height `height` [m]: x, y, z, heading and the sign.
+  // beside_path of the pose at t [s].
   DesiredFoothold foothold(double t, double lateral_offset, double lateral_sign,
                            double height) const;
 
