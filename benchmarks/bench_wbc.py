@@ -13,7 +13,8 @@ in the same run: for the same states and QPs, Pinocchio's algorithms of the tick
 warm-started DAQP solve, both timed in C++ (``footfall._core``). Beside it the
 spread of one standing tick repeated on a frozen state (the machine's own jitter, against
 which to read the walking tick's 99th percentile); the first walk's first QPs solved again by
-DAQP, ProxQP and quadprog side by side; the running tick
+DAQP, ProxQP and quadprog side by side, and by DAQP over the contact forces alone, the
+torques eliminated (:func:`eliminate_torques`); the running tick
 (model update, BID control, swing, QP) over the first second of the ``run`` scenario's
 run after a two-step walk, and TSID's and
 PlaCo's standing ticks on the same robots, run in their own virtual environments
@@ -197,6 +198,58 @@ def compare_solvers(problems: list[QpProblem]) -> dict[str, tuple[FloatArray, fl
         for name in QP_BACKENDS
     }
     return {name: (times[name], deviation[name]) for name in QP_BACKENDS}
+
+
+class TorqueElimination(NamedTuple):
+    """The walk's QPs with the torques eliminated, against the QPs as they are (DAQP, C++ times)."""
+
+    exact: int  # QPs where no row with the torques binds at the reduced solution
+    full_ms: FloatArray  # DAQP on (τ, ρ), those QPs
+    reduced_ms: FloatArray  # DAQP on ρ alone, those QPs
+    torque_deviation: float  # max |τ − τ_full| / max |τ_full| over them
+
+
+def eliminate_torques(problems: list[QpProblem], n_act: int) -> TorqueElimination:
+    """Solve each QP again over the contact forces alone, the torques eliminated.
+
+    Without a bound on them, the torques minimising the cost for given forces ρ are
+    τ = K ρ + k (H_ττ τ + H_τρ ρ = f_τ); put in, the QP over ρ has the Schur complement
+    H_ρρ + H_ρτ K as its Hessian, and the torque bounds and joint-limit rows become rows on
+    ρ. Its solution is the full QP's wherever none of those rows binds (then τ is
+    unconstrained at the optimum); where one binds, the full QP must decide. Issue 13 asks
+    whether the τ + ρ structure lets the tick solve a smaller QP: this counts how often the
+    smaller one would do and times both solves in C++ (the Schur complement, in NumPy here,
+    is not timed).
+    """
+    full, reduced = _core.DaqpWorkspace(), _core.DaqpWorkspace()
+    full_ms, reduced_ms, deviation = [], [], 0.0
+    for problem in problems:
+        H = np.tril(problem.H) + np.tril(problem.H, -1).T  # the core fills the lower triangle
+        f, lower, upper, A = problem.f, problem.lower, problem.upper, problem.A
+        flag, u, _, full_s = full.solve(H, f, lower, upper, A, problem.a_lower, problem.a_upper)
+        if flag < 1:
+            continue
+        t, r = slice(0, n_act), slice(n_act, None)
+        solved = np.linalg.solve(H[t, t], np.column_stack((H[t, r], f[t])))
+        K, k = -solved[:, :-1], solved[:, -1]
+        H_rho = H[r, r] + H[r, t] @ K
+        rows = np.vstack((K, A[:, t] @ K + A[:, r]))  # torques, then the joint-limit rows
+        offset = np.concatenate((k, A[:, t] @ k))
+        low = np.concatenate((lower[t], problem.a_lower)) - offset
+        high = np.concatenate((upper[t], problem.a_upper)) - offset
+        flag, rho, _, reduced_s = reduced.solve(
+            0.5 * (H_rho + H_rho.T), f[r] - H[r, t] @ k, lower[r], upper[r], rows, low, high
+        )
+        if flag < 1:
+            continue
+        value = rows @ rho
+        if np.any((value <= low + 1e-9) | (value >= high - 1e-9)):
+            continue  # a torque bound or joint limit binds: the full QP decides
+        full_ms.append(1e3 * full_s)
+        reduced_ms.append(1e3 * reduced_s)
+        tau = K @ rho + k
+        deviation = max(deviation, float(np.abs(tau - u[t]).max() / np.abs(u[t]).max()))
+    return TorqueElimination(len(full_ms), np.array(full_ms), np.array(reduced_ms), deviation)
 
 
 def pinocchio_times(robot: RobotModel, states: list[tuple[FloatArray, FloatArray]]) -> FloatArray:
@@ -384,6 +437,20 @@ def main() -> None:
                 f"{np.percentile(times, 99):7.3f} ms p99; max |u − u_DAQP| / max |u_DAQP| "
                 f"{deviation:8.1e}"
             )
+    print(
+        "\nThe same QPs over the contact forces alone, the torques eliminated (DAQP, timed"
+        " in C++, on the QPs where no torque bound or joint-limit row binds):"
+    )
+    for name, runs in walks.items():
+        problems = runs[0].problems[:QP_COMPARED]
+        n_act = RobotModel(get_robot(name)).nv - 6
+        elimination = eliminate_torques(problems, n_act)
+        print(
+            f"  {name:6s} exact in {elimination.exact} of {len(problems)} QPs; DAQP "
+            f"{np.median(elimination.full_ms):6.3f} ms median on (τ, ρ), "
+            f"{np.median(elimination.reduced_ms):6.3f} ms on ρ alone; max |τ − τ_full| / "
+            f"max |τ_full| {elimination.torque_deviation:8.1e}"
+        )
     print(f"\nRunning (scenario 'run', {RUN_TIME:g} s after a two-step walk): BID, swing, QP:")
     for description in (TALOS, G1):
         ticks = measure_running(description.name)
