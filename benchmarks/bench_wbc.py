@@ -210,7 +210,7 @@ class TorqueElimination(NamedTuple):
 
 
 def eliminate_torques(problems: list[QpProblem], n_act: int) -> TorqueElimination:
-    """Solve each QP again over the contact forces alone, the torques eliminated.
+    """Solve each QP (4.30)–(4.31) again over the contact forces alone, the torques eliminated.
 
     Without a bound on them, the torques minimising the cost for given forces ρ are
     τ = K ρ + k (H_ττ τ + H_τρ ρ = f_τ); put in, the QP over ρ has the Schur complement
@@ -223,13 +223,12 @@ def eliminate_torques(problems: list[QpProblem], n_act: int) -> TorqueEliminatio
     """
     full, reduced = _core.DaqpWorkspace(), _core.DaqpWorkspace()
     full_ms, reduced_ms, deviation = [], [], 0.0
+    t, r = slice(0, n_act), slice(n_act, None)  # torques, contact forces
     for problem in problems:
-        H = np.tril(problem.H) + np.tril(problem.H, -1).T  # the core fills the lower triangle
-        f, lower, upper, A = problem.f, problem.lower, problem.upper, problem.A
+        H, f, lower, upper, A = problem.H, problem.f, problem.lower, problem.upper, problem.A
         flag, u, _, full_s = full.solve(H, f, lower, upper, A, problem.a_lower, problem.a_upper)
         if flag < 1:
             continue
-        t, r = slice(0, n_act), slice(n_act, None)
         solved = np.linalg.solve(H[t, t], np.column_stack((H[t, r], f[t])))
         K, k = -solved[:, :-1], solved[:, -1]
         H_rho = H[r, r] + H[r, t] @ K
